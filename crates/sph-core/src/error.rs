@@ -1,0 +1,60 @@
+//! Errors for everything a user can cause. The library never panics on user input.
+
+use thiserror::Error;
+
+/// An error from building or stepping a simulation.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SphError {
+    /// A parameter is outside its valid range (NaN, non-positive, ...).
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParameter {
+        /// Parameter name as it appears in scenes and the builder.
+        name: &'static str,
+        /// The offending value, formatted.
+        value: String,
+        /// What the valid range is.
+        reason: &'static str,
+    },
+    /// The scene holds no fluid particle.
+    #[error("the scene has no fluid particles (every fluid block is empty or absent)")]
+    EmptyFluid,
+    /// The scene would need more memory than allowed.
+    #[error(
+        "the scene needs about {needed_mib} MiB ({fluid} fluid + {boundary} boundary particles), \
+         more than the {limit_mib} MiB available"
+    )]
+    OutOfMemory {
+        /// Estimated requirement in MiB.
+        needed_mib: u64,
+        /// Limit in MiB.
+        limit_mib: u64,
+        /// Fluid particle count.
+        fluid: usize,
+        /// Boundary particle count.
+        boundary: usize,
+    },
+    /// The state became non-finite: the run stops instead of writing garbage.
+    #[error("non-finite {quantity} of fluid particle {particle} at step {step}")]
+    NonFinite {
+        /// Step index at which it was detected.
+        step: u64,
+        /// Particle id (stable across reordering).
+        particle: u32,
+        /// Which field (position, velocity, density, ...).
+        quantity: &'static str,
+    },
+    /// Particle counts exceed the index type.
+    #[error("{count} particles exceed the supported maximum of {max}")]
+    TooManyParticles {
+        /// Requested count.
+        count: usize,
+        /// Supported maximum.
+        max: usize,
+    },
+}
+
+impl SphError {
+    pub(crate) fn param(name: &'static str, value: impl std::fmt::Display, reason: &'static str) -> Self {
+        SphError::InvalidParameter { name, value: value.to_string(), reason }
+    }
+}

@@ -1,0 +1,133 @@
+//! Uniform cell grid with cell size equal to the kernel support, storing only non-empty
+//! cells, ordered along a Z-order (Morton) curve.
+//!
+//! Points are sorted by the Morton key of their cell, so each cell is a contiguous range of
+//! [`CellGrid::order`], and points in nearby cells sit close together in memory once the
+//! particle arrays are permuted by that order (see [`crate::fluid::FluidParticles::reorder`]).
+
+use crate::{to_f64, Real, Vector};
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
+
+/// Bits per axis in the Morton key (2D: 31, 3D: 21); coordinates are offset to be non-negative.
+const fn bits_per_axis(d: usize) -> u32 {
+    if d <= 2 {
+        31
+    } else {
+        21
+    }
+}
+
+/// Morton (Z-order) key of an integer cell coordinate.
+#[inline]
+pub fn morton_key<const D: usize>(cell: [i64; D]) -> u64 {
+    let bits = bits_per_axis(D);
+    let offset = 1i64 << (bits - 1);
+    let mut key = 0u64;
+    for b in 0..bits {
+        for (a, &c) in cell.iter().enumerate() {
+            let u = (c + offset) as u64;
+            key |= ((u >> b) & 1) << (b as usize * D + a);
+        }
+    }
+    key
+}
+
+/// One non-empty cell: its integer coordinate and its range in [`CellGrid::order`].
+#[derive(Clone, Copy, Debug)]
+pub struct Cell<const D: usize> {
+    /// Integer cell coordinate.
+    pub coord: [i64; D],
+    /// First index into `order`.
+    pub start: u32,
+    /// One past the last index into `order`.
+    pub end: u32,
+}
+
+/// Sparse uniform grid over a point set.
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid<const D: usize> {
+    /// Point indices sorted by cell Morton key.
+    pub order: Vec<u32>,
+    /// Non-empty cells, in Morton order.
+    pub cells: Vec<Cell<D>>,
+    /// Cell index of each point (by point index).
+    pub cell_of: Vec<u32>,
+    lookup: FxHashMap<[i64; D], u32>,
+    keys: Vec<(u64, u32)>,
+    cell_size: f64,
+}
+
+/// Integer cell of a point for a given cell size.
+#[inline]
+pub fn cell_coord<T: Real, const D: usize>(x: &Vector<T, D>, inv_cell: f64) -> [i64; D] {
+    std::array::from_fn(|a| (to_f64(x[a]) * inv_cell).floor() as i64)
+}
+
+impl<const D: usize> CellGrid<D> {
+    /// Cell size the grid was last built with.
+    pub fn cell_size(&self) -> f64 {
+        self.cell_size
+    }
+
+    /// Rebuilds the grid over `points` with cells of edge `cell_size`, reusing allocations.
+    pub fn rebuild<T: Real>(&mut self, points: &[Vector<T, D>], cell_size: f64) {
+        self.cell_size = cell_size;
+        let inv = 1.0 / cell_size;
+        self.keys.clear();
+        self.keys
+            .par_extend(points.par_iter().enumerate().map(|(i, x)| (morton_key(cell_coord(x, inv)), i as u32)));
+        self.keys.par_sort_unstable();
+        self.order.clear();
+        self.order.extend(self.keys.iter().map(|k| k.1));
+        self.cells.clear();
+        self.lookup.clear();
+        self.cell_of.resize(points.len(), 0);
+        let mut start = 0usize;
+        while start < self.keys.len() {
+            let key = self.keys[start].0;
+            let mut end = start + 1;
+            while end < self.keys.len() && self.keys[end].0 == key {
+                end += 1;
+            }
+            let coord = cell_coord(&points[self.keys[start].1 as usize], inv);
+            let c = self.cells.len() as u32;
+            self.cells.push(Cell { coord, start: start as u32, end: end as u32 });
+            self.lookup.insert(coord, c);
+            for k in &self.keys[start..end] {
+                self.cell_of[k.1 as usize] = c;
+            }
+            start = end;
+        }
+    }
+
+    /// Index of the non-empty cell at `coord`, if any.
+    #[inline]
+    pub fn find(&self, coord: &[i64; D]) -> Option<u32> {
+        self.lookup.get(coord).copied()
+    }
+
+    /// Calls `f` with every non-empty cell of this grid in the 3^D block around `coord`.
+    #[inline]
+    pub fn for_each_neighbor_cell(&self, coord: &[i64; D], mut f: impl FnMut(u32)) {
+        let n = 3usize.pow(D as u32);
+        for k in 0..n {
+            let mut c = *coord;
+            let mut r = k;
+            for a in c.iter_mut() {
+                *a += (r % 3) as i64 - 1;
+                r /= 3;
+            }
+            if let Some(ci) = self.find(&c) {
+                f(ci);
+            }
+        }
+    }
+
+    /// Point indices in cell `c`.
+    #[inline]
+    pub fn points_in(&self, c: u32) -> &[u32] {
+        let cell = &self.cells[c as usize];
+        &self.order[cell.start as usize..cell.end as usize]
+    }
+}

@@ -1,0 +1,240 @@
+//! Neighbour search: fluid-fluid and fluid-boundary pairs in one sweep over a uniform grid
+//! (cell size = kernel support), with the kernel value `W_ij` and gradient `∇W_ij` of every
+//! pair computed once per step and reused by every pass (density, pressure iterations,
+//! viscosity, boundary reactions).
+//!
+//! Pairs are stored per chunk of [`CHUNK`] consecutive fluid particles, so each rayon task
+//! fills and later reads its own block without synchronisation or per-pair allocation.
+//! The boundary grid is rebuilt only when a boundary set moved: static walls are indexed once.
+
+use crate::grid::CellGrid;
+use crate::kernel::CubicSpline;
+use crate::{Real, Vector};
+use rayon::prelude::*;
+
+/// Fluid particles per pair block (one rayon task).
+pub const CHUNK: usize = 2048;
+const NONE: u32 = u32::MAX;
+
+/// Pairs of a block of particles in compressed-row form.
+#[derive(Clone, Debug, Default)]
+pub struct PairBlock<T: Real, const D: usize> {
+    offsets: Vec<u32>,
+    index: Vec<u32>,
+    w: Vec<T>,
+    grad: Vec<Vector<T, D>>,
+}
+
+impl<T: Real, const D: usize> PairBlock<T, D> {
+    fn clear(&mut self) {
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.index.clear();
+        self.w.clear();
+        self.grad.clear();
+    }
+
+    #[inline]
+    fn push(&mut self, j: u32, w: T, g: Vector<T, D>) {
+        self.index.push(j);
+        self.w.push(w);
+        self.grad.push(g);
+    }
+
+    #[inline]
+    fn close_row(&mut self) {
+        self.offsets.push(self.index.len() as u32);
+    }
+
+    #[inline]
+    fn row(&self, li: usize) -> PairSlice<'_, T, D> {
+        let (a, b) = (self.offsets[li] as usize, self.offsets[li + 1] as usize);
+        PairSlice { index: &self.index[a..b], w: &self.w[a..b], grad: &self.grad[a..b] }
+    }
+
+    /// Number of pairs in the block.
+    pub fn len(&self) -> usize {
+        self.index.len()
+    }
+
+    /// True if the block holds no pair.
+    pub fn is_empty(&self) -> bool {
+        self.index.is_empty()
+    }
+}
+
+/// The neighbours of one particle: indices with their `W` and `∇_i W` (self excluded).
+#[derive(Clone, Copy, Debug)]
+pub struct PairSlice<'a, T: Real, const D: usize> {
+    /// Neighbour indices.
+    pub index: &'a [u32],
+    /// Kernel values `W(x_i − x_j)`.
+    pub w: &'a [T],
+    /// Kernel gradients `∇_i W(x_i − x_j)`.
+    pub grad: &'a [Vector<T, D>],
+}
+
+impl<T: Real, const D: usize> PairSlice<'_, T, D> {
+    /// Iterates `(j, W_ij, ∇W_ij)`.
+    #[inline]
+    pub fn iter(&self) -> impl Iterator<Item = (usize, T, &Vector<T, D>)> + '_ {
+        self.index.iter().zip(self.w).zip(self.grad).map(|((&j, &w), g)| (j as usize, w, g))
+    }
+
+    /// Number of neighbours.
+    pub fn len(&self) -> usize {
+        self.index.len()
+    }
+
+    /// True without neighbours.
+    pub fn is_empty(&self) -> bool {
+        self.index.is_empty()
+    }
+}
+
+/// Fluid and boundary neighbours of one fluid particle.
+#[derive(Clone, Copy, Debug)]
+pub struct Neighbors<'a, T: Real, const D: usize> {
+    /// Fluid neighbours `F(i)` (without `i`).
+    pub fluid: PairSlice<'a, T, D>,
+    /// Boundary neighbours `B(i)`.
+    pub boundary: PairSlice<'a, T, D>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Chunk<T: Real, const D: usize> {
+    fluid: PairBlock<T, D>,
+    boundary: PairBlock<T, D>,
+}
+
+/// Grids over fluid and boundary particles and the pair lists of the current step.
+#[derive(Clone, Debug, Default)]
+pub struct NeighborSearch<T: Real, const D: usize> {
+    /// Grid over fluid particles, rebuilt every step.
+    pub fluid_grid: CellGrid<D>,
+    /// Grid over boundary particles, rebuilt only when boundaries move.
+    pub boundary_grid: CellGrid<D>,
+    fluid_cell_nbrs: Vec<u32>,
+    boundary_cell_nbrs: Vec<u32>,
+    chunks: Vec<Chunk<T, D>>,
+    n_fluid: usize,
+}
+
+impl<T: Real, const D: usize> NeighborSearch<T, D> {
+    const STENCIL: usize = if D == 2 { 9 } else { 27 };
+
+    /// Indexes the boundary particles (call once for static walls, again when bodies move).
+    pub fn index_boundary(&mut self, boundary: &[Vector<T, D>], kernel: &CubicSpline<T, D>) {
+        self.boundary_grid.rebuild(boundary, crate::to_f64(kernel.support()));
+    }
+
+    /// Rebuilds the fluid grid and all pairs for the fluid positions `x` and the boundary
+    /// positions `xb` (which must be those last passed to [`Self::index_boundary`]).
+    pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>) {
+        let cell = crate::to_f64(kernel.support());
+        self.fluid_grid.rebuild(x, cell);
+        self.n_fluid = x.len();
+        let s = Self::STENCIL;
+        let (fg, bg) = (&self.fluid_grid, &self.boundary_grid);
+        self.fluid_cell_nbrs.resize(fg.cells.len() * s, NONE);
+        self.boundary_cell_nbrs.resize(fg.cells.len() * s, NONE);
+        self.fluid_cell_nbrs
+            .par_chunks_mut(s)
+            .zip(self.boundary_cell_nbrs.par_chunks_mut(s))
+            .zip(fg.cells.par_iter())
+            .for_each(|((fnb, bnb), c)| {
+                fnb.fill(NONE);
+                bnb.fill(NONE);
+                let mut k = 0;
+                fg.for_each_neighbor_cell(&c.coord, |n| {
+                    fnb[k] = n;
+                    k += 1;
+                });
+                let mut k = 0;
+                bg.for_each_neighbor_cell(&c.coord, |n| {
+                    bnb[k] = n;
+                    k += 1;
+                });
+            });
+
+        let n_chunks = x.len().div_ceil(CHUNK);
+        self.chunks.resize_with(n_chunks, Default::default);
+        let (fcn, bcn) = (&self.fluid_cell_nbrs, &self.boundary_cell_nbrs);
+        let r2max = kernel.support_sq();
+        self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
+            ch.fluid.clear();
+            ch.boundary.clear();
+            let end = ((ci + 1) * CHUNK).min(x.len());
+            for i in ci * CHUNK..end {
+                let xi = x[i];
+                let c = fg.cell_of[i] as usize;
+                for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
+                    for &j in fg.points_in(nc) {
+                        let r = xi - x[j as usize];
+                        let r2 = r.norm_squared();
+                        if r2 < r2max && j as usize != i {
+                            let d = r2.sqrt();
+                            ch.fluid.push(j, kernel.w_of_distance(d), kernel.grad_w_with_distance(&r, d));
+                        }
+                    }
+                }
+                ch.fluid.close_row();
+                for &nc in bcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
+                    for &b in bg.points_in(nc) {
+                        let r = xi - xb[b as usize];
+                        let r2 = r.norm_squared();
+                        if r2 < r2max {
+                            let d = r2.sqrt();
+                            ch.boundary.push(b, kernel.w_of_distance(d), kernel.grad_w_with_distance(&r, d));
+                        }
+                    }
+                }
+                ch.boundary.close_row();
+            }
+        });
+    }
+
+    /// Neighbours of fluid particle `i`.
+    #[inline]
+    pub fn of(&self, i: usize) -> Neighbors<'_, T, D> {
+        let ch = &self.chunks[i / CHUNK];
+        let li = i % CHUNK;
+        Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li) }
+    }
+
+    /// Fills `out[i] = f(i, neighbours of i)` for every fluid particle, in parallel.
+    pub fn par_map<R: Send>(&self, out: &mut [R], f: impl Fn(usize, Neighbors<'_, T, D>) -> R + Sync) {
+        out.par_chunks_mut(CHUNK).zip(self.chunks.par_iter()).enumerate().for_each(|(ci, (o, ch))| {
+            for (li, oi) in o.iter_mut().enumerate() {
+                *oi = f(ci * CHUNK + li, Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li) });
+            }
+        });
+    }
+
+    /// Number of fluid-fluid pairs (ordered: each unordered pair counts twice, as each
+    /// particle evaluates it), excluding self-pairs.
+    pub fn fluid_fluid_pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.fluid.len()).sum()
+    }
+
+    /// Number of fluid-boundary pairs.
+    pub fn fluid_boundary_pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.boundary.len()).sum()
+    }
+
+    /// Calls `f(i, b, W_ib, ∇W_ib)` for every fluid-boundary pair, sequentially.
+    pub fn for_each_boundary_pair(&self, mut f: impl FnMut(usize, usize, T, &Vector<T, D>)) {
+        for (ci, ch) in self.chunks.iter().enumerate() {
+            for li in 0..ch.boundary.offsets.len() - 1 {
+                for (b, w, g) in ch.boundary.row(li).iter() {
+                    f(ci * CHUNK + li, b, w, g);
+                }
+            }
+        }
+    }
+
+    /// Number of fluid particles the pairs were built for.
+    pub fn n_fluid(&self) -> usize {
+        self.n_fluid
+    }
+}

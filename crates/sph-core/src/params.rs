@@ -1,0 +1,150 @@
+//! Solver parameters and their validation.
+
+use crate::boundary::BoundaryModel;
+use crate::error::SphError;
+use crate::{to_f64, Real, Vector};
+
+/// Which pressure solver advances the fluid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolverKind {
+    /// Weakly compressible SPH (Becker & Teschner 2007): equation of state (3).
+    Wcsph,
+    /// Predictive-corrective incompressible SPH (Solenthaler & Pajarola 2009).
+    Pcisph {
+        /// Target maximum density error `max_i (ρ*_i/ρ0 − 1)`, e.g. 0.01 for 1%.
+        eta: f64,
+        /// Iterations always performed.
+        min_iterations: u32,
+        /// Iterations never exceeded (the step reports when η was not reached).
+        max_iterations: u32,
+    },
+}
+
+impl SolverKind {
+    /// Name used in scenes and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SolverKind::Wcsph => "wcsph",
+            SolverKind::Pcisph { .. } => "pcisph",
+        }
+    }
+}
+
+/// Everything that sets up the solver, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverParams<T: Real, const D: usize> {
+    /// Fluid particle spacing `d` (m); particle mass is `ρ0 d^D`.
+    pub spacing: T,
+    /// Rest density `ρ0` (kg/m^D).
+    pub rest_density: T,
+    /// Smoothing length over spacing, `h/d` (support radius `2h`).
+    pub smoothing_ratio: T,
+    /// Numerical speed of sound `c` (m/s): in eq. (3) for WCSPH, and in the artificial
+    /// viscosity (9), (17) and the CFL bound (30) for both solvers (PCISPH: viscosity only).
+    pub sound_speed: T,
+    /// Artificial viscosity `α` of eqs. (9) and (17).
+    pub viscosity_alpha: T,
+    /// Gravity (m/s²).
+    pub gravity: Vector<T, D>,
+    /// Pressure solver.
+    pub solver: SolverKind,
+    /// Boundary model.
+    pub boundary_model: BoundaryModel,
+    /// CFL factor `C_cfl` of eq. (30).
+    pub cfl: T,
+    /// Viscous factor `C_ν` of eq. (31).
+    pub viscous_cfl: T,
+    /// Force factor for the PCISPH bound `Δt ≤ C_f √(h/|a|max)` (Ihmsen et al. 2010).
+    pub force_cfl: T,
+    /// Upper bound on `Δt` (s).
+    pub max_dt: T,
+    /// Steps between Z-order reorderings of the fluid arrays.
+    pub reorder_interval: u32,
+    /// Refuse to build scenes estimated to need more than this many bytes.
+    pub memory_limit_bytes: Option<u64>,
+}
+
+impl<T: Real, const D: usize> SolverParams<T, D> {
+    /// Defaults for spacing `d` and rest density `ρ0`: WCSPH, `c` = 20 m/s, `α` = 0.02,
+    /// `h = d`, `C_cfl = C_ν = 0.4`, gravity −9.81 m/s² along the last axis.
+    pub fn new(spacing: T, rest_density: T) -> Self {
+        let mut gravity = Vector::<T, D>::zeros();
+        gravity[D - 1] = crate::real(-9.81);
+        SolverParams {
+            spacing,
+            rest_density,
+            smoothing_ratio: T::one(),
+            sound_speed: crate::real(20.0),
+            viscosity_alpha: crate::real(0.02),
+            gravity,
+            solver: SolverKind::Wcsph,
+            boundary_model: BoundaryModel::Single,
+            cfl: crate::real(0.4),
+            viscous_cfl: crate::real(0.4),
+            force_cfl: crate::real(0.25),
+            max_dt: crate::real(0.005),
+            reorder_interval: 10,
+            memory_limit_bytes: None,
+        }
+    }
+
+    /// Smoothing length `h`.
+    pub fn h(&self) -> T {
+        self.spacing * self.smoothing_ratio
+    }
+
+    /// Fluid particle mass `ρ0 d^D`.
+    pub fn particle_mass(&self) -> T {
+        self.rest_density * self.spacing.powi(D as i32)
+    }
+
+    /// Checks every value is finite and in range.
+    pub fn validate(&self) -> Result<(), SphError> {
+        if D != 2 && D != 3 {
+            return Err(SphError::param("dimension", D, "must be 2 or 3"));
+        }
+        positive("spacing", self.spacing)?;
+        positive("rest_density", self.rest_density)?;
+        positive("smoothing_ratio", self.smoothing_ratio)?;
+        positive("sound_speed", self.sound_speed)?;
+        positive("max_dt", self.max_dt)?;
+        let alpha = to_f64(self.viscosity_alpha);
+        if !alpha.is_finite() || alpha < 0.0 {
+            return Err(SphError::param("viscosity.alpha", alpha, "must be finite and >= 0"));
+        }
+        for (name, v) in [("time_step.cfl", self.cfl), ("time_step.viscous", self.viscous_cfl), ("time_step.force", self.force_cfl)] {
+            let v = to_f64(v);
+            if !(v > 0.0 && v < 1.0) {
+                return Err(SphError::param(name, v, "must lie in (0, 1)"));
+            }
+        }
+        if self.gravity.iter().any(|g| !to_f64(*g).is_finite()) {
+            return Err(SphError::param("gravity", format!("{:?}", self.gravity.as_slice()), "must be finite"));
+        }
+        if let SolverKind::Pcisph { eta, min_iterations, max_iterations } = self.solver {
+            if !(eta > 0.0 && eta < 1.0) {
+                return Err(SphError::param("pcisph.eta", eta, "must lie in (0, 1)"));
+            }
+            if max_iterations == 0 || min_iterations > max_iterations {
+                return Err(SphError::param(
+                    "pcisph.max_iterations",
+                    max_iterations,
+                    "must be >= 1 and >= pcisph.min_iterations",
+                ));
+            }
+        }
+        if self.reorder_interval == 0 {
+            return Err(SphError::param("reorder_interval", 0, "must be >= 1"));
+        }
+        Ok(())
+    }
+}
+
+fn positive<T: Real>(name: &'static str, v: T) -> Result<(), SphError> {
+    let v = to_f64(v);
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SphError::param(name, v, "must be finite and > 0"))
+    }
+}

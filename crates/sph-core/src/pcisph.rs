@@ -1,0 +1,149 @@
+//! Predictive-corrective incompressible SPH (Solenthaler & Pajarola 2009) with the boundary
+//! terms of eq. (15) in its predicted density.
+//!
+//! Each iteration predicts `v*_i = v_i + Δt (a_i^np + a_i^p)` and the density at
+//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ0)` (clamped at zero for free surfaces), and
+//! recomputes the pressure accelerations (28) + (16) with `P_i = p_i/ρ0²`.
+//!
+//! The predicted density is linearised about the current positions,
+//! `ρ*_i = ρ_i + Δt [Σ_j m (v*_i − v*_j)·∇W_ij + Σ_b m̂_b (v*_i − v_b)·∇W_ib]`,
+//! the first-order expansion of eq. (15) at the predicted positions. It reuses the kernel
+//! gradients stored by the neighbour search, so an iteration costs two passes over the
+//! stored pairs and no kernel evaluation.
+
+use crate::forces::pressure_acceleration;
+use crate::kernel::CubicSpline;
+use crate::neighbors::NeighborSearch;
+use crate::{real, Real, Vector};
+use rayon::prelude::*;
+
+/// Scratch arrays of the iteration, kept between steps.
+#[derive(Clone, Debug, Default)]
+pub struct PcisphState<T: Real, const D: usize> {
+    pressure_acc: Vec<Vector<T, D>>,
+    predicted_v: Vec<Vector<T, D>>,
+    /// `ρ*_i − ρ0` per particle of the last iteration.
+    density_error: Vec<T>,
+}
+
+/// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² (|Σ∇W|² + Σ|∇W|²))`, evaluated on a
+/// prototype particle with a filled lattice neighbourhood at spacing `d`.
+pub fn delta<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T, mass: T, rest_density: T, dt: T) -> T {
+    let reach = (crate::to_f64(kernel.support() / d).ceil()) as i64;
+    let side = (2 * reach + 1) as usize;
+    let mut sum = Vector::<T, D>::zeros();
+    let mut sum_sq = T::zero();
+    for mut k in 0..side.pow(D as u32) {
+        let mut r = Vector::<T, D>::zeros();
+        for a in 0..D {
+            r[a] = d * real::<T>((k % side) as f64 - reach as f64);
+            k /= side;
+        }
+        let g = kernel.grad_w(&r);
+        sum += g;
+        sum_sq += g.norm_squared();
+    }
+    let beta = real::<T>(2.0) * (mass * dt / rest_density).powi(2);
+    T::one() / (beta * (sum.norm_squared() + sum_sq))
+}
+
+/// Outcome of one pressure solve.
+pub struct Solve<T> {
+    /// Iterations performed.
+    pub iterations: u32,
+    /// `max_i max(ρ*_i/ρ0 − 1, 0)` at the last iteration.
+    pub density_error: T,
+}
+
+/// Inputs of one PCISPH pressure solve.
+pub struct Problem<'a, T: Real, const D: usize> {
+    /// Pairs with stored gradients.
+    pub nb: &'a NeighborSearch<T, D>,
+    /// Current velocities `v_i`.
+    pub velocities: &'a [Vector<T, D>],
+    /// Non-pressure accelerations `a_i^np` (viscosity, gravity).
+    pub non_pressure: &'a [Vector<T, D>],
+    /// Densities `ρ_i` (15) at the current positions.
+    pub densities: &'a [T],
+    /// Boundary velocities `v_b` and effective masses `m̂_b`.
+    pub boundary_velocities: &'a [Vector<T, D>],
+    /// Effective boundary masses.
+    pub boundary_masses: &'a [T],
+    /// Fluid particle mass.
+    pub mass: T,
+    /// Rest density.
+    pub rest_density: T,
+    /// Step.
+    pub dt: T,
+    /// The factor from [`delta`].
+    pub delta: T,
+    /// Target `η`, min and max iterations.
+    pub eta: T,
+    /// Minimum iterations.
+    pub min_iterations: u32,
+    /// Maximum iterations.
+    pub max_iterations: u32,
+}
+
+impl<T: Real, const D: usize> PcisphState<T, D> {
+    /// Solves for pressures. On return `pressures` holds `p_i`, `p_over_rho2` holds
+    /// `p_i/ρ0²` and `accelerations` the total `a_i^np + a_i^p`.
+    pub fn solve(
+        &mut self,
+        pb: &Problem<'_, T, D>,
+        pressures: &mut [T],
+        p_over_rho2: &mut [T],
+        accelerations: &mut [Vector<T, D>],
+    ) -> Solve<T> {
+        let n = pb.velocities.len();
+        self.pressure_acc.clear();
+        self.pressure_acc.resize(n, Vector::<T, D>::zeros());
+        self.predicted_v.resize(n, Vector::<T, D>::zeros());
+        self.density_error.resize(n, T::zero());
+        pressures.par_iter_mut().for_each(|p| *p = T::zero());
+        let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
+        let mut iterations = 0;
+        let mut max_err = T::zero();
+        while iterations < pb.max_iterations {
+            // Predict velocities.
+            self.predicted_v
+                .par_iter_mut()
+                .zip(pb.velocities.par_iter())
+                .zip(pb.non_pressure.par_iter().zip(self.pressure_acc.par_iter()))
+                .for_each(|((vs, v), (anp, ap))| *vs = v + (anp + ap) * pb.dt);
+            // Predict densities, correct pressures.
+            let vs = &self.predicted_v;
+            pb.nb.par_map(&mut self.density_error, |i, nbr| {
+                let vi = vs[i];
+                let mut div = T::zero();
+                for (j, _, g) in nbr.fluid.iter() {
+                    div += pb.mass * (vi - vs[j]).dot(g);
+                }
+                for (b, _, g) in nbr.boundary.iter() {
+                    div += pb.boundary_masses[b] * (vi - pb.boundary_velocities[b]).dot(g);
+                }
+                pb.densities[i] + pb.dt * div - pb.rest_density
+            });
+            max_err = self.density_error.par_iter().map(|e| e.max(T::zero())).reduce(T::zero, T::max) / pb.rest_density;
+            pressures
+                .par_iter_mut()
+                .zip(p_over_rho2.par_iter_mut())
+                .zip(self.density_error.par_iter())
+                .for_each(|((p, q), &e)| {
+                    *p = (*p + pb.delta * e).max(T::zero());
+                    *q = *p * inv_rho0_sq;
+                });
+            iterations += 1;
+            let q: &[T] = p_over_rho2;
+            pb.nb.par_map(&mut self.pressure_acc, |i, nbr| pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
+            if iterations >= pb.min_iterations && max_err < pb.eta {
+                break;
+            }
+        }
+        accelerations
+            .par_iter_mut()
+            .zip(pb.non_pressure.par_iter().zip(self.pressure_acc.par_iter()))
+            .for_each(|(a, (anp, ap))| *a = anp + ap);
+        Solve { iterations, density_error: max_err }
+    }
+}

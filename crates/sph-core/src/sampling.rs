@@ -1,0 +1,209 @@
+//! Simple samplings for fluid blocks and box containers, and the rest gap of a wall model.
+//! (General parry shapes are sampled in the coupling crate.)
+
+use crate::boundary::BoundaryModel;
+use crate::kernel::CubicSpline;
+use crate::{real, to_f64, Real, Vector};
+
+/// Points of the cubic lattice at spacing `d` filling the box `[min, max]`: one particle at
+/// the centre of each `d`-cell that fits entirely inside (so a block of `n d` holds `n` rows).
+pub fn lattice_block<T: Real, const D: usize>(min: &Vector<T, D>, max: &Vector<T, D>, d: T) -> Vec<Vector<T, D>> {
+    let counts: [usize; D] = std::array::from_fn(|a| {
+        let n = to_f64((max[a] - min[a]) / d);
+        if n.is_finite() && n > 0.0 { (n + 1e-6).floor() as usize } else { 0 }
+    });
+    let total: usize = counts.iter().product();
+    let half = d * real::<T>(0.5);
+    (0..total)
+        .map(|mut k| {
+            let mut x = *min;
+            for a in 0..D {
+                x[a] += half + d * real::<T>((k % counts[a]) as f64);
+                k /= counts[a];
+            }
+            x
+        })
+        .collect()
+}
+
+/// Evenly spaced samples of the surface of the box `[min, max]`, at a spacing as close to
+/// `spacing` as divides each edge evenly. Edges and corners are sampled once. With
+/// `open_top`, the face at the top of the last axis is left out (its rim stays).
+pub fn box_surface<T: Real, const D: usize>(
+    min: &Vector<T, D>,
+    max: &Vector<T, D>,
+    spacing: T,
+    open_top: bool,
+) -> Vec<Vector<T, D>> {
+    let n: [usize; D] = std::array::from_fn(|a| (to_f64((max[a] - min[a]) / spacing).round() as usize).max(1));
+    let step: [T; D] = std::array::from_fn(|a| (max[a] - min[a]) / real::<T>(n[a] as f64));
+    let mut out = Vec::new();
+    // Enumerate the first D-1 indices; the last takes every value only where another index
+    // is on a face, otherwise just its two faces.
+    let lower: usize = n[..D - 1].iter().map(|k| k + 1).product();
+    for mut k in 0..lower {
+        let mut idx = [0usize; D];
+        let mut on_side = false;
+        for a in 0..D - 1 {
+            idx[a] = k % (n[a] + 1);
+            k /= n[a] + 1;
+            on_side |= idx[a] == 0 || idx[a] == n[a];
+        }
+        let last = D - 1;
+        let mut push = |il: usize| {
+            idx[last] = il;
+            let mut x = *min;
+            for a in 0..D {
+                x[a] += step[a] * real::<T>(idx[a] as f64);
+            }
+            out.push(x);
+        };
+        if on_side {
+            (0..=n[last]).for_each(&mut push);
+        } else {
+            push(0);
+            if !open_top {
+                push(n[last]);
+            }
+        }
+    }
+    out
+}
+
+/// Distance from a flat wall of `model`, sampled at `wall_spacing`, at which the first row of
+/// a fluid lattice at spacing `d` has the density of the lattice interior: the rest gap.
+///
+/// Fluid placed at this gap starts in equilibrium with the wall. For the volume-corrected
+/// wall it is larger than `d` (about 1.11 d for `h = d`, 1.29 d for `h = 1.3 d`): the
+/// corrected wall over-reads at distance `d`. The root is searched in `[d/2, 2d]`; a wall so
+/// deficient that even `d/2` reads below the interior density (`single-uncorrected` with a
+/// wide kernel) gets the geometric convention, a gap of `d`.
+pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> T {
+    let kd = CubicSpline::<f64, D>::new(to_f64(kernel.h()));
+    let (d, s) = (to_f64(d), to_f64(wall_spacing));
+    let s = if model == BoundaryModel::Multi { d } else { s };
+    let layers = model.layers(&kd, d);
+    let reach = (kd.support() / d.min(s)).ceil() as i64 + 1;
+    // Density over ρ0 of a fluid particle at height `g` above the wall line.
+    let wall_volume = match model {
+        BoundaryModel::Single => {
+            let mut delta = 0.0;
+            for_lattice::<D>(reach, |p| delta += kd.w_of_distance(s * norm(&p)));
+            1.0 / delta
+        }
+        _ => d.powi(D as i32),
+    };
+    let density = |g: f64| {
+        let mut rho = 0.0;
+        for_lattice::<D>(reach, |p| {
+            let r2 = d * d * norm2(&p);
+            for k in 0..=reach {
+                let y = d * k as f64; // fluid rows k spacings above the particle
+                rho += d.powi(D as i32) * kd.w_of_distance((r2 + y * y).sqrt());
+            }
+        });
+        let mut wall = 0.0;
+        for_lattice::<D>(reach, |p| {
+            let r2 = s * s * norm2(&p);
+            for l in 0..layers {
+                let y = g + d * l as f64;
+                wall += wall_volume * kd.w_of_distance((r2 + y * y).sqrt());
+            }
+        });
+        rho + wall
+    };
+    let target = {
+        let mut full = 0.0;
+        for_lattice::<D>(reach, |p| {
+            for k in -reach..=reach {
+                let y = d * k as f64;
+                full += d.powi(D as i32) * kd.w_of_distance((d * d * norm2(&p) + y * y).sqrt());
+            }
+        });
+        full
+    };
+    let (mut lo, mut hi) = (0.5 * d, 2.0 * d);
+    if density(lo) < target {
+        return real(d);
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if density(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    real(0.5 * (lo + hi))
+}
+
+/// Calls `f` with every integer point of the `(D−1)`-dimensional lattice with `|p_a| ≤ reach`.
+fn for_lattice<const D: usize>(reach: i64, mut f: impl FnMut(&[i64])) {
+    let side = (2 * reach + 1) as usize;
+    let total = side.pow((D - 1) as u32);
+    let mut p = vec![0i64; D - 1];
+    for mut k in 0..total {
+        for c in p.iter_mut() {
+            *c = (k % side) as i64 - reach;
+            k /= side;
+        }
+        f(&p);
+    }
+}
+
+fn norm2(p: &[i64]) -> f64 {
+    p.iter().map(|&c| (c * c) as f64).sum()
+}
+
+fn norm(p: &[i64]) -> f64 {
+    norm2(p).sqrt()
+}
+
+/// Boundary samples of a box container whose fluid region is `[inner_min, inner_max]`.
+///
+/// The first layer sits `gap − d/2` outside each inner face, `gap` being [`rest_gap`]: a
+/// fluid block filling the inner box (particles at `d/2` from its faces) then starts at rest
+/// against the walls. `Multi` adds layers every `d` further out.
+pub fn container_layers<T: Real, const D: usize>(
+    inner_min: &Vector<T, D>,
+    inner_max: &Vector<T, D>,
+    model: BoundaryModel,
+    kernel: &CubicSpline<T, D>,
+    d: T,
+    wall_spacing: T,
+    open_top: bool,
+) -> Vec<Vector<T, D>> {
+    let gap = rest_gap(model, kernel, d, wall_spacing);
+    let first = gap - d * real::<T>(0.5);
+    let spacing = if model == BoundaryModel::Multi { d } else { wall_spacing };
+    let mut out = Vec::new();
+    for l in 0..model.layers(kernel, d) {
+        let off = first + d * real::<T>(l as f64);
+        let lo = inner_min.map(|v| v - off);
+        let mut hi = inner_max.map(|v| v + off);
+        if open_top {
+            hi[D - 1] = inner_max[D - 1];
+        }
+        out.extend(box_surface(&lo, &hi, spacing, open_top));
+    }
+    out
+}
+
+/// The box spanned by a container's first boundary layer: fluid beyond it is behind a wall.
+pub fn container_wall_box<T: Real, const D: usize>(
+    inner_min: &Vector<T, D>,
+    inner_max: &Vector<T, D>,
+    model: BoundaryModel,
+    kernel: &CubicSpline<T, D>,
+    d: T,
+    wall_spacing: T,
+    open_top: bool,
+) -> (Vector<T, D>, Vector<T, D>) {
+    let off = rest_gap(model, kernel, d, wall_spacing) - d * real::<T>(0.5);
+    let lo = inner_min.map(|v| v - off);
+    let mut hi = inner_max.map(|v| v + off);
+    if open_top {
+        hi[D - 1] = T::max_value().unwrap_or_else(|| real(1e30));
+    }
+    (lo, hi)
+}

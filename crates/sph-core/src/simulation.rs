@@ -1,0 +1,504 @@
+//! The simulation loop (Section 7): synchronise boundaries, find neighbours and activate
+//! boundary particles (26), evaluate densities (27), solve for pressures (WCSPH or PCISPH),
+//! assemble accelerations (29) and boundary reactions (24), choose `Δt` (32), integrate (33).
+
+use crate::boundary::{BoundaryModel, BoundaryParticles};
+use crate::error::SphError;
+use crate::fluid::FluidParticles;
+use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscosity};
+use crate::kernel::CubicSpline;
+use crate::neighbors::NeighborSearch;
+use crate::params::{SolverKind, SolverParams};
+use crate::pcisph::{self, PcisphState, Problem};
+use crate::sampling;
+use crate::stats::StepStats;
+use crate::timestep::step_bounds;
+use crate::{real, to_f64, wcsph, Real, Vector};
+use rayon::prelude::*;
+
+/// Builds a [`Simulation`] in code: parameters, fluid blocks, containers, raw boundary sets.
+#[derive(Clone, Debug)]
+pub struct SimulationBuilder<T: Real, const D: usize> {
+    params: SolverParams<T, D>,
+    wall_spacing_ratio: T,
+    blocks: Vec<(Vector<T, D>, Vector<T, D>, Vector<T, D>)>,
+    particles: Vec<(Vector<T, D>, Vector<T, D>)>,
+    containers: Vec<(Vector<T, D>, Vector<T, D>, bool)>,
+    static_sets: Vec<(String, Vec<Vector<T, D>>)>,
+}
+
+impl<T: Real, const D: usize> SimulationBuilder<T, D> {
+    /// A builder with fluid spacing `d` and rest density `ρ0`, other parameters at their
+    /// defaults ([`SolverParams::new`]).
+    pub fn new(spacing: T, rest_density: T) -> Self {
+        SimulationBuilder {
+            params: SolverParams::new(spacing, rest_density),
+            wall_spacing_ratio: T::one(),
+            blocks: Vec::new(),
+            particles: Vec::new(),
+            containers: Vec::new(),
+            static_sets: Vec::new(),
+        }
+    }
+
+    /// Replaces all parameters.
+    pub fn params(mut self, params: SolverParams<T, D>) -> Self {
+        self.params = params;
+        self
+    }
+
+    /// The parameters, for fine tuning.
+    pub fn params_mut(&mut self) -> &mut SolverParams<T, D> {
+        &mut self.params
+    }
+
+    /// Chooses the pressure solver.
+    pub fn solver(mut self, solver: SolverKind) -> Self {
+        self.params.solver = solver;
+        self
+    }
+
+    /// Chooses the boundary model.
+    pub fn boundary_model(mut self, model: BoundaryModel) -> Self {
+        self.params.boundary_model = model;
+        self
+    }
+
+    /// Sets the speed of sound `c`.
+    pub fn sound_speed(mut self, c: T) -> Self {
+        self.params.sound_speed = c;
+        self
+    }
+
+    /// Sets the artificial viscosity `α`.
+    pub fn viscosity(mut self, alpha: T) -> Self {
+        self.params.viscosity_alpha = alpha;
+        self
+    }
+
+    /// Sets gravity.
+    pub fn gravity(mut self, g: Vector<T, D>) -> Self {
+        self.params.gravity = g;
+        self
+    }
+
+    /// Spacing of the samples on container walls, as a multiple of `d` (default 1).
+    pub fn wall_spacing_ratio(mut self, ratio: T) -> Self {
+        self.wall_spacing_ratio = ratio;
+        self
+    }
+
+    /// A block of fluid at rest filling `[min, max]` on the lattice of spacing `d`.
+    pub fn fluid_block(self, min: Vector<T, D>, max: Vector<T, D>) -> Self {
+        self.fluid_block_with_velocity(min, max, Vector::<T, D>::zeros())
+    }
+
+    /// A block of fluid moving with `velocity`.
+    pub fn fluid_block_with_velocity(mut self, min: Vector<T, D>, max: Vector<T, D>, velocity: Vector<T, D>) -> Self {
+        self.blocks.push((min, max, velocity));
+        self
+    }
+
+    /// Individual fluid particles (position, velocity).
+    pub fn fluid_particles(mut self, particles: impl IntoIterator<Item = (Vector<T, D>, Vector<T, D>)>) -> Self {
+        self.particles.extend(particles);
+        self
+    }
+
+    /// A static box container whose fluid region is `[min, max]` (walls all around, or no
+    /// lid with `open_top`); see [`sampling::container_layers`] for where the walls sit.
+    pub fn container(mut self, min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
+        self.containers.push((min, max, open_top));
+        self
+    }
+
+    /// A static boundary set from sampled points (weighted by the boundary model).
+    pub fn static_boundary(mut self, name: impl Into<String>, points: Vec<Vector<T, D>>) -> Self {
+        self.static_sets.push((name.into(), points));
+        self
+    }
+
+    /// Checks everything and builds the simulation.
+    pub fn build(self) -> Result<Simulation<T, D>, SphError> {
+        let p = self.params;
+        p.validate()?;
+        let ratio = to_f64(self.wall_spacing_ratio);
+        if !(ratio.is_finite() && ratio > 0.0) {
+            return Err(SphError::param("wall_spacing", ratio, "must be finite and > 0 (a multiple of the spacing)"));
+        }
+        let d = p.spacing;
+        let kernel = CubicSpline::new(p.h());
+        let wall_spacing = d * self.wall_spacing_ratio;
+        let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
+        for (k, (lo, hi, v)) in self.blocks.iter().enumerate() {
+            if !finite(lo) || !finite(hi) || !finite(v) || (0..D).any(|a| hi[a] <= lo[a]) {
+                return Err(SphError::param("fluid.min/max", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite with min < max on every axis"));
+            }
+            if !self.containers.is_empty()
+                && !self.containers.iter().any(|(cl, ch, _)| (0..D).all(|a| lo[a] >= cl[a] && hi[a] <= ch[a]))
+            {
+                return Err(SphError::param("fluid", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "lies outside every container"));
+            }
+        }
+        for (k, (lo, hi, _)) in self.containers.iter().enumerate() {
+            if !finite(lo) || !finite(hi) || (0..D).any(|a| hi[a] - lo[a] < d) {
+                return Err(SphError::param("container.min/max", format!("container {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite and at least one spacing wide on every axis"));
+            }
+        }
+        let mut x = Vec::new();
+        let mut v = Vec::new();
+        for (lo, hi, vel) in &self.blocks {
+            let pts = sampling::lattice_block(lo, hi, d);
+            v.extend(std::iter::repeat_n(*vel, pts.len()));
+            x.extend(pts);
+        }
+        for (k, (xi, vi)) in self.particles.iter().enumerate() {
+            if !finite(xi) || !finite(vi) {
+                return Err(SphError::param("fluid particle", k, "position and velocity must be finite"));
+            }
+            x.push(*xi);
+            v.push(*vi);
+        }
+        if x.is_empty() {
+            return Err(SphError::EmptyFluid);
+        }
+        let model = p.boundary_model;
+        let mut boundary = BoundaryParticles::default();
+        let mut walls = Vec::new();
+        for (k, (lo, hi, open)) in self.containers.iter().enumerate() {
+            let pts = sampling::container_layers(lo, hi, model, &kernel, d, wall_spacing, *open);
+            boundary.add_set(format!("container {k}"), pts, true);
+            walls.push(sampling::container_wall_box(lo, hi, model, &kernel, d, wall_spacing, *open));
+        }
+        for (name, pts) in self.static_sets {
+            if let Some(k) = pts.iter().position(|x| !finite(x)) {
+                return Err(SphError::param("boundary point", format!("{name}[{k}]"), "must be finite"));
+            }
+            boundary.add_set(name, pts, true);
+        }
+        let max = u32::MAX as usize - 1;
+        for count in [x.len(), boundary.len()] {
+            if count > max {
+                return Err(SphError::TooManyParticles { count, max });
+            }
+        }
+        if let Some(limit) = p.memory_limit_bytes {
+            let needed = memory_estimate::<T, D>(x.len(), boundary.len(), to_f64(p.smoothing_ratio));
+            if needed > limit {
+                return Err(SphError::OutOfMemory {
+                    needed_mib: needed >> 20,
+                    limit_mib: limit >> 20,
+                    fluid: x.len(),
+                    boundary: boundary.len(),
+                });
+            }
+        }
+        Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)
+    }
+}
+
+/// Estimated peak memory (bytes) for `n_fluid` and `n_boundary` particles: per-particle
+/// fields and grid entries plus the stored pairs (neighbours per particle from the kernel
+/// support volume at spacing `d`, with a 30% margin).
+pub fn memory_estimate<T: Real, const D: usize>(n_fluid: usize, n_boundary: usize, smoothing_ratio: f64) -> u64 {
+    let t = T::BYTES as f64;
+    let r = 2.0 * smoothing_ratio;
+    let neighbours = if D == 2 { std::f64::consts::PI * r * r } else { 4.0 / 3.0 * std::f64::consts::PI * r * r * r };
+    let per_pair = 4.0 + t + D as f64 * t;
+    let per_fluid = (7.0 * D as f64 + 5.0) * t + 32.0 + 1.3 * (neighbours + 2.0) * per_pair;
+    let per_boundary = (3.0 * D as f64 + 2.0) * t + 24.0;
+    (n_fluid as f64 * per_fluid + n_boundary as f64 * per_boundary) as u64
+}
+
+/// A running SPH simulation.
+#[derive(Clone, Debug)]
+pub struct Simulation<T: Real, const D: usize> {
+    params: SolverParams<T, D>,
+    kernel: CubicSpline<T, D>,
+    viscosity: Viscosity<T>,
+    fluid: FluidParticles<T, D>,
+    boundary: BoundaryParticles<T, D>,
+    nb: NeighborSearch<T, D>,
+    walls: Vec<(Vector<T, D>, Vector<T, D>)>,
+    domain: Option<(Vector<T, D>, Vector<T, D>)>,
+    p_over_rho2: Vec<T>,
+    non_pressure: Vec<Vector<T, D>>,
+    pcisph: PcisphState<T, D>,
+    time: f64,
+    steps: u64,
+    stats: StepStats,
+}
+
+impl<T: Real, const D: usize> Simulation<T, D> {
+    /// Assembles a simulation from fluid particles (their mass is set to `ρ0 d^D`), boundary
+    /// particles (volumes and masses are computed here, once, for static sets) and the wall
+    /// boxes used to count penetrating and escaped particles.
+    pub fn from_parts(
+        params: SolverParams<T, D>,
+        mut fluid: FluidParticles<T, D>,
+        mut boundary: BoundaryParticles<T, D>,
+        walls: Vec<(Vector<T, D>, Vector<T, D>)>,
+    ) -> Result<Self, SphError> {
+        params.validate()?;
+        if fluid.is_empty() {
+            return Err(SphError::EmptyFluid);
+        }
+        fluid.mass = params.particle_mass();
+        let kernel = CubicSpline::new(params.h());
+        let viscosity = Viscosity::new(params.viscosity_alpha, params.h(), params.sound_speed, params.rest_density);
+        let mut nb = NeighborSearch::default();
+        nb.index_boundary(&boundary.positions, &kernel);
+        let all: Vec<u32> = (0..boundary.len() as u32).collect();
+        boundary.compute_volumes(&all, params.boundary_model, &nb.boundary_grid, &kernel, params.rest_density, params.spacing);
+        let margin = kernel.support() + kernel.support();
+        let domain = walls.iter().copied().reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d))).map(|(lo, hi)| {
+            (lo.map(|v| v - margin), hi.map(|v| v + margin))
+        });
+        let n = fluid.len();
+        let mut sim = Simulation {
+            params,
+            kernel,
+            viscosity,
+            fluid,
+            boundary,
+            nb,
+            walls,
+            domain,
+            p_over_rho2: vec![T::zero(); n],
+            non_pressure: vec![Vector::<T, D>::zeros(); n],
+            pcisph: PcisphState::default(),
+            time: 0.0,
+            steps: 0,
+            stats: StepStats::default(),
+        };
+        sim.refresh();
+        Ok(sim)
+    }
+
+    /// Reorders (when due), finds neighbours, activates boundary particles (eq. 26) and
+    /// evaluates densities (eq. 15) for the current positions. [`Self::step`] calls it.
+    pub fn refresh(&mut self) {
+        if self.steps % self.params.reorder_interval as u64 == 0 {
+            self.nb.fluid_grid.rebuild(&self.fluid.positions, to_f64(self.kernel.support()));
+            let order = std::mem::take(&mut self.nb.fluid_grid.order);
+            self.fluid.reorder(&order);
+            self.nb.fluid_grid.order = order;
+        }
+        self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel);
+        let mut active = Vec::new();
+        self.nb.for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
+        active.sort_unstable();
+        active.dedup();
+        self.boundary.set_active(active);
+        densities(&self.nb, &self.kernel, self.fluid.mass, &self.boundary.masses, &mut self.fluid.densities);
+    }
+
+    /// Advances one step. Stops with [`SphError::NonFinite`] if the state blows up.
+    pub fn step(&mut self) -> Result<&StepStats, SphError> {
+        self.refresh();
+        let rho0 = self.params.rest_density;
+        let n = self.fluid.len();
+        let (max_err, sum_err) = self
+            .fluid
+            .densities
+            .par_iter()
+            .map(|&r| {
+                let e = to_f64((r / rho0 - T::one()).max(T::zero()));
+                (e, e)
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
+        let dt = bounds.dt;
+
+        // Non-pressure accelerations: viscosity (10) + (18) and gravity.
+        let g = self.params.gravity;
+        let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
+        if visc.is_off() {
+            self.non_pressure.par_iter_mut().for_each(|a| *a = g);
+        } else {
+            self.nb.par_map(&mut self.non_pressure, |i, nbr| visc.acceleration(i, &nbr, fluid, boundary) + g);
+        }
+
+        let (iterations, solver_err) = match self.params.solver {
+            SolverKind::Wcsph => {
+                wcsph::pressures(&self.fluid.densities, rho0, self.params.sound_speed, &mut self.fluid.pressures, &mut self.p_over_rho2);
+                let (q, mb, m, anp) = (&self.p_over_rho2, &self.boundary.masses, self.fluid.mass, &self.non_pressure);
+                self.nb.par_map(&mut self.fluid.accelerations, |i, nbr| anp[i] + pressure_acceleration(i, &nbr, m, q, mb));
+                (1, 0.0)
+            }
+            SolverKind::Pcisph { eta, min_iterations, max_iterations } => {
+                let problem = Problem {
+                    nb: &self.nb,
+                    velocities: &self.fluid.velocities,
+                    non_pressure: &self.non_pressure,
+                    densities: &self.fluid.densities,
+                    boundary_velocities: &self.boundary.velocities,
+                    boundary_masses: &self.boundary.masses,
+                    mass: self.fluid.mass,
+                    rest_density: rho0,
+                    dt,
+                    delta: pcisph::delta(&self.kernel, self.params.spacing, self.fluid.mass, rho0, dt),
+                    eta: real(eta),
+                    min_iterations,
+                    max_iterations,
+                };
+                let s = self.pcisph.solve(&problem, &mut self.fluid.pressures, &mut self.p_over_rho2, &mut self.fluid.accelerations);
+                (s.iterations, to_f64(s.density_error))
+            }
+        };
+        boundary_reactions(&self.nb, &self.fluid, &self.p_over_rho2, &self.viscosity, &mut self.boundary);
+
+        // Symplectic Euler, eq. (33).
+        self.fluid
+            .velocities
+            .par_iter_mut()
+            .zip(self.fluid.positions.par_iter_mut())
+            .zip(self.fluid.accelerations.par_iter())
+            .for_each(|((v, x), a)| {
+                *v += a * dt;
+                *x += *v * dt;
+            });
+        self.check_finite()?;
+        self.time += to_f64(dt);
+        let (escaped, penetrating) = self.count_outside();
+        let (ke, p, l) = self.momenta();
+        self.stats = StepStats {
+            step: self.steps,
+            time: self.time,
+            dt: to_f64(dt),
+            iterations,
+            solver_density_error: solver_err,
+            fluid_fluid_pairs: self.nb.fluid_fluid_pairs(),
+            fluid_boundary_pairs: self.nb.fluid_boundary_pairs(),
+            active_boundary: self.boundary.active().len(),
+            max_density_error: max_err,
+            mean_density_error: sum_err / n as f64,
+            kinetic_energy: ke,
+            linear_momentum: p,
+            angular_momentum: l,
+            escaped_particles: escaped,
+            penetrating_particles: penetrating,
+        };
+        self.steps += 1;
+        Ok(&self.stats)
+    }
+
+    fn check_finite(&self) -> Result<(), SphError> {
+        let f = &self.fluid;
+        let bad = |v: &Vector<T, D>| v.iter().any(|c| !to_f64(*c).is_finite());
+        for (quantity, field) in [("position", &f.positions), ("velocity", &f.velocities)] {
+            if let Some(i) = field.par_iter().position_first(bad) {
+                return Err(SphError::NonFinite { step: self.steps, particle: f.ids[i], quantity });
+            }
+        }
+        Ok(())
+    }
+
+    /// Fluid particles outside the domain, and behind a container wall.
+    fn count_outside(&self) -> (usize, usize) {
+        if self.walls.is_empty() {
+            return (0, 0);
+        }
+        let inside = |x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)| (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a]);
+        let domain = self.domain.expect("walls imply a domain");
+        self.fluid
+            .positions
+            .par_iter()
+            .map(|x| {
+                let escaped = !inside(x, &domain);
+                let behind = !self.walls.iter().any(|w| inside(x, w));
+                (escaped as usize, (behind && !escaped) as usize)
+            })
+            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+
+    /// Kinetic energy, linear and angular momentum (about the origin) of the fluid.
+    fn momenta(&self) -> (f64, [f64; 3], [f64; 3]) {
+        let m = to_f64(self.fluid.mass);
+        let (ke, p, l) = self
+            .fluid
+            .positions
+            .par_iter()
+            .zip(self.fluid.velocities.par_iter())
+            .map(|(x, v)| {
+                let x3 = lift(x);
+                let v3 = lift(v);
+                (0.5 * m * v3.norm_squared(), v3 * m, x3.cross(&v3) * m)
+            })
+            .reduce(
+                || (0.0, nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
+                |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2),
+            );
+        (ke, p.into(), l.into())
+    }
+
+    /// Statistics of the last step.
+    pub fn stats(&self) -> &StepStats {
+        &self.stats
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Fluid particles (in storage order; see [`FluidParticles::ids`]).
+    pub fn fluid(&self) -> &FluidParticles<T, D> {
+        &self.fluid
+    }
+
+    /// Boundary particles, with their volumes, masses and the last reactions (eq. 24).
+    pub fn boundary(&self) -> &BoundaryParticles<T, D> {
+        &self.boundary
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &SolverParams<T, D> {
+        &self.params
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &CubicSpline<T, D> {
+        &self.kernel
+    }
+
+    /// Neighbour lists of the last refresh.
+    pub fn neighbors(&self) -> &NeighborSearch<T, D> {
+        &self.nb
+    }
+
+    /// Container wall boxes (spanned by each container's first boundary layer).
+    pub fn walls(&self) -> &[(Vector<T, D>, Vector<T, D>)] {
+        &self.walls
+    }
+
+    /// Per-particle fluid-fluid pressure and viscous forces `m a_i` of the current state,
+    /// without boundary or gravity terms: their sum vanishes by the symmetry of (28), (10).
+    pub fn fluid_fluid_forces(&self) -> Vec<Vector<T, D>> {
+        let f = &self.fluid;
+        let rho0 = self.params.rest_density;
+        let c = self.params.sound_speed;
+        let q: Vec<T> = f.densities.iter().map(|&r| wcsph::pressure(r, rho0, c) / (r * r)).collect();
+        let visc = &self.viscosity;
+        let mut out = vec![Vector::<T, D>::zeros(); f.len()];
+        self.nb.par_map(&mut out, |i, n| {
+            let fluid_only = crate::neighbors::Neighbors { fluid: n.fluid, boundary: crate::neighbors::PairSlice { index: &[], w: &[], grad: &[] } };
+            let no_boundary = BoundaryParticles::default();
+            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[]) + visc.acceleration(i, &fluid_only, f, &no_boundary)) * f.mass
+        });
+        out
+    }
+}
+
+fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {
+    let mut o = nalgebra::Vector3::zeros();
+    for a in 0..D.min(3) {
+        o[a] = to_f64(v[a]);
+    }
+    o
+}

@@ -1,0 +1,38 @@
+//! Per-step statistics, always computed (they cost one reduction over the particles).
+
+/// What one step did and the state it left.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Index of the step (0 for the first).
+    pub step: u64,
+    /// Simulation time after the step (s).
+    pub time: f64,
+    /// Step size `Δt` (s).
+    pub dt: f64,
+    /// Pressure iterations (PCISPH; 1 for WCSPH).
+    pub iterations: u32,
+    /// PCISPH: predicted max density error at the last iteration (0 for WCSPH).
+    pub solver_density_error: f64,
+    /// Fluid-fluid pairs evaluated (ordered pairs, self excluded).
+    pub fluid_fluid_pairs: usize,
+    /// Fluid-boundary pairs evaluated.
+    pub fluid_boundary_pairs: usize,
+    /// Boundary particles with at least one fluid neighbour (eq. 26).
+    pub active_boundary: usize,
+    /// `max_i max(ρ_i/ρ0 − 1, 0)`, from the densities (15) at the start of the step.
+    /// Only compression counts: free-surface particles lack neighbours by nature, and that
+    /// deficit is not a solver error (near-wall deficiency has its own measures).
+    pub max_density_error: f64,
+    /// Mean over particles of `max(ρ_i/ρ0 − 1, 0)`.
+    pub mean_density_error: f64,
+    /// Kinetic energy of the fluid after the step (J; J/m in 2D).
+    pub kinetic_energy: f64,
+    /// Linear momentum of the fluid after the step (z = 0 in 2D).
+    pub linear_momentum: [f64; 3],
+    /// Angular momentum of the fluid about the origin after the step (only z in 2D).
+    pub angular_momentum: [f64; 3],
+    /// Fluid particles outside the domain (beyond the containers by more than a support radius).
+    pub escaped_particles: usize,
+    /// Fluid particles behind a container wall (past its first boundary layer).
+    pub penetrating_particles: usize,
+}

@@ -1,0 +1,2 @@
+//! splashdown: placeholder
+pub use sph_core as core;
