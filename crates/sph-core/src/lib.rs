@@ -12,7 +12,8 @@
 //! ```
 //! use sph_core::{SimulationBuilder, SolverKind, BoundaryModel};
 //! let mut sim = SimulationBuilder::<f64, 2>::new(0.02, 1000.0)
-//!     .solver(SolverKind::Wcsph { sound_speed: 20.0 })
+//!     .solver(SolverKind::Wcsph)
+//!     .sound_speed(20.0)
 //!     .boundary_model(BoundaryModel::Single)
 //!     .fluid_block([0.0, 0.0].into(), [0.2, 0.2].into())
 //!     .container([0.0, 0.0].into(), [0.4, 0.4].into(), false)

@@ -46,6 +46,10 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub viscosity_alpha: T,
     /// Gravity (m/s²).
     pub gravity: Vector<T, D>,
+    /// Time (s) over which gravity ramps up from zero as `½(1 − cos(π t/T))`; 0 applies it
+    /// at once. A ramp several acoustic periods long loads a WCSPH column quasi-statically
+    /// instead of ringing its barely damped acoustic mode (Monaghan's gravity ramp).
+    pub gravity_ramp: T,
     /// Pressure solver.
     pub solver: SolverKind,
     /// Boundary model.
@@ -77,6 +81,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             sound_speed: crate::real(20.0),
             viscosity_alpha: crate::real(0.02),
             gravity,
+            gravity_ramp: T::zero(),
             solver: SolverKind::Wcsph,
             boundary_model: BoundaryModel::Single,
             cfl: crate::real(0.4),
@@ -91,6 +96,15 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
     /// Smoothing length `h`.
     pub fn h(&self) -> T {
         self.spacing * self.smoothing_ratio
+    }
+
+    /// Gravity at time `t`, with the ramp applied.
+    pub fn gravity_at(&self, t: f64) -> Vector<T, D> {
+        let ramp = to_f64(self.gravity_ramp);
+        if t >= ramp {
+            return self.gravity;
+        }
+        self.gravity * crate::real::<T>(0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos()))
     }
 
     /// Fluid particle mass `ρ0 d^D`.
@@ -117,6 +131,10 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             if !(v > 0.0 && v < 1.0) {
                 return Err(SphError::param(name, v, "must lie in (0, 1)"));
             }
+        }
+        let ramp = to_f64(self.gravity_ramp);
+        if !(ramp.is_finite() && ramp >= 0.0) {
+            return Err(SphError::param("gravity_ramp", ramp, "must be finite and >= 0"));
         }
         if self.gravity.iter().any(|g| !to_f64(*g).is_finite()) {
             return Err(SphError::param("gravity", format!("{:?}", self.gravity.as_slice()), "must be finite"));

@@ -82,6 +82,12 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         self
     }
 
+    /// Ramps gravity up over `t` seconds (see [`SolverParams::gravity_ramp`]).
+    pub fn gravity_ramp(mut self, t: T) -> Self {
+        self.params.gravity_ramp = t;
+        self
+    }
+
     /// Spacing of the samples on container walls, as a multiple of `d` (default 1).
     pub fn wall_spacing_ratio(mut self, ratio: T) -> Self {
         self.wall_spacing_ratio = ratio;
@@ -311,7 +317,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let dt = bounds.dt;
 
         // Non-pressure accelerations: viscosity (10) + (18) and gravity.
-        let g = self.params.gravity;
+        let g = self.params.gravity_at(self.time);
         let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
         if visc.is_off() {
             self.non_pressure.par_iter_mut().for_each(|a| *a = g);
