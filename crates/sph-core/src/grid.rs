@@ -18,19 +18,68 @@ const fn bits_per_axis(d: usize) -> u32 {
     }
 }
 
-/// Morton (Z-order) key of an integer cell coordinate.
+/// Morton (Z-order) key of an integer cell coordinate: the bits of the (offset, non-negative)
+/// coordinates interleaved.
 #[inline]
 pub fn morton_key<const D: usize>(cell: [i64; D]) -> u64 {
     let bits = bits_per_axis(D);
     let offset = 1i64 << (bits - 1);
+    let mask = (1u64 << bits) - 1;
     let mut key = 0u64;
-    for b in 0..bits {
-        for (a, &c) in cell.iter().enumerate() {
-            let u = (c + offset) as u64;
-            key |= ((u >> b) & 1) << (b as usize * D + a);
-        }
+    for (a, &c) in cell.iter().enumerate() {
+        let u = ((c + offset) as u64) & mask;
+        key |= if D <= 2 { spread2(u) } else { spread3(u) } << a;
     }
     key
+}
+
+/// Spreads the low 32 bits of `x` to the even bit positions.
+#[inline]
+fn spread2(mut x: u64) -> u64 {
+    x &= 0xffff_ffff;
+    x = (x | x << 16) & 0x0000_ffff_0000_ffff;
+    x = (x | x << 8) & 0x00ff_00ff_00ff_00ff;
+    x = (x | x << 4) & 0x0f0f_0f0f_0f0f_0f0f;
+    x = (x | x << 2) & 0x3333_3333_3333_3333;
+    (x | x << 1) & 0x5555_5555_5555_5555
+}
+
+/// Spreads the low 21 bits of `x` to every third bit position.
+#[inline]
+fn spread3(mut x: u64) -> u64 {
+    x &= 0x1f_ffff;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    (x | x << 2) & 0x1249_2492_4924_9249
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast interleave agrees with the bit-by-bit definition.
+    #[test]
+    fn morton_matches_bitwise_definition() {
+        fn slow<const D: usize>(cell: [i64; D]) -> u64 {
+            let bits = bits_per_axis(D);
+            let offset = 1i64 << (bits - 1);
+            let mut key = 0u64;
+            for b in 0..bits {
+                for (a, &c) in cell.iter().enumerate() {
+                    key |= ((((c + offset) as u64) >> b) & 1) << (b as usize * D + a);
+                }
+            }
+            key
+        }
+        for c in [[0i64, 0], [1, 2], [-5, 7], [123456, -98765], [-(1 << 29), (1 << 29) - 1]] {
+            assert_eq!(morton_key(c), slow(c));
+        }
+        for c in [[0i64, 0, 0], [1, -2, 3], [-500, 7000, 12], [(1 << 19) - 1, -(1 << 19), 5]] {
+            assert_eq!(morton_key(c), slow(c));
+        }
+    }
 }
 
 /// One non-empty cell: its integer coordinate and its range in [`CellGrid::order`].

@@ -78,6 +78,24 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
         }
     }
 
+    /// `W` and `dW/dr` at distance `0 ≤ r < 2h` in one evaluation.
+    #[inline(always)]
+    pub fn w_and_dw_dr(&self, r: T) -> (T, T) {
+        let q = r * self.inv_h;
+        let one = T::one();
+        let two = one + one;
+        let s = self.sigma * self.inv_h;
+        if q < one {
+            let w = self.sigma * (one - real::<T>(1.5) * q * q + real::<T>(0.75) * q * q * q);
+            (w, s * (real::<T>(-3.0) * q + real::<T>(2.25) * q * q))
+        } else if q < two {
+            let t = two - q;
+            (self.sigma * real::<T>(0.25) * t * t * t, s * real::<T>(-0.75) * t * t)
+        } else {
+            (T::zero(), T::zero())
+        }
+    }
+
     /// `W(r)` for the separation vector `r = x_i − x_j`.
     #[inline(always)]
     pub fn w(&self, r: &Vector<T, D>) -> T {

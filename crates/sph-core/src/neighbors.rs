@@ -161,31 +161,52 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         self.chunks.resize_with(n_chunks, Default::default);
         let (fcn, bcn) = (&self.fluid_cell_nbrs, &self.boundary_cell_nbrs);
         let r2max = kernel.support_sq();
+        let eps = T::default_epsilon() * kernel.h();
+        let zero = T::zero();
+        let pair = |r: Vector<T, D>, r2: T| {
+            let d = r2.sqrt();
+            let (w, dw) = kernel.w_and_dw_dr(d);
+            (w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() })
+        };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid.clear();
             ch.boundary.clear();
+            // Candidates of the current cell, gathered once and shared by the particles of
+            // that cell (consecutive after Z-order reordering).
+            let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
             let end = ((ci + 1) * CHUNK).min(x.len());
             for i in ci * CHUNK..end {
                 let xi = x[i];
-                let c = fg.cell_of[i] as usize;
-                for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
-                    for &j in fg.points_in(nc) {
-                        let r = xi - x[j as usize];
-                        let r2 = r.norm_squared();
-                        if r2 < r2max && j as usize != i {
-                            let d = r2.sqrt();
-                            ch.fluid.push(j, kernel.w_of_distance(d), kernel.grad_w_with_distance(&r, d));
+                let c = fg.cell_of[i];
+                if c != cand_cell {
+                    cand_cell = c;
+                    cand_x.clear();
+                    cand_j.clear();
+                    let c = c as usize;
+                    for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
+                        for &j in fg.points_in(nc) {
+                            cand_x.push(x[j as usize]);
+                            cand_j.push(j);
                         }
                     }
                 }
+                for (xj, &j) in cand_x.iter().zip(&cand_j) {
+                    let r = xi - xj;
+                    let r2 = r.norm_squared();
+                    if r2 < r2max && r2 > zero || (r2 == zero && j as usize != i) {
+                        let (w, g) = pair(r, r2);
+                        ch.fluid.push(j, w, g);
+                    }
+                }
                 ch.fluid.close_row();
+                let c = c as usize;
                 for &nc in bcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                     for &b in bg.points_in(nc) {
                         let r = xi - xb[b as usize];
                         let r2 = r.norm_squared();
                         if r2 < r2max {
-                            let d = r2.sqrt();
-                            ch.boundary.push(b, kernel.w_of_distance(d), kernel.grad_w_with_distance(&r, d));
+                            let (w, g) = pair(r, r2);
+                            ch.boundary.push(b, w, g);
                         }
                     }
                 }

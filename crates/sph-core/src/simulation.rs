@@ -151,6 +151,43 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
                 return Err(SphError::param("container.min/max", format!("container {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite and at least one spacing wide on every axis"));
             }
         }
+        // Estimate before sampling anything, so a huge scene fails fast without allocating.
+        let lattice_count = |lo: &Vector<T, D>, hi: &Vector<T, D>| -> f64 {
+            (0..D).map(|a| (to_f64((hi[a] - lo[a]) / d) + 1e-6).floor().max(0.0)).product()
+        };
+        let n_fluid: f64 = self.blocks.iter().map(|(lo, hi, _)| lattice_count(lo, hi)).sum::<f64>() + self.particles.len() as f64;
+        let layers = p.boundary_model.layers(&kernel, d) as f64;
+        let n_boundary: f64 = self
+            .containers
+            .iter()
+            .map(|(lo, hi, _)| {
+                let area: f64 = (0..D)
+                    .map(|a| (0..D).filter(|&b| b != a).map(|b| to_f64((hi[b] - lo[b]) / wall_spacing) + 3.0).product::<f64>())
+                    .sum();
+                2.0 * area * layers
+            })
+            .sum::<f64>()
+            + self.static_sets.iter().map(|s| s.1.len() as f64).sum::<f64>();
+        let max = (u32::MAX - 1) as f64;
+        for count in [n_fluid, n_boundary] {
+            if count > max {
+                return Err(SphError::TooManyParticles { count: count.min(usize::MAX as f64) as usize, max: max as usize });
+            }
+        }
+        if n_fluid == 0.0 {
+            return Err(SphError::EmptyFluid);
+        }
+        if let Some(limit) = p.memory_limit_bytes {
+            let needed = memory_estimate::<T, D>(n_fluid as usize, n_boundary as usize, to_f64(p.smoothing_ratio));
+            if needed > limit {
+                return Err(SphError::OutOfMemory {
+                    needed_mib: needed >> 20,
+                    limit_mib: limit >> 20,
+                    fluid: n_fluid as usize,
+                    boundary: n_boundary as usize,
+                });
+            }
+        }
         let mut x = Vec::new();
         let mut v = Vec::new();
         for (lo, hi, vel) in &self.blocks {
@@ -181,23 +218,6 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
                 return Err(SphError::param("boundary point", format!("{name}[{k}]"), "must be finite"));
             }
             boundary.add_set(name, pts, true);
-        }
-        let max = u32::MAX as usize - 1;
-        for count in [x.len(), boundary.len()] {
-            if count > max {
-                return Err(SphError::TooManyParticles { count, max });
-            }
-        }
-        if let Some(limit) = p.memory_limit_bytes {
-            let needed = memory_estimate::<T, D>(x.len(), boundary.len(), to_f64(p.smoothing_ratio));
-            if needed > limit {
-                return Err(SphError::OutOfMemory {
-                    needed_mib: needed >> 20,
-                    limit_mib: limit >> 20,
-                    fluid: x.len(),
-                    boundary: boundary.len(),
-                });
-            }
         }
         Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)
     }

@@ -1,0 +1,349 @@
+//! Scene files (TOML or JSON): what a run simulates. Every key is documented in
+//! `scenes/README.md`; unknown keys are rejected, and every error names the key.
+
+use serde::{Deserialize, Serialize};
+use sph_core::{BoundaryModel, Real, SimulationBuilder, SolverKind, SphError, Vector};
+use std::path::Path;
+
+/// Errors from reading or checking a scene.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// File.
+        path: String,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// The text is not a valid scene (syntax, unknown key, wrong type).
+    #[error("{path}: {message}")]
+    Parse {
+        /// File.
+        path: String,
+        /// The parser's message (names key, line and column).
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("{path}: key `{key}`: {message}")]
+    Invalid {
+        /// File (or `<scene>` when built in code).
+        path: String,
+        /// The key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The solver refused the scene.
+    #[error("{path}: {source}")]
+    Solver {
+        /// File.
+        path: String,
+        /// The solver's error.
+        source: SphError,
+    },
+}
+
+/// PCISPH settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PcisphConfig {
+    /// Target max density error η (fraction, e.g. 0.01).
+    pub eta: f64,
+    /// Minimum iterations per step.
+    pub min_iterations: u32,
+    /// Maximum iterations per step.
+    pub max_iterations: u32,
+}
+
+impl Default for PcisphConfig {
+    fn default() -> Self {
+        PcisphConfig { eta: 0.01, min_iterations: 2, max_iterations: 100 }
+    }
+}
+
+/// Step size control, eqs. (30)-(32).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimeStepConfig {
+    /// CFL factor of eq. (30), in (0, 1).
+    pub cfl: f64,
+    /// Viscous factor of eq. (31), in (0, 1).
+    pub viscous: f64,
+    /// PCISPH force factor, in (0, 1).
+    pub force: f64,
+    /// Upper bound on Δt (s).
+    pub max_dt: f64,
+}
+
+impl Default for TimeStepConfig {
+    fn default() -> Self {
+        TimeStepConfig { cfl: 0.4, viscous: 0.4, force: 0.25, max_dt: 0.005 }
+    }
+}
+
+/// How long to run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Number of steps.
+    pub steps: Option<u64>,
+    /// Simulated end time (s).
+    pub end_time: Option<f64>,
+}
+
+/// A block of fluid on the lattice of spacing `d`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Lower corner (m).
+    pub min: Vec<f64>,
+    /// Upper corner (m).
+    pub max: Vec<f64>,
+    /// Initial velocity (m/s); zero if absent.
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// A static box container: `[min, max]` is the region the fluid may fill.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Container {
+    /// Lower corner of the fluid region (m).
+    pub min: Vec<f64>,
+    /// Upper corner of the fluid region (m).
+    pub max: Vec<f64>,
+    /// Leave the top face (last axis) open.
+    #[serde(default)]
+    pub open_top: bool,
+}
+
+fn default_f64<const N: u32>() -> f64 {
+    N as f64
+}
+fn default_alpha() -> f64 {
+    0.02
+}
+fn default_c() -> f64 {
+    20.0
+}
+fn default_precision() -> String {
+    "f64".into()
+}
+fn default_solver() -> String {
+    "wcsph".into()
+}
+fn default_boundary() -> String {
+    "single".into()
+}
+
+/// A complete scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Name, for reports.
+    #[serde(default)]
+    pub name: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// `"f64"` or `"f32"`.
+    #[serde(default = "default_precision")]
+    pub precision: String,
+    /// Fluid particle spacing d (m).
+    pub spacing: f64,
+    /// Rest density ρ0 (kg/m^D).
+    #[serde(default = "default_f64::<1000>")]
+    pub rest_density: f64,
+    /// h/d.
+    #[serde(default = "default_f64::<1>")]
+    pub smoothing_ratio: f64,
+    /// Speed of sound c (m/s).
+    #[serde(default = "default_c")]
+    pub sound_speed: f64,
+    /// Artificial viscosity α.
+    #[serde(default = "default_alpha")]
+    pub viscosity: f64,
+    /// Gravity vector (m/s²); default −9.81 along the last axis.
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+    /// Gravity ramp time (s).
+    #[serde(default)]
+    pub gravity_ramp: f64,
+    /// `"wcsph"` or `"pcisph"`.
+    #[serde(default = "default_solver")]
+    pub solver: String,
+    /// `"single"`, `"single-uncorrected"` or `"multi"`.
+    #[serde(default = "default_boundary")]
+    pub boundary: String,
+    /// Spacing of wall samples as a multiple of `spacing`.
+    #[serde(default = "default_f64::<1>")]
+    pub wall_spacing: f64,
+    /// Steps between Z-order reorderings.
+    #[serde(default = "default_f64::<10>")]
+    pub reorder_interval: f64,
+    /// Memory limit in MiB (default: the machine's available memory).
+    #[serde(default)]
+    pub memory_limit_mib: Option<u64>,
+    /// PCISPH settings.
+    #[serde(default)]
+    pub pcisph: PcisphConfig,
+    /// Step size control.
+    #[serde(default)]
+    pub time_step: TimeStepConfig,
+    /// Duration.
+    #[serde(default)]
+    pub run: RunConfig,
+    /// Fluid blocks.
+    #[serde(default)]
+    pub fluid: Vec<FluidBlock>,
+    /// Containers.
+    #[serde(default)]
+    pub container: Vec<Container>,
+}
+
+impl Scene {
+    /// Reads a scene from a `.toml` or `.json` file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let path = path.as_ref();
+        let p = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: p.clone(), source })?;
+        let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let mut scene = if json { Scene::from_json_str(&text, &p)? } else { Scene::from_toml_str(&text, &p)? };
+        if scene.name.is_empty() {
+            scene.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        }
+        Ok(scene)
+    }
+
+    /// Parses TOML text; `origin` names the source in errors.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        toml::from_str(text).map_err(|e| SceneError::Parse { path: origin.into(), message: e.to_string().trim().replace('\n', " ") })
+    }
+
+    /// Parses JSON text; `origin` names the source in errors.
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
+        serde_json::from_str(text).map_err(|e| SceneError::Parse { path: origin.into(), message: e.to_string() })
+    }
+
+    fn invalid(&self, key: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::Invalid { path: self.origin(), key: key.into(), message: message.into() }
+    }
+
+    fn origin(&self) -> String {
+        if self.name.is_empty() { "<scene>".into() } else { format!("scene `{}`", self.name) }
+    }
+
+    /// The solver choice with its settings.
+    pub fn solver_kind(&self) -> Result<SolverKind, SceneError> {
+        match self.solver.as_str() {
+            "wcsph" => Ok(SolverKind::Wcsph),
+            "pcisph" => Ok(SolverKind::Pcisph {
+                eta: self.pcisph.eta,
+                min_iterations: self.pcisph.min_iterations,
+                max_iterations: self.pcisph.max_iterations,
+            }),
+            s => Err(self.invalid("solver", format!("`{s}` is not one of \"wcsph\", \"pcisph\""))),
+        }
+    }
+
+    /// The boundary model.
+    pub fn boundary_model(&self) -> Result<BoundaryModel, SceneError> {
+        BoundaryModel::from_name(&self.boundary).ok_or_else(|| {
+            self.invalid("boundary", format!("`{}` is not one of \"single\", \"single-uncorrected\", \"multi\"", self.boundary))
+        })
+    }
+
+    /// Checks the keys that do not depend on the precision: dimension, precision, vector lengths.
+    pub fn check(&self) -> Result<(), SceneError> {
+        if self.dimension != 2 && self.dimension != 3 {
+            return Err(self.invalid("dimension", format!("{} is not 2 or 3", self.dimension)));
+        }
+        if self.precision != "f64" && self.precision != "f32" {
+            return Err(self.invalid("precision", format!("`{}` is not \"f64\" or \"f32\"", self.precision)));
+        }
+        self.solver_kind()?;
+        self.boundary_model()?;
+        if self.fluid.is_empty() {
+            return Err(self.invalid("fluid", "no fluid block: add at least one [[fluid]] table"));
+        }
+        let d = self.dimension;
+        let check_vec = |key: String, v: &[f64]| {
+            if v.len() != d {
+                Err(self.invalid(key, format!("expected {d} components, got {}", v.len())))
+            } else if v.iter().any(|x| !x.is_finite()) {
+                Err(self.invalid(key, format!("{v:?} is not finite")))
+            } else {
+                Ok(())
+            }
+        };
+        if let Some(g) = &self.gravity {
+            check_vec("gravity".into(), g)?;
+        }
+        for (k, b) in self.fluid.iter().enumerate() {
+            check_vec(format!("fluid[{k}].min"), &b.min)?;
+            check_vec(format!("fluid[{k}].max"), &b.max)?;
+            if let Some(v) = &b.velocity {
+                check_vec(format!("fluid[{k}].velocity"), v)?;
+            }
+        }
+        for (k, c) in self.container.iter().enumerate() {
+            check_vec(format!("container[{k}].min"), &c.min)?;
+            check_vec(format!("container[{k}].max"), &c.max)?;
+        }
+        if let Some(t) = self.run.end_time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(self.invalid("run.end_time", format!("{t} must be finite and > 0")));
+            }
+        }
+        if !(self.reorder_interval >= 1.0 && self.reorder_interval.fract() == 0.0) {
+            return Err(self.invalid("reorder_interval", format!("{} must be a whole number >= 1", self.reorder_interval)));
+        }
+        Ok(())
+    }
+
+    /// Builds the simulation in precision `T` and dimension `D` (which must match `dimension`).
+    pub fn build<T: Real, const D: usize>(&self) -> Result<sph_core::Simulation<T, D>, SceneError> {
+        self.check()?;
+        if D != self.dimension {
+            return Err(self.invalid("dimension", format!("scene is {}D, built as {D}D", self.dimension)));
+        }
+        let v = |x: &[f64]| Vector::<T, D>::from_fn(|a, _| sph_core::real(x[a]));
+        let r = sph_core::real::<T>;
+        let mut b = SimulationBuilder::<T, D>::new(r(self.spacing), r(self.rest_density))
+            .solver(self.solver_kind()?)
+            .boundary_model(self.boundary_model()?)
+            .sound_speed(r(self.sound_speed))
+            .viscosity(r(self.viscosity))
+            .gravity_ramp(r(self.gravity_ramp))
+            .wall_spacing_ratio(r(self.wall_spacing));
+        if let Some(g) = &self.gravity {
+            b = b.gravity(v(g));
+        }
+        {
+            let p = b.params_mut();
+            p.smoothing_ratio = r(self.smoothing_ratio);
+            p.cfl = r(self.time_step.cfl);
+            p.viscous_cfl = r(self.time_step.viscous);
+            p.force_cfl = r(self.time_step.force);
+            p.max_dt = r(self.time_step.max_dt);
+            p.reorder_interval = self.reorder_interval as u32;
+            p.memory_limit_bytes = self.memory_limit_mib.map(|m| m << 20).or_else(available_memory);
+        }
+        for f in &self.fluid {
+            let vel = f.velocity.as_deref().map(v).unwrap_or_else(Vector::<T, D>::zeros);
+            b = b.fluid_block_with_velocity(v(&f.min), v(&f.max), vel);
+        }
+        for c in &self.container {
+            b = b.container(v(&c.min), v(&c.max), c.open_top);
+        }
+        b.build().map_err(|source| SceneError::Solver { path: self.origin(), source })
+    }
+}
+
+/// Memory the machine has available, from `/proc/meminfo` (None where unknown).
+pub fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
