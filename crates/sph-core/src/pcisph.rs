@@ -96,12 +96,15 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
         accelerations: &mut [Vector<T, D>],
     ) -> Solve<T> {
         let n = pb.velocities.len();
-        self.pressure_acc.clear();
         self.pressure_acc.resize(n, Vector::<T, D>::zeros());
         self.predicted_v.resize(n, Vector::<T, D>::zeros());
         self.density_error.resize(n, T::zero());
-        pressures.par_iter_mut().for_each(|p| *p = T::zero());
         let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
+        // Pressures start from zero each step (Solenthaler & Pajarola). A warm start from the
+        // previous step's pressures integrates the lattice's rest-density offset (+0.08% at
+        // h = d in 2D) into an ever-growing uniform pressure that pushes the fluid apart.
+        pressures.par_iter_mut().for_each(|p| *p = T::zero());
+        self.pressure_acc.par_iter_mut().for_each(|a| *a = Vector::<T, D>::zeros());
         let mut iterations = 0;
         let mut max_err = T::zero();
         while iterations < pb.max_iterations {

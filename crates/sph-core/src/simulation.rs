@@ -336,23 +336,24 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
         let dt = bounds.dt;
 
-        // Non-pressure accelerations: viscosity (10) + (18) and gravity.
+        // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
-        let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
-        if visc.is_off() {
-            self.non_pressure.par_iter_mut().for_each(|a| *a = g);
-        } else {
-            self.nb.par_map(&mut self.non_pressure, |i, nbr| visc.acceleration(i, &nbr, fluid, boundary) + g);
+        if self.params.solver == SolverKind::Wcsph {
+            wcsph::pressures(&self.fluid.densities, rho0, self.params.sound_speed, &mut self.fluid.pressures, &mut self.p_over_rho2);
         }
-
+        let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
+        let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
+            if visc.is_off() { g } else { visc.acceleration(i, nbr, fluid, boundary) + g }
+        };
         let (iterations, solver_err) = match self.params.solver {
             SolverKind::Wcsph => {
-                wcsph::pressures(&self.fluid.densities, rho0, self.params.sound_speed, &mut self.fluid.pressures, &mut self.p_over_rho2);
-                let (q, mb, m, anp) = (&self.p_over_rho2, &self.boundary.masses, self.fluid.mass, &self.non_pressure);
-                self.nb.par_map(&mut self.fluid.accelerations, |i, nbr| anp[i] + pressure_acceleration(i, &nbr, m, q, mb));
+                let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
+                self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb));
+                std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
             }
             SolverKind::Pcisph { eta, min_iterations, max_iterations } => {
+                self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
                     nb: &self.nb,
                     velocities: &self.fluid.velocities,

@@ -1,0 +1,144 @@
+//! Bad input gives a clear error naming what was wrong, never a panic: in the library as a
+//! `Result`, on the command line as a non-zero exit with one line on stderr.
+
+use splashdown::core::{SimulationBuilder, SphError, Vector};
+use splashdown::Scene;
+use std::process::Command;
+
+const GOOD: &str = r#"
+dimension = 2
+spacing = 0.02
+sound_speed = 20.0
+[run]
+steps = 3
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+[[container]]
+min = [0.0, 0.0]
+max = [0.4, 0.4]
+"#;
+
+fn build_err(text: &str) -> String {
+    let scene = Scene::from_toml_str(text, "test.toml").map_err(|e| e.to_string());
+    match scene {
+        Err(e) => e,
+        Ok(s) => match s.build::<f64, 2>() {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("scene was accepted:\n{text}"),
+        },
+    }
+}
+
+#[test]
+fn good_scene_builds() {
+    Scene::from_toml_str(GOOD, "test.toml").unwrap().build::<f64, 2>().unwrap();
+}
+
+#[test]
+fn invalid_numbers_are_named() {
+    for (key, bad, needle) in [
+        ("spacing = 0.02", "spacing = -0.02", "spacing"),
+        ("spacing = 0.02", "spacing = 0.0", "spacing"),
+        ("spacing = 0.02", "spacing = nan", "spacing"),
+        ("sound_speed = 20.0", "sound_speed = -1.0", "sound_speed"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nrest_density = 0.0", "rest_density"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nviscosity = -0.1", "viscosity.alpha"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"sph\"", "solver"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nboundary = \"double\"", "boundary"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\n[time_step]\ncfl = 1.5", "time_step.cfl"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0", "pcisph.eta"),
+        ("max = [0.2, 0.2]", "max = [0.2]", "fluid[0].max"),
+        ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
+        ("max = [0.2, 0.2]", "max = [0.9, 0.2]", "outside every container"),
+        ("dimension = 2", "dimension = 4", "dimension"),
+    ] {
+        let text = GOOD.replacen(key, bad, 1);
+        let err = build_err(&text);
+        println!("{bad:?} -> {err}");
+        assert!(err.contains(needle), "error for {bad:?} does not name {needle:?}: {err}");
+    }
+}
+
+#[test]
+fn unknown_keys_and_wrong_types_are_rejected() {
+    let err = build_err(&GOOD.replacen("spacing = 0.02", "spacing = 0.02\nspacng = 0.01", 1));
+    assert!(err.contains("spacng") && err.contains("test.toml"), "{err}");
+    let err = build_err(&GOOD.replacen("spacing = 0.02", "spacing = \"fine\"", 1));
+    assert!(err.contains("spacing") || err.contains("invalid type"), "{err}");
+    let err = build_err(&GOOD.replacen("[run]", "[run]\nfps = 3", 1));
+    assert!(err.contains("fps"), "{err}");
+    let err = build_err("dimension = 2\nspacing = [");
+    assert!(err.contains("test.toml"), "{err}");
+}
+
+#[test]
+fn empty_fluid_is_an_error() {
+    let text = GOOD.split("[[fluid]]").next().unwrap().to_string() + "[[container]]\nmin = [0.0, 0.0]\nmax = [0.4, 0.4]\n";
+    let err = build_err(&text);
+    assert!(err.contains("fluid"), "{err}");
+    let lib = SimulationBuilder::<f64, 2>::new(0.02, 1000.0).build().unwrap_err();
+    assert_eq!(lib, SphError::EmptyFluid);
+    // A block smaller than one spacing holds no particle.
+    let lib = SimulationBuilder::<f64, 2>::new(0.02, 1000.0)
+        .fluid_block(Vector::<f64, 2>::zeros(), Vector::<f64, 2>::new(0.01, 0.01))
+        .build()
+        .unwrap_err();
+    assert_eq!(lib, SphError::EmptyFluid);
+}
+
+#[test]
+fn a_scene_beyond_memory_is_refused_before_allocating() {
+    // 4 m x 3 m at 10 µm spacing: 1.2e11 particles, terabytes.
+    let text = GOOD.replacen("spacing = 0.02", "spacing = 0.00001", 1).replace("[0.2, 0.2]", "[4.0, 3.0]").replace("[0.4, 0.4]", "[4.0, 3.0]");
+    let err = build_err(&text);
+    println!("{err}");
+    assert!(err.contains("particles exceed") || err.contains("MiB"), "{err}");
+    // Within the index range but over an explicit memory bound: the estimate is shown.
+    let text = GOOD.replacen("spacing = 0.02", "spacing = 0.0005\nmemory_limit_mib = 64", 1).replace("[0.2, 0.2]", "[4.0, 3.0]").replace("[0.4, 0.4]", "[4.0, 3.0]");
+    let err = build_err(&text);
+    println!("{err}");
+    assert!(err.contains("MiB") && err.contains("64 MiB"), "{err}");
+}
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_splashdown")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn cli_reports_errors_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("splashdown-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, GOOD.replacen("spacing = 0.02", "spacing = -1.0", 1)).unwrap();
+    let (code, _, err) = cli(&["run", bad.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.starts_with("error:") && err.contains("spacing") && err.contains("bad.toml"), "{err}");
+
+    let (code, _, err) = cli(&["run", dir.join("missing.toml").to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("missing.toml"), "{err}");
+
+    let good = dir.join("good.toml");
+    std::fs::write(&good, GOOD).unwrap();
+    let (code, out, err) = cli(&["run", good.to_str().unwrap(), "--json", "--steps", "3", "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let last = out.trim().lines().last().unwrap();
+    let v: serde_json::Value = serde_json::from_str(last).unwrap();
+    for key in [
+        "dimension", "solver", "boundary", "fluid_particles", "boundary_particles", "steps", "sim_time", "wall_time_s",
+        "ns_per_particle_step", "mean_dt", "mean_iterations", "mean_fluid_fluid_pairs", "mean_fluid_boundary_pairs",
+        "mean_active_boundary", "max_density_error", "mean_density_error", "escaped_particles", "penetrating_particles",
+        "nan_detected",
+    ] {
+        assert!(v.get(key).is_some(), "JSON summary lacks {key}: {last}");
+    }
+    assert_eq!(v["steps"], 3);
+    assert_eq!(v["fluid_particles"], 100);
+    let (code, _, err) = cli(&["run", good.to_str().unwrap(), "--time", "-1"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--time"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,173 @@
+//! Water at rest in a closed tank (WCSPH and PCISPH in 2D, PCISPH in 3D): pressure follows
+//! ρ0 g (H − y), the column keeps its height, walls neither starve nor spike the density next
+//! to them, no particle crosses a wall, and the motion of the loading transient dies out.
+
+mod common;
+use splashdown::core::{Real, Simulation, SolverKind};
+
+const G: f64 = 9.81;
+
+struct Report {
+    interior_pressure_error: f64,
+    wall_pressure_ratio: f64,
+    height_error_in_d: f64,
+    worst_wall_density: f64,
+    min_gap: f64,
+    max_gap: f64,
+    penetrating: usize,
+    ke_peak: f64,
+    ke_end: f64,
+    max_density_error_last: f64,
+    solver_density_error: f64,
+}
+
+fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Report {
+    let mut scene = common::scene(name);
+    if let Some(s) = solver {
+        scene.solver = s.into();
+    }
+    let mut sim: Simulation<T, D> = scene.build().unwrap();
+    let d = scene.spacing;
+    let rho0 = scene.rest_density;
+    let c = scene.sound_speed;
+    let h_col = scene.fluid[0].max[D - 1] - scene.fluid[0].min[D - 1];
+    let end = scene.run.end_time.unwrap();
+    // WCSPH pressure rings at the acoustic period 4H/c (a few tens of ms) with little
+    // damping; the equilibrium is the time average. Average over the last 0.5 s: several
+    // periods, after the 0.3 s gravity ramp and a settling interval.
+    let avg_from = end - 0.5;
+    let n = sim.fluid().len();
+    let mut p_sum = vec![0.0; n];
+    let mut samples = 0.0;
+    let (mut ke_peak, mut ke_end) = (0.0f64, 0.0);
+    let mut penetrating = 0;
+    let mut max_err_last: f64 = 0.0;
+    let mut solver_err: f64 = 0.0;
+    common::run_until(&mut sim, end, |s| {
+        let st = s.stats();
+        ke_peak = ke_peak.max(st.kinetic_energy);
+        penetrating = penetrating.max(st.penetrating_particles);
+        if st.time > avg_from {
+            let f = s.fluid();
+            for i in 0..n {
+                p_sum[f.ids[i] as usize] += splashdown::core::to_f64(f.pressures[i]);
+            }
+            samples += 1.0;
+            ke_end += st.kinetic_energy;
+            max_err_last = max_err_last.max(st.max_density_error);
+            solver_err = solver_err.max(st.solver_density_error);
+        }
+    });
+    ke_end /= samples;
+    let f = sim.fluid();
+    let (lo, hi) = sim.walls()[0];
+    let lo: Vec<f64> = (0..D).map(|a| splashdown::core::to_f64(lo[a])).collect();
+    let hi: Vec<f64> = (0..D).map(|a| splashdown::core::to_f64(hi[a])).collect();
+    let pos = |i: usize| -> Vec<f64> { (0..D).map(|a| splashdown::core::to_f64(f.positions[i][a])).collect() };
+    let top = (0..n).map(|i| pos(i)[D - 1]).fold(f64::MIN, f64::max) + 0.5 * d;
+    let incompressible = matches!(sim.params().solver, SolverKind::Pcisph { .. });
+    let (mut err_sum, mut err_n) = (0.0, 0.0);
+    let (mut wall_p, mut wall_exact) = (0.0, 0.0);
+    let mut worst_wall_density: f64 = 0.0;
+    let (mut min_gap, mut max_gap) = (f64::MAX, 0.0f64);
+    // Nearest-particle gap to each wall line (bottom and the sides; the lid is above the fluid).
+    let mut nearest = vec![f64::MAX; 2 * D - 1];
+    for i in 0..n {
+        let x = pos(i);
+        // Depth below the settled free surface: the corrected walls let the column sink by a
+        // fraction of a spacing as the near-wall rows close in under load (measured below).
+        let depth = top - x[D - 1];
+        let exact = rho0 * G * depth;
+        let p_avg = p_sum[f.ids[i] as usize] / samples;
+        let wall_dist = (0..D - 1).map(|a| (x[a] - lo[a]).min(hi[a] - x[a])).fold(x[D - 1] - lo[D - 1], f64::min);
+        let mut k = 0;
+        for a in 0..D {
+            nearest[k] = nearest[k].min(x[a] - lo[a]);
+            k += 1;
+            if a < D - 1 {
+                nearest[k] = nearest[k].min(hi[a] - x[a]);
+                k += 1;
+            }
+        }
+        if depth < 4.0 * d {
+            continue; // the free surface: partly filled supports
+        }
+        // Interior: two support radii (4 d) from any wall. Within them the one-sided wall
+        // force of eq. (16), which carries p_i but no wall pressure, is balanced by a
+        // near-wall overpressure (reported as `near-wall p / exact`, about +20%); the
+        // density there is checked separately below.
+        if wall_dist > 4.0 * d {
+            err_sum += (p_avg - exact).abs();
+            err_n += 1.0;
+        } else {
+            wall_p += p_avg;
+            wall_exact += exact;
+        }
+        if wall_dist < 2.0 * d {
+            // Hydrostatic density at this depth: ρ0 (1 + g depth / c²) for the equation of
+            // state (3); ρ0 for PCISPH, which holds ρ at ρ0 within η.
+            let rho_h = if incompressible { rho0 } else { rho0 * (1.0 + G * depth / (c * c)) };
+            let rho = splashdown::core::to_f64(f.densities[i]);
+            worst_wall_density = worst_wall_density.max((rho / rho_h - 1.0).abs());
+        }
+    }
+    for g in nearest {
+        min_gap = min_gap.min(g);
+        max_gap = max_gap.max(g);
+    }
+    Report {
+        interior_pressure_error: err_sum / err_n / (rho0 * G * h_col),
+        wall_pressure_ratio: wall_p / wall_exact,
+        height_error_in_d: (top - h_col) / d,
+        worst_wall_density,
+        min_gap: min_gap / d,
+        max_gap: max_gap / d,
+        penetrating,
+        ke_peak,
+        ke_end,
+        max_density_error_last: max_err_last,
+        solver_density_error: solver_err,
+    }
+}
+
+fn check(name: &str, r: &Report, eta: Option<f64>) {
+    println!(
+        "{name}: interior |p - rho0 g (H-y)| / (rho0 g H) = {:.4}, near-wall p / exact = {:.4}, height error {:.3} d, \
+         worst near-wall density error {:.5}, wall gaps {:.3}..{:.3} d, KE peak {:.4e} end {:.4e}, max density error {:.5}, solver error {:.5}",
+        r.interior_pressure_error, r.wall_pressure_ratio, r.height_error_in_d, r.worst_wall_density, r.min_gap, r.max_gap,
+        r.ke_peak, r.ke_end, r.max_density_error_last, r.solver_density_error
+    );
+    // 2% of ρ0 g H: the symmetric SPH pressure gradient at h = d carries a lattice-sum error
+    // of about 1.3% (computed for the square lattice), plus the residual of the ring-down.
+    assert!(r.interior_pressure_error < 0.02, "{name}: interior pressure error {}", r.interior_pressure_error);
+    assert!(r.height_error_in_d.abs() < 1.0, "{name}: height error {} d", r.height_error_in_d);
+    assert!(r.worst_wall_density < 0.01, "{name}: near-wall density error {}", r.worst_wall_density);
+    assert!(r.min_gap > 0.5 && r.max_gap < 1.5, "{name}: wall gap {}..{} d", r.min_gap, r.max_gap);
+    assert_eq!(r.penetrating, 0, "{name}: particles behind a wall");
+    assert!(r.ke_end < 0.2 * r.ke_peak, "{name}: kinetic energy {} did not decay from {}", r.ke_end, r.ke_peak);
+    if let Some(eta) = eta {
+        // PCISPH stops iterating once the predicted max density error is below η; the
+        // measured densities at the next step then stay below η as well.
+        assert!(r.max_density_error_last < eta, "{name}: max density error {} >= eta {eta}", r.max_density_error_last);
+    }
+}
+
+#[test]
+fn hydrostatic_2d_wcsph() {
+    let r = hydrostatic::<f64, 2>("hydrostatic_2d", Some("wcsph"));
+    check("2D WCSPH", &r, None);
+}
+
+#[test]
+fn hydrostatic_2d_pcisph() {
+    let eta = common::scene("hydrostatic_2d").pcisph.eta;
+    let r = hydrostatic::<f64, 2>("hydrostatic_2d", Some("pcisph"));
+    check("2D PCISPH", &r, Some(eta));
+}
+
+#[test]
+fn hydrostatic_3d_pcisph() {
+    let eta = common::scene("hydrostatic_3d").pcisph.eta;
+    let r = hydrostatic::<f64, 3>("hydrostatic_3d", None);
+    check("3D PCISPH", &r, Some(eta));
+}
