@@ -1,1 +1,56 @@
-fn main(){}
+//! Cost of one step by solver, dimension and size (report: ns per particle-step =
+//! time per iteration / particles, shown by criterion as elements/s).
+//!
+//! Sizes 10k and 100k by default; set `SPLASHDOWN_BENCH_1M=1` to add 1M particles.
+//! A dam-break block fills the left third of a closed tank, so walls, free surface and
+//! moving fluid all take part.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use splashdown::core::{Simulation, SimulationBuilder, SolverKind, Vector};
+
+fn scene<const D: usize>(n: usize, solver: SolverKind) -> Simulation<f32, D> {
+    let d = 0.01f32;
+    let side = (n as f64).powf(1.0 / D as f64) as f32 * d;
+    let mut hi = Vector::<f32, D>::repeat(side);
+    let mut tank = Vector::<f32, D>::repeat(side * 1.5);
+    hi[0] = side;
+    tank[0] = side * 3.0;
+    let c = 10.0 * (2.0 * 9.81 * side).sqrt();
+    let mut sim = SimulationBuilder::<f32, D>::new(d, 1000.0)
+        .solver(solver)
+        .sound_speed(c)
+        .viscosity(0.05)
+        .fluid_block(Vector::<f32, D>::zeros(), hi)
+        .container(Vector::<f32, D>::zeros(), tank, false)
+        .build()
+        .expect("benchmark scene builds");
+    for _ in 0..5 {
+        sim.step().expect("warm-up step");
+    }
+    sim
+}
+
+fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
+    let pcisph = SolverKind::Pcisph { eta: 0.01, min_iterations: 2, max_iterations: 100 };
+    for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph)] {
+        let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
+        for &n in sizes {
+            let mut sim = scene::<D>(n, solver);
+            group.throughput(Throughput::Elements(sim.fluid().len() as u64));
+            group.bench_function(BenchmarkId::from_parameter(sim.fluid().len()), |b| b.iter(|| sim.step().map(|s| s.dt).unwrap()));
+        }
+        group.finish();
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let mut sizes = vec![10_000, 100_000];
+    if std::env::var("SPLASHDOWN_BENCH_1M").is_ok() {
+        sizes.push(1_000_000);
+    }
+    step_bench::<2>(c, &sizes);
+    step_bench::<3>(c, &sizes);
+}
+
+criterion_group! { name = step; config = Criterion::default().sample_size(10); targets = benches }
+criterion_main!(step);

@@ -137,7 +137,7 @@ fn cli_reports_errors_in_one_line() {
     }
     assert_eq!(v["steps"], 3);
     assert_eq!(v["fluid_particles"], 100);
-    let (code, _, err) = cli(&["run", good.to_str().unwrap(), "--time", "-1"]);
+    let (code, _, err) = cli(&["run", good.to_str().unwrap(), "--time=-1"]);
     assert_ne!(code, 0);
     assert!(err.contains("--time"), "{err}");
     std::fs::remove_dir_all(&dir).ok();

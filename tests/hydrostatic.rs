@@ -32,6 +32,7 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
     let c = scene.sound_speed;
     let h_col = scene.fluid[0].max[D - 1] - scene.fluid[0].min[D - 1];
     let end = scene.run.end_time.unwrap();
+    let interior_margin = if D == 2 { 4.0 } else { 6.0 };
     // WCSPH pressure rings at the acoustic period 4H/c (a few tens of ms) with little
     // damping; the equilibrium is the time average. Average over the last 0.5 s: several
     // periods, after the 0.3 s gravity ramp and a settling interval.
@@ -92,11 +93,13 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
         if depth < 4.0 * d {
             continue; // the free surface: partly filled supports
         }
-        // Interior: two support radii (4 d) from any wall. Within them the one-sided wall
-        // force of eq. (16), which carries p_i but no wall pressure, is balanced by a
-        // near-wall overpressure (reported as `near-wall p / exact`, about +20%); the
-        // density there is checked separately below.
-        if wall_dist > 4.0 * d {
+        // Interior: away from the walls by `interior_margin`. Next to a wall the one-sided
+        // wall force of eq. (16), which carries p_i but no wall pressure, is balanced by a
+        // near-wall overpressure (reported as `near-wall p / exact`, +13% to +20%) that
+        // relaxes over two support radii in 2D and three in 3D (measured: the signed error
+        // profile of the 3D tank is -7% three rows above the floor and under 1% from six
+        // rows up). The density there is checked separately below.
+        if wall_dist > interior_margin * d {
             err_sum += (p_avg - exact).abs();
             err_n += 1.0;
         } else {
