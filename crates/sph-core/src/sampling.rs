@@ -159,51 +159,52 @@ fn norm(p: &[i64]) -> f64 {
     norm2(p).sqrt()
 }
 
-/// Boundary samples of a box container whose fluid region is `[inner_min, inner_max]`.
+/// A static box container: `[min, max]` is the region the fluid may fill.
 ///
-/// The first layer sits `gap − d/2` outside each inner face, `gap` being [`rest_gap`]: a
-/// fluid block filling the inner box (particles at `d/2` from its faces) then starts at rest
+/// Its first boundary layer sits `gap − d/2` outside each face, `gap` being [`rest_gap`]:
+/// a fluid block filling the box (particles at `d/2` from its faces) then starts at rest
 /// against the walls. `Multi` adds layers every `d` further out.
-pub fn container_layers<T: Real, const D: usize>(
-    inner_min: &Vector<T, D>,
-    inner_max: &Vector<T, D>,
-    model: BoundaryModel,
-    kernel: &CubicSpline<T, D>,
-    d: T,
-    wall_spacing: T,
-    open_top: bool,
-) -> Vec<Vector<T, D>> {
-    let gap = rest_gap(model, kernel, d, wall_spacing);
-    let first = gap - d * real::<T>(0.5);
-    let spacing = if model == BoundaryModel::Multi { d } else { wall_spacing };
-    let mut out = Vec::new();
-    for l in 0..model.layers(kernel, d) {
-        let off = first + d * real::<T>(l as f64);
-        let lo = inner_min.map(|v| v - off);
-        let mut hi = inner_max.map(|v| v + off);
-        if open_top {
-            hi[D - 1] = inner_max[D - 1];
-        }
-        out.extend(box_surface(&lo, &hi, spacing, open_top));
-    }
-    out
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxContainer<T: Real, const D: usize> {
+    /// Lower corner of the fluid region.
+    pub min: Vector<T, D>,
+    /// Upper corner of the fluid region.
+    pub max: Vector<T, D>,
+    /// No lid: the face at the top of the last axis is left out.
+    pub open_top: bool,
 }
 
-/// The box spanned by a container's first boundary layer: fluid beyond it is behind a wall.
-pub fn container_wall_box<T: Real, const D: usize>(
-    inner_min: &Vector<T, D>,
-    inner_max: &Vector<T, D>,
-    model: BoundaryModel,
-    kernel: &CubicSpline<T, D>,
-    d: T,
-    wall_spacing: T,
-    open_top: bool,
-) -> (Vector<T, D>, Vector<T, D>) {
-    let off = rest_gap(model, kernel, d, wall_spacing) - d * real::<T>(0.5);
-    let lo = inner_min.map(|v| v - off);
-    let mut hi = inner_max.map(|v| v + off);
-    if open_top {
-        hi[D - 1] = T::max_value().unwrap_or_else(|| real(1e30));
+impl<T: Real, const D: usize> BoxContainer<T, D> {
+    /// The box grown by `off` on every side (an open top stays at `top`).
+    fn grown(&self, off: T, top: T) -> (Vector<T, D>, Vector<T, D>) {
+        let lo = self.min.map(|v| v - off);
+        let mut hi = self.max.map(|v| v + off);
+        if self.open_top {
+            hi[D - 1] = top;
+        }
+        (lo, hi)
     }
-    (lo, hi)
+
+    /// Distance from the fluid region's faces to the first boundary layer.
+    fn first_offset(model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> T {
+        rest_gap(model, kernel, d, wall_spacing) - d * real::<T>(0.5)
+    }
+
+    /// Boundary samples of the walls for `model`.
+    pub fn samples(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> Vec<Vector<T, D>> {
+        let first = Self::first_offset(model, kernel, d, wall_spacing);
+        let spacing = if model == BoundaryModel::Multi { d } else { wall_spacing };
+        (0..model.layers(kernel, d))
+            .flat_map(|l| {
+                let (lo, hi) = self.grown(first + d * real::<T>(l as f64), self.max[D - 1]);
+                box_surface(&lo, &hi, spacing, self.open_top)
+            })
+            .collect()
+    }
+
+    /// The box spanned by the first boundary layer: fluid beyond it is behind a wall.
+    pub fn wall_box(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> (Vector<T, D>, Vector<T, D>) {
+        let top = T::max_value().unwrap_or_else(|| real(1e30));
+        self.grown(Self::first_offset(model, kernel, d, wall_spacing), top)
+    }
 }

@@ -112,7 +112,7 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
     }
 
     /// A static box container whose fluid region is `[min, max]` (walls all around, or no
-    /// lid with `open_top`); see [`sampling::container_layers`] for where the walls sit.
+    /// lid with `open_top`); see [`sampling::BoxContainer`] for where the walls sit.
     pub fn container(mut self, min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
         self.containers.push((min, max, open_top));
         self
@@ -209,9 +209,9 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let mut boundary = BoundaryParticles::default();
         let mut walls = Vec::new();
         for (k, (lo, hi, open)) in self.containers.iter().enumerate() {
-            let pts = sampling::container_layers(lo, hi, model, &kernel, d, wall_spacing, *open);
-            boundary.add_set(format!("container {k}"), pts, true);
-            walls.push(sampling::container_wall_box(lo, hi, model, &kernel, d, wall_spacing, *open));
+            let container = sampling::BoxContainer { min: *lo, max: *hi, open_top: *open };
+            boundary.add_set(format!("container {k}"), container.samples(model, &kernel, d, wall_spacing), true);
+            walls.push(container.wall_box(model, &kernel, d, wall_spacing));
         }
         for (name, pts) in self.static_sets {
             if let Some(k) = pts.iter().position(|x| !finite(x)) {
