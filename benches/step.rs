@@ -31,7 +31,7 @@ fn scene<const D: usize>(n: usize, solver: SolverKind) -> Simulation<f32, D> {
 }
 
 fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
-    let pcisph = SolverKind::Pcisph { eta: 0.01, min_iterations: 2, max_iterations: 100 };
+    let pcisph = SolverKind::pcisph(0.01);
     for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph)] {
         let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
         for &n in sizes {

@@ -7,7 +7,7 @@ use splashdown::core::{BoundaryModel, SimulationBuilder, SolverKind, Vector};
 fn main() -> Result<(), splashdown::core::SphError> {
     // A 0.4 m x 0.3 m water block at the left of a 1 m x 0.6 m tank: a small dam break.
     let mut sim = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
-        .solver(SolverKind::Pcisph { eta: 0.01, min_iterations: 2, max_iterations: 100 })
+        .solver(SolverKind::pcisph(0.01))
         .boundary_model(BoundaryModel::Single)
         .sound_speed(25.0)
         .viscosity(0.05)

@@ -9,7 +9,7 @@
 //! ```
 //! use splashdown::core::{SimulationBuilder, SolverKind};
 //! let mut sim = SimulationBuilder::<f64, 2>::new(0.02, 1000.0)
-//!     .solver(SolverKind::Pcisph { eta: 0.01, min_iterations: 2, max_iterations: 50 })
+//!     .solver(SolverKind::pcisph(0.01))
 //!     .fluid_block([0.0, 0.0].into(), [0.2, 0.4].into())
 //!     .container([0.0, 0.0].into(), [0.6, 0.6].into(), false)
 //!     .build()?;

@@ -54,11 +54,13 @@ pub struct PcisphConfig {
     pub min_iterations: u32,
     /// Maximum iterations per step.
     pub max_iterations: u32,
+    /// Fraction of the previous step's pressures to start from, in [0, 1).
+    pub warm_start: f64,
 }
 
 impl Default for PcisphConfig {
     fn default() -> Self {
-        PcisphConfig { eta: 0.01, min_iterations: 2, max_iterations: 100 }
+        PcisphConfig { eta: 0.01, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
     }
 }
 
@@ -241,6 +243,7 @@ impl Scene {
                 eta: self.pcisph.eta,
                 min_iterations: self.pcisph.min_iterations,
                 max_iterations: self.pcisph.max_iterations,
+                warm_start: self.pcisph.warm_start,
             }),
             s => Err(self.invalid("solver", format!("`{s}` is not one of \"wcsph\", \"pcisph\""))),
         }

@@ -162,7 +162,6 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let (fcn, bcn) = (&self.fluid_cell_nbrs, &self.boundary_cell_nbrs);
         let r2max = kernel.support_sq();
         let eps = T::default_epsilon() * kernel.h();
-        let zero = T::zero();
         let pair = |r: Vector<T, D>, r2: T| {
             let d = r2.sqrt();
             let (w, dw) = kernel.w_and_dw_dr(d);
@@ -193,7 +192,7 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 for (xj, &j) in cand_x.iter().zip(&cand_j) {
                     let r = xi - xj;
                     let r2 = r.norm_squared();
-                    if r2 < r2max && r2 > zero || (r2 == zero && j as usize != i) {
+                    if r2 < r2max && j as usize != i {
                         let (w, g) = pair(r, r2);
                         ch.fluid.push(j, w, g);
                     }

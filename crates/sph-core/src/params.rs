@@ -17,10 +17,18 @@ pub enum SolverKind {
         min_iterations: u32,
         /// Iterations never exceeded (the step reports when η was not reached).
         max_iterations: u32,
+        /// Fraction `γ ∈ [0, 1)` of the previous step's pressures to start from (see
+        /// [`crate::pcisph`]; 0, the cold start of Solenthaler & Pajarola, by default).
+        warm_start: f64,
     },
 }
 
 impl SolverKind {
+    /// PCISPH with target `eta`, the default iteration bounds (2..=100) and a cold start.
+    pub fn pcisph(eta: f64) -> Self {
+        SolverKind::Pcisph { eta, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
+    }
+
     /// Name used in scenes and on the command line.
     pub fn name(&self) -> &'static str {
         match self {
@@ -139,7 +147,10 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         if self.gravity.iter().any(|g| !to_f64(*g).is_finite()) {
             return Err(SphError::param("gravity", format!("{:?}", self.gravity.as_slice()), "must be finite"));
         }
-        if let SolverKind::Pcisph { eta, min_iterations, max_iterations } = self.solver {
+        if let SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start } = self.solver {
+            if !(0.0..1.0).contains(&warm_start) {
+                return Err(SphError::param("pcisph.warm_start", warm_start, "must lie in [0, 1)"));
+            }
             if !(eta > 0.0 && eta < 1.0) {
                 return Err(SphError::param("pcisph.eta", eta, "must lie in (0, 1)"));
             }

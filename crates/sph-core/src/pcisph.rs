@@ -77,8 +77,10 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub dt: T,
     /// The factor from [`delta`].
     pub delta: T,
-    /// Target `η`, min and max iterations.
+    /// Target `η`.
     pub eta: T,
+    /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
+    pub warm_start: T,
     /// Minimum iterations.
     pub min_iterations: u32,
     /// Maximum iterations.
@@ -100,11 +102,21 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
         self.predicted_v.resize(n, Vector::<T, D>::zeros());
         self.density_error.resize(n, T::zero());
         let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
-        // Pressures start from zero each step (Solenthaler & Pajarola). A warm start from the
-        // previous step's pressures integrates the lattice's rest-density offset (+0.08% at
-        // h = d in 2D) into an ever-growing uniform pressure that pushes the fluid apart.
-        pressures.par_iter_mut().for_each(|p| *p = T::zero());
-        self.pressure_acc.par_iter_mut().for_each(|a| *a = Vector::<T, D>::zeros());
+        // Start from `γ p` of the previous step (γ = 0: Solenthaler & Pajarola's cold start).
+        // A PCISPH pressure holds, besides the physical pressure, the correction that removed
+        // last step's density error within that step; carried over, that part overshoots, so
+        // a warm start (IISPH uses γ = ½) saves iterations in fast flows (27 -> 16 per step on
+        // the 20k dam break) but feeds energy into a column at rest. γ = 1 would also
+        // integrate the lattice's rest-density offset (+0.08% at h = d in 2D) without bound.
+        let gamma = pb.warm_start;
+        pressures.par_iter_mut().zip(p_over_rho2.par_iter_mut()).for_each(|(p, q)| {
+            *p *= gamma;
+            *q = *p * inv_rho0_sq;
+        });
+        {
+            let q: &[T] = p_over_rho2;
+            pb.nb.par_map(&mut self.pressure_acc, |i, nbr| pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
+        }
         let mut iterations = 0;
         let mut max_err = T::zero();
         while iterations < pb.max_iterations {

@@ -352,7 +352,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
             }
-            SolverKind::Pcisph { eta, min_iterations, max_iterations } => {
+            SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start } => {
                 self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
                     nb: &self.nb,
@@ -366,6 +366,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     dt,
                     delta: pcisph::delta(&self.kernel, self.params.spacing, self.fluid.mass, rho0, dt),
                     eta: real(eta),
+                    warm_start: real(warm_start),
                     min_iterations,
                     max_iterations,
                 };
