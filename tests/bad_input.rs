@@ -137,6 +137,16 @@ fn cli_reports_errors_in_one_line() {
     }
     assert_eq!(v["steps"], 3);
     assert_eq!(v["fluid_particles"], 100);
+    // Flags override the scene.
+    let (code, out, err) = cli(&["run", good.to_str().unwrap(), "--json", "--steps", "2", "--solver", "pcisph", "--boundary", "multi"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim().lines().last().unwrap()).unwrap();
+    assert_eq!(v["solver"], "pcisph");
+    assert_eq!(v["boundary"], "multi");
+    assert_eq!(v["steps"], 2);
+    let (code, _, err) = cli(&["run", good.to_str().unwrap(), "--boundary", "triple"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("triple"), "{err}");
     let (code, _, err) = cli(&["run", good.to_str().unwrap(), "--time=-1"]);
     assert_ne!(code, 0);
     assert!(err.contains("--time"), "{err}");

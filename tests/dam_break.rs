@@ -6,12 +6,16 @@ use splashdown::core::Simulation;
 
 /// Front positions Z = x_front / a at the experiment's T = t √(2g/a), for `solver`.
 fn front_history(solver: &str) -> (Vec<(f64, f64, f64)>, usize, usize) {
+    front_history_in::<f64>(solver)
+}
+
+fn front_history_in<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64, f64)>, usize, usize) {
     let mut scene = common::scene("dam_break_2d");
     scene.solver = solver.into();
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
     let d = scene.spacing;
     let data = common::read_csv2("dam_break_martin_moyce_1952_n2_2.csv");
-    let mut sim: Simulation<f64, 2> = scene.build().unwrap();
+    let mut sim: Simulation<T, 2> = scene.build().unwrap();
     let scale = (2.0 * 9.81 / a).sqrt();
     let mut out = Vec::new();
     let (mut escaped, mut penetrating) = (0, 0);
@@ -21,7 +25,7 @@ fn front_history(solver: &str) -> (Vec<(f64, f64, f64)>, usize, usize) {
             penetrating = penetrating.max(s.stats().penetrating_particles);
         });
         // The front is the leading particle's outer edge (half a spacing past its centre).
-        let front = sim.fluid().positions.iter().map(|x| x[0]).fold(f64::MIN, f64::max) + 0.5 * d;
+        let front = sim.fluid().positions.iter().map(|x| splashdown::core::to_f64(x[0])).fold(f64::MIN, f64::max) + 0.5 * d;
         out.push((t_exp, z_exp, front / a));
     }
     (out, escaped, penetrating)
@@ -55,4 +59,18 @@ fn dam_break_front_wcsph() {
 #[test]
 fn dam_break_front_pcisph() {
     check("pcisph");
+}
+
+/// Single precision follows double precision: the same scene in f32 gives the same front
+/// within 2% of the travelled distance at every tabulated time (f32 round-off over 5,000
+/// steps perturbs individual particles, not the bulk flow).
+#[test]
+fn dam_break_f32_matches_f64() {
+    let (h64, ..) = front_history_in::<f64>("wcsph");
+    let (h32, escaped, _) = front_history_in::<f32>("wcsph");
+    for ((t, _, z64), (_, _, z32)) in h64.iter().zip(&h32) {
+        println!("T = {t:.2}: Z f64 {z64:.3}  f32 {z32:.3}");
+        assert!((z32 - z64).abs() < 0.02 * z64, "T = {t}: f32 {z32} vs f64 {z64}");
+    }
+    assert_eq!(escaped, 0);
 }
