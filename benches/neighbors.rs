@@ -13,9 +13,14 @@ fn search<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
         let x = lattice_block(&Vector::<f64, D>::zeros(), &Vector::<f64, D>::repeat(side * d), d);
         let kernel = CubicSpline::<f64, D>::new(d);
         let mut nb = NeighborSearch::<f64, D>::default();
-        nb.index_boundary(&[], &kernel);
         group.throughput(Throughput::Elements(x.len() as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(x.len()), &x, |b, x| b.iter(|| nb.update(x, &[], &kernel)));
+        // Full grid search every call (no skin), and pairs from reused candidate lists
+        // (skin 0.3 d, particles unmoved: the steps between two list rebuilds).
+        for (label, skin) in [("grid", 0.0), ("lists", 0.3 * d)] {
+            nb.index_boundary(&[], &kernel, skin);
+            nb.update(&x, &[], &kernel, skin);
+            group.bench_with_input(BenchmarkId::new(label, x.len()), &x, |b, x| b.iter(|| nb.update(x, &[], &kernel, skin)));
+        }
     }
     group.finish();
 }

@@ -183,6 +183,10 @@ pub struct Scene {
     /// Steps between Z-order reorderings.
     #[serde(default = "default_f64::<10>")]
     pub reorder_interval: f64,
+    /// Verlet skin of the neighbour lists, in spacings (0: search every step); default
+    /// 0.3 for WCSPH, 0 for PCISPH.
+    #[serde(default)]
+    pub neighbor_skin: Option<f64>,
     /// Memory limit in MiB (default: the machine's available memory).
     #[serde(default)]
     pub memory_limit_mib: Option<u64>,
@@ -330,6 +334,7 @@ impl Scene {
             p.force_cfl = r(self.time_step.force);
             p.max_dt = r(self.time_step.max_dt);
             p.reorder_interval = self.reorder_interval as u32;
+            p.neighbor_skin = self.neighbor_skin.map(r);
             p.memory_limit_bytes = self.memory_limit_mib.map(|m| m << 20).or_else(available_memory);
         }
         for f in &self.fluid {

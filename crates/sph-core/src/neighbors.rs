@@ -101,10 +101,35 @@ pub struct Neighbors<'a, T: Real, const D: usize> {
     pub boundary: PairSlice<'a, T, D>,
 }
 
+/// Candidate lists (Verlet lists) of a block: indices within `support + skin`.
+#[derive(Clone, Debug, Default)]
+struct CandidateBlock {
+    offsets: Vec<u32>,
+    index: Vec<u32>,
+}
+
+impl CandidateBlock {
+    fn clear(&mut self) {
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.index.clear();
+    }
+
+    fn close_row(&mut self) {
+        self.offsets.push(self.index.len() as u32);
+    }
+
+    fn row(&self, li: usize) -> &[u32] {
+        &self.index[self.offsets[li] as usize..self.offsets[li + 1] as usize]
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 struct Chunk<T: Real, const D: usize> {
     fluid: PairBlock<T, D>,
     boundary: PairBlock<T, D>,
+    fluid_candidates: CandidateBlock,
+    boundary_candidates: CandidateBlock,
 }
 
 /// Grids over fluid and boundary particles and the pair lists of the current step.
@@ -118,20 +143,82 @@ pub struct NeighborSearch<T: Real, const D: usize> {
     boundary_cell_nbrs: Vec<u32>,
     chunks: Vec<Chunk<T, D>>,
     n_fluid: usize,
+    /// Fluid positions when the candidate lists were built.
+    built_at: Vec<Vector<T, D>>,
+    boundary_moved: bool,
 }
 
 impl<T: Real, const D: usize> NeighborSearch<T, D> {
     const STENCIL: usize = if D == 2 { 9 } else { 27 };
 
     /// Indexes the boundary particles (call once for static walls, again when bodies move).
-    pub fn index_boundary(&mut self, boundary: &[Vector<T, D>], kernel: &CubicSpline<T, D>) {
-        self.boundary_grid.rebuild(boundary, crate::to_f64(kernel.support()));
+    pub fn index_boundary(&mut self, boundary: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
+        self.boundary_grid.rebuild(boundary, crate::to_f64(kernel.support() + skin));
+        self.boundary_moved = true;
     }
 
-    /// Rebuilds the fluid grid and all pairs for the fluid positions `x` and the boundary
-    /// positions `xb` (which must be those last passed to [`Self::index_boundary`]).
-    pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>) {
-        let cell = crate::to_f64(kernel.support());
+    /// True when the candidate lists must be rebuilt before the next [`Self::update`]: no
+    /// lists yet, boundaries moved, or some fluid particle moved more than `skin/2` since
+    /// they were built (two particles closing in then still cannot have crossed the skin).
+    pub fn rebuild_due(&self, x: &[Vector<T, D>], skin: T) -> bool {
+        if self.boundary_moved || self.built_at.len() != x.len() || skin <= T::zero() {
+            return true;
+        }
+        let limit = skin * skin * crate::real::<T>(0.25);
+        x.par_iter().zip(self.built_at.par_iter()).any(|(a, b)| (a - b).norm_squared() > limit)
+    }
+
+    /// Finds the pairs of this step for fluid positions `x` and boundary positions `xb`
+    /// (those last passed to [`Self::index_boundary`]). Candidate lists within
+    /// `support + skin` are rebuilt when [`Self::rebuild_due`]; between rebuilds only the
+    /// listed candidates are tested, so a step costs about the neighbours found, not the
+    /// 3^D cells around each particle.
+    pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
+        if self.rebuild_due(x, skin) {
+            self.build_candidates(x, xb, kernel.support() + skin);
+            self.built_at.clear();
+            self.built_at.extend_from_slice(x);
+            self.boundary_moved = false;
+        }
+        let r2max = kernel.support_sq();
+        let eps = T::default_epsilon() * kernel.h();
+        let pair = |r: Vector<T, D>, r2: T| {
+            let d = r2.sqrt();
+            let (w, dw) = kernel.w_and_dw_dr(d);
+            (w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() })
+        };
+        self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
+            ch.fluid.clear();
+            ch.boundary.clear();
+            let end = ((ci + 1) * CHUNK).min(x.len());
+            for (li, i) in (ci * CHUNK..end).enumerate() {
+                let xi = x[i];
+                for &j in ch.fluid_candidates.row(li) {
+                    let r = xi - x[j as usize];
+                    let r2 = r.norm_squared();
+                    if r2 < r2max {
+                        let (w, g) = pair(r, r2);
+                        ch.fluid.push(j, w, g);
+                    }
+                }
+                ch.fluid.close_row();
+                for &b in ch.boundary_candidates.row(li) {
+                    let r = xi - xb[b as usize];
+                    let r2 = r.norm_squared();
+                    if r2 < r2max {
+                        let (w, g) = pair(r, r2);
+                        ch.boundary.push(b, w, g);
+                    }
+                }
+                ch.boundary.close_row();
+            }
+        });
+    }
+
+    /// Rebuilds the fluid grid (cells `radius` wide) and every particle's candidates
+    /// within `radius`, fluid (self excluded) and boundary.
+    fn build_candidates(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], radius: T) {
+        let cell = crate::to_f64(radius);
         self.fluid_grid.rebuild(x, cell);
         self.n_fluid = x.len();
         let s = Self::STENCIL;
@@ -160,16 +247,10 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let n_chunks = x.len().div_ceil(CHUNK);
         self.chunks.resize_with(n_chunks, Default::default);
         let (fcn, bcn) = (&self.fluid_cell_nbrs, &self.boundary_cell_nbrs);
-        let r2max = kernel.support_sq();
-        let eps = T::default_epsilon() * kernel.h();
-        let pair = |r: Vector<T, D>, r2: T| {
-            let d = r2.sqrt();
-            let (w, dw) = kernel.w_and_dw_dr(d);
-            (w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() })
-        };
+        let r2max = radius * radius;
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
-            ch.fluid.clear();
-            ch.boundary.clear();
+            ch.fluid_candidates.clear();
+            ch.boundary_candidates.clear();
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
@@ -190,26 +271,20 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     }
                 }
                 for (xj, &j) in cand_x.iter().zip(&cand_j) {
-                    let r = xi - xj;
-                    let r2 = r.norm_squared();
-                    if r2 < r2max && j as usize != i {
-                        let (w, g) = pair(r, r2);
-                        ch.fluid.push(j, w, g);
+                    if (xi - xj).norm_squared() < r2max && j as usize != i {
+                        ch.fluid_candidates.index.push(j);
                     }
                 }
-                ch.fluid.close_row();
+                ch.fluid_candidates.close_row();
                 let c = c as usize;
                 for &nc in bcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                     for &b in bg.points_in(nc) {
-                        let r = xi - xb[b as usize];
-                        let r2 = r.norm_squared();
-                        if r2 < r2max {
-                            let (w, g) = pair(r, r2);
-                            ch.boundary.push(b, w, g);
+                        if (xi - xb[b as usize]).norm_squared() < r2max {
+                            ch.boundary_candidates.index.push(b);
                         }
                     }
                 }
-                ch.boundary.close_row();
+                ch.boundary_candidates.close_row();
             }
         });
     }
@@ -256,5 +331,53 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     /// Number of fluid particles the pairs were built for.
     pub fn n_fluid(&self) -> usize {
         self.n_fluid
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sorted_pairs(nb: &NeighborSearch<f64, 2>, n: usize) -> Vec<(usize, usize, bool)> {
+        let mut out = Vec::new();
+        for i in 0..n {
+            let nbr = nb.of(i);
+            out.extend(nbr.fluid.index.iter().map(|&j| (i, j as usize, false)));
+            out.extend(nbr.boundary.index.iter().map(|&b| (i, b as usize, true)));
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// Reused candidate lists give exactly the pairs of a fresh search, also after the
+    /// particles moved (less than half the skin), and are rebuilt once one moved further.
+    #[test]
+    fn verlet_lists_match_fresh_search() {
+        let kernel = CubicSpline::<f64, 2>::new(0.01);
+        let mut seed = 7u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut x: Vec<Vector<f64, 2>> = (0..3000).map(|_| Vector::<f64, 2>::new(rnd() * 0.5, rnd() * 0.5)).collect();
+        let xb: Vec<Vector<f64, 2>> = (0..100).map(|k| Vector::<f64, 2>::new(k as f64 * 0.005, -0.005)).collect();
+        let skin = 0.003;
+        let mut lists = NeighborSearch::<f64, 2>::default();
+        lists.index_boundary(&xb, &kernel, skin);
+        lists.update(&x, &xb, &kernel, skin);
+        for round in 0..3 {
+            for p in x.iter_mut() {
+                *p += Vector::<f64, 2>::new(rnd() - 0.5, rnd() - 0.5) * (0.5 * skin);
+            }
+            let due = lists.rebuild_due(&x, skin);
+            lists.update(&x, &xb, &kernel, skin);
+            let mut fresh = NeighborSearch::<f64, 2>::default();
+            fresh.index_boundary(&xb, &kernel, 0.0);
+            fresh.update(&x, &xb, &kernel, 0.0);
+            assert_eq!(sorted_pairs(&lists, x.len()), sorted_pairs(&fresh, x.len()), "round {round}, rebuilt: {due}");
+        }
+        // Moving one particle beyond half the skin forces a rebuild.
+        x[0] += Vector::<f64, 2>::new(0.6 * skin, 0.0);
+        assert!(lists.rebuild_due(&x, skin));
     }
 }

@@ -70,8 +70,12 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub force_cfl: T,
     /// Upper bound on `Δt` (s).
     pub max_dt: T,
-    /// Steps between Z-order reorderings of the fluid arrays.
+    /// Steps between Z-order reorderings of the fluid arrays (at the next list rebuild).
     pub reorder_interval: u32,
+    /// Verlet skin of the neighbour candidate lists, in spacings: lists hold candidates
+    /// within `2h + skin·d` and are rebuilt once a particle has moved `skin·d/2`. 0 searches
+    /// the grid every step. `None` picks per solver ([`Self::skin`]).
+    pub neighbor_skin: Option<T>,
     /// Refuse to build scenes estimated to need more than this many bytes.
     pub memory_limit_bytes: Option<u64>,
 }
@@ -97,6 +101,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             force_cfl: crate::real(0.25),
             max_dt: crate::real(0.005),
             reorder_interval: 10,
+            neighbor_skin: None,
             memory_limit_bytes: None,
         }
     }
@@ -113,6 +118,18 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             return self.gravity;
         }
         self.gravity * crate::real::<T>(0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos()))
+    }
+
+    /// The Verlet skin in metres. By default 0.3 d for WCSPH, whose small steps move
+    /// particles a few hundredths of a spacing, so one list serves several steps (1.5x fewer
+    /// instructions per step on the 20k dam break); 0 for PCISPH, whose steps are long
+    /// enough that lists would be rebuilt every step anyway.
+    pub fn skin(&self) -> T {
+        let ratio = self.neighbor_skin.unwrap_or_else(|| match self.solver {
+            SolverKind::Wcsph => crate::real(0.3),
+            SolverKind::Pcisph { .. } => T::zero(),
+        });
+        ratio * self.spacing
     }
 
     /// Fluid particle mass `ρ0 d^D`.
@@ -161,6 +178,10 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                     "must be >= 1 and >= pcisph.min_iterations",
                 ));
             }
+        }
+        let skin = to_f64(self.skin());
+        if !(skin.is_finite() && skin >= 0.0) {
+            return Err(SphError::param("neighbor_skin", skin, "must be finite and >= 0"));
         }
         if self.reorder_interval == 0 {
             return Err(SphError::param("reorder_interval", 0, "must be >= 1"));

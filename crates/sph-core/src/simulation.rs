@@ -252,6 +252,7 @@ pub struct Simulation<T: Real, const D: usize> {
     pcisph: PcisphState<T, D>,
     time: f64,
     steps: u64,
+    reordered_at: u64,
     stats: StepStats,
 }
 
@@ -273,7 +274,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let kernel = CubicSpline::new(params.h());
         let viscosity = Viscosity::new(params.viscosity_alpha, params.h(), params.sound_speed, params.rest_density);
         let mut nb = NeighborSearch::default();
-        nb.index_boundary(&boundary.positions, &kernel);
+        let skin = params.skin();
+        nb.index_boundary(&boundary.positions, &kernel, skin);
         let all: Vec<u32> = (0..boundary.len() as u32).collect();
         boundary.compute_volumes(&all, params.boundary_model, &nb.boundary_grid, &kernel, params.rest_density, params.spacing);
         let margin = kernel.support() + kernel.support();
@@ -295,6 +297,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             pcisph: PcisphState::default(),
             time: 0.0,
             steps: 0,
+            reordered_at: 0,
             stats: StepStats::default(),
         };
         sim.refresh();
@@ -304,13 +307,16 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Reorders (when due), finds neighbours, activates boundary particles (eq. 26) and
     /// evaluates densities (eq. 15) for the current positions. [`Self::step`] calls it.
     pub fn refresh(&mut self) {
-        if self.steps % self.params.reorder_interval as u64 == 0 {
-            self.nb.fluid_grid.rebuild(&self.fluid.positions, to_f64(self.kernel.support()));
+        let skin = self.params.skin();
+        // Reorder only when the candidate lists are rebuilt anyway (indices change).
+        if self.steps >= self.reordered_at + self.params.reorder_interval as u64 && self.nb.rebuild_due(&self.fluid.positions, skin) {
+            self.nb.fluid_grid.rebuild(&self.fluid.positions, to_f64(self.kernel.support() + skin));
             let order = std::mem::take(&mut self.nb.fluid_grid.order);
             self.fluid.reorder(&order);
             self.nb.fluid_grid.order = order;
+            self.reordered_at = self.steps;
         }
-        self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel);
+        self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel, skin);
         let mut active = Vec::new();
         self.nb.for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
         active.sort_unstable();
