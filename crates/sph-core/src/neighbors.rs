@@ -182,35 +182,27 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         }
         let r2max = kernel.support_sq();
         let eps = T::default_epsilon() * kernel.h();
-        let pair = |r: Vector<T, D>, r2: T| {
-            let d = r2.sqrt();
-            let (w, dw) = kernel.w_and_dw_dr(d);
-            (w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() })
+        // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
+        // appends its pairs with their kernel values as one row of `out`.
+        let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], out: &mut PairBlock<T, D>| {
+            for &j in js {
+                let r = xi - xs[j as usize];
+                let r2 = r.norm_squared();
+                if r2 < r2max {
+                    let d = r2.sqrt();
+                    let (w, dw) = kernel.w_and_dw_dr(d);
+                    out.push(j, w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() });
+                }
+            }
+            out.close_row();
         };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid.clear();
             ch.boundary.clear();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for (li, i) in (ci * CHUNK..end).enumerate() {
-                let xi = x[i];
-                for &j in ch.fluid_candidates.row(li) {
-                    let r = xi - x[j as usize];
-                    let r2 = r.norm_squared();
-                    if r2 < r2max {
-                        let (w, g) = pair(r, r2);
-                        ch.fluid.push(j, w, g);
-                    }
-                }
-                ch.fluid.close_row();
-                for &b in ch.boundary_candidates.row(li) {
-                    let r = xi - xb[b as usize];
-                    let r2 = r.norm_squared();
-                    if r2 < r2max {
-                        let (w, g) = pair(r, r2);
-                        ch.boundary.push(b, w, g);
-                    }
-                }
-                ch.boundary.close_row();
+                row(&x[i], ch.fluid_candidates.row(li), x, &mut ch.fluid);
+                row(&x[i], ch.boundary_candidates.row(li), xb, &mut ch.boundary);
             }
         });
     }
