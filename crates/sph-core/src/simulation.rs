@@ -224,13 +224,14 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
 }
 
 /// Estimated peak memory (bytes) for `n_fluid` and `n_boundary` particles: per-particle
-/// fields and grid entries plus the stored pairs (neighbours per particle from the kernel
-/// support volume at spacing `d`, with a 30% margin).
+/// fields and grid entries plus the stored pairs and candidate lists (neighbours per
+/// particle from the kernel support volume at spacing `d`, with a 30% margin).
 pub fn memory_estimate<T: Real, const D: usize>(n_fluid: usize, n_boundary: usize, smoothing_ratio: f64) -> u64 {
     let t = T::BYTES as f64;
     let r = 2.0 * smoothing_ratio;
     let neighbours = if D == 2 { std::f64::consts::PI * r * r } else { 4.0 / 3.0 * std::f64::consts::PI * r * r * r };
-    let per_pair = 4.0 + t + D as f64 * t;
+    // Index, W and ∇W per pair, plus the candidate-list index (lists reach 1.5x as far out).
+    let per_pair = 4.0 + t + D as f64 * t + 1.5 * 4.0;
     let per_fluid = (7.0 * D as f64 + 5.0) * t + 32.0 + 1.3 * (neighbours + 2.0) * per_pair;
     let per_boundary = (3.0 * D as f64 + 2.0) * t + 24.0;
     (n_fluid as f64 * per_fluid + n_boundary as f64 * per_boundary) as u64
