@@ -96,6 +96,24 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
         }
     }
 
+    /// `W` and `∇_i W` for `r = x_i − x_j` with `|r|² = r2 < (2h)²`, in one evaluation.
+    #[inline(always)]
+    pub fn w_and_grad(&self, r: &Vector<T, D>, r2: T) -> (T, Vector<T, D>) {
+        let d = r2.sqrt();
+        let (w, dw) = self.w_and_dw_dr(d);
+        (w, self.radial(r, d, dw))
+    }
+
+    /// `r · (dW/dr)/|r|`, zero at `r = 0` (the only place the direction is undefined).
+    #[inline(always)]
+    fn radial(&self, r: &Vector<T, D>, d: T, dw: T) -> Vector<T, D> {
+        if d <= T::default_epsilon() * self.h {
+            Vector::<T, D>::zeros()
+        } else {
+            r * (dw / d)
+        }
+    }
+
     /// `W(r)` for the separation vector `r = x_i − x_j`.
     #[inline(always)]
     pub fn w(&self, r: &Vector<T, D>) -> T {
@@ -112,9 +130,6 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
     /// `∇W` when the distance `|r|` is already known.
     #[inline(always)]
     pub fn grad_w_with_distance(&self, r: &Vector<T, D>, d: T) -> Vector<T, D> {
-        if d <= T::default_epsilon() * self.h {
-            return Vector::<T, D>::zeros();
-        }
-        r * (self.dw_dr(d) / d)
+        self.radial(r, d, self.dw_dr(d))
     }
 }

@@ -181,7 +181,6 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             self.boundary_moved = false;
         }
         let r2max = kernel.support_sq();
-        let eps = T::default_epsilon() * kernel.h();
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
         // appends its pairs with their kernel values as one row of `out`.
         let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], out: &mut PairBlock<T, D>| {
@@ -189,9 +188,8 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 let r = xi - xs[j as usize];
                 let r2 = r.norm_squared();
                 if r2 < r2max {
-                    let d = r2.sqrt();
-                    let (w, dw) = kernel.w_and_dw_dr(d);
-                    out.push(j, w, if d > eps { r * (dw / d) } else { Vector::<T, D>::zeros() });
+                    let (w, g) = kernel.w_and_grad(&r, r2);
+                    out.push(j, w, g);
                 }
             }
             out.close_row();

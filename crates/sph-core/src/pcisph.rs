@@ -26,9 +26,9 @@ pub struct PcisphState<T: Real, const D: usize> {
     density_error: Vec<T>,
 }
 
-/// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² (|Σ∇W|² + Σ|∇W|²))`, evaluated on a
-/// prototype particle with a filled lattice neighbourhood at spacing `d`.
-pub fn delta<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T, mass: T, rest_density: T, dt: T) -> T {
+/// `|Σ_j ∇W_ij|² + Σ_j |∇W_ij|²` for a prototype particle with a filled lattice
+/// neighbourhood at spacing `d`: the step-independent part of the PCISPH factor.
+pub fn prototype_sum<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) -> T {
     let reach = (crate::to_f64(kernel.support() / d).ceil()) as i64;
     let side = (2 * reach + 1) as usize;
     let mut sum = Vector::<T, D>::zeros();
@@ -43,8 +43,13 @@ pub fn delta<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T, mass: T,
         sum += g;
         sum_sq += g.norm_squared();
     }
+    sum.norm_squared() + sum_sq
+}
+
+/// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² S)`, `S` from [`prototype_sum`].
+pub fn delta<T: Real>(prototype_sum: T, mass: T, rest_density: T, dt: T) -> T {
     let beta = real::<T>(2.0) * (mass * dt / rest_density).powi(2);
-    T::one() / (beta * (sum.norm_squared() + sum_sq))
+    T::one() / (beta * prototype_sum)
 }
 
 /// Outcome of one pressure solve.

@@ -251,6 +251,7 @@ pub struct Simulation<T: Real, const D: usize> {
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T, D>,
+    pcisph_prototype: T,
     time: f64,
     steps: u64,
     reordered_at: u64,
@@ -284,6 +285,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             (lo.map(|v| v - margin), hi.map(|v| v + margin))
         });
         let n = fluid.len();
+        let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
             kernel,
@@ -296,6 +298,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             p_over_rho2: vec![T::zero(); n],
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
+            pcisph_prototype,
             time: 0.0,
             steps: 0,
             reordered_at: 0,
@@ -371,7 +374,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     mass: self.fluid.mass,
                     rest_density: rho0,
                     dt,
-                    delta: pcisph::delta(&self.kernel, self.params.spacing, self.fluid.mass, rho0, dt),
+                    delta: pcisph::delta(self.pcisph_prototype, self.fluid.mass, rho0, dt),
                     eta: real(eta),
                     warm_start: real(warm_start),
                     min_iterations,
