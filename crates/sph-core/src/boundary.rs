@@ -80,6 +80,23 @@ pub struct BoundaryParticles<T: Real, const D: usize> {
     pub sets: Vec<BoundarySetInfo>,
     active: Vec<bool>,
     active_list: Vec<u32>,
+    /// Bounding box of each set's particles.
+    bounds: Vec<(Vector<T, D>, Vector<T, D>)>,
+    /// Particles whose support reached another set at the last volume update.
+    contacts: Vec<u32>,
+}
+
+fn bounding_box<T: Real, const D: usize>(points: &[Vector<T, D>]) -> (Vector<T, D>, Vector<T, D>) {
+    let first = points.first().copied().unwrap_or_else(Vector::<T, D>::zeros);
+    points.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+}
+
+fn inflate<T: Real, const D: usize>((lo, hi): (Vector<T, D>, Vector<T, D>), r: T) -> (Vector<T, D>, Vector<T, D>) {
+    (lo.map(|v| v - r), hi.map(|v| v + r))
+}
+
+fn inside<T: Real, const D: usize>(x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)) -> bool {
+    (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a])
 }
 
 impl<T: Real, const D: usize> BoundaryParticles<T, D> {
@@ -93,6 +110,7 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
         self.masses.extend(std::iter::repeat_n(T::zero(), n));
         self.forces.extend(std::iter::repeat_n(Vector::<T, D>::zeros(), n));
         self.active.extend(std::iter::repeat_n(false, n));
+        self.bounds.push(bounding_box(&self.positions[start..]));
         self.sets.push(BoundarySetInfo { name: name.into(), range: start..start + n, is_static });
         self.sets.len() - 1
     }
@@ -150,6 +168,78 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
             self.volumes[b as usize] = v;
             self.masses[b as usize] = rest_density * v;
         }
+    }
+
+    /// Places the particles of set `set` at `positions` with `velocities` (same length as the
+    /// set, checked by the caller) and updates its bounding box.
+    pub(crate) fn move_set(&mut self, set: usize, positions: &[Vector<T, D>], velocities: &[Vector<T, D>]) {
+        let r = self.sets[set].range.clone();
+        self.positions[r.clone()].copy_from_slice(positions);
+        self.velocities[r].copy_from_slice(velocities);
+        self.bounds[set] = bounding_box(positions);
+    }
+
+    /// Recomputes `V_b` (eq. 14) only where a boundary neighbourhood across sets can have
+    /// changed after the sets `moved` moved rigidly: a rigid motion leaves a set's own
+    /// neighbourhoods intact, so only particles within the support of another set's
+    /// bounding box need it, plus those that were in such contact last time (to restore
+    /// their own-set value). Cost is proportional to those particles, and nothing happens
+    /// for models whose volumes are constant.
+    pub(crate) fn update_contact_volumes(
+        &mut self,
+        moved: &[usize],
+        model: BoundaryModel,
+        grid: &CellGrid<D>,
+        kernel: &CubicSpline<T, D>,
+        rest_density: T,
+        spacing: T,
+    ) {
+        if model != BoundaryModel::Single || moved.is_empty() {
+            return;
+        }
+        let r = kernel.support();
+        // The grid may index positions up to skin/2 old: widen grid queries by its slack.
+        let slack = crate::real::<T>(grid.cell_size()) - r;
+        let mut candidates = std::mem::take(&mut self.contacts);
+        let previous = candidates.len();
+        for &a in moved {
+            let near_a = inflate(self.bounds[a], r);
+            for (b, info) in self.sets.iter().enumerate() {
+                let near_b = inflate(self.bounds[b], r);
+                if b == a || !(0..D).all(|k| near_b.0[k] <= self.bounds[a].1[k] && near_b.1[k] >= self.bounds[a].0[k]) {
+                    continue;
+                }
+                let ra = self.sets[a].range.clone();
+                candidates.extend(ra.filter(|&p| inside(&self.positions[p], &near_b)).map(|p| p as u32));
+                let query = inflate(near_a, slack);
+                grid.for_each_point_near_box(&query.0, &query.1, |p| {
+                    if info.range.contains(&(p as usize)) && inside(&self.positions[p as usize], &near_a) {
+                        candidates.push(p);
+                    }
+                });
+            }
+        }
+        let mut fresh = candidates.split_off(previous);
+        fresh.sort_unstable();
+        fresh.dedup();
+        candidates.extend_from_slice(&fresh);
+        candidates.sort_unstable();
+        candidates.dedup();
+        self.compute_volumes(&candidates, model, grid, kernel, rest_density, spacing);
+        self.contacts = fresh;
+    }
+
+    /// Particles whose volume depended on another set at the last update.
+    pub fn contacts(&self) -> &[u32] {
+        &self.contacts
+    }
+
+    /// Active particles of set `set` (eq. 26), a sub-slice of [`Self::active`].
+    pub fn active_in(&self, set: usize) -> &[u32] {
+        let r = &self.sets[set].range;
+        let lo = self.active_list.partition_point(|&b| (b as usize) < r.start);
+        let hi = self.active_list.partition_point(|&b| (b as usize) < r.end);
+        &self.active_list[lo..hi]
     }
 
     /// Marks active exactly the particles in `list` (those with a fluid neighbour, eq. 26),

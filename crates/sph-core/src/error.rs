@@ -13,7 +13,7 @@ pub enum SphError {
         /// The offending value, formatted.
         value: String,
         /// What the valid range is.
-        reason: &'static str,
+        reason: String,
     },
     /// The scene holds no fluid particle.
     #[error("the scene has no fluid particles (every fluid block is empty or absent)")]
@@ -54,7 +54,8 @@ pub enum SphError {
 }
 
 impl SphError {
-    pub(crate) fn param(name: &'static str, value: impl std::fmt::Display, reason: &'static str) -> Self {
-        SphError::InvalidParameter { name, value: value.to_string(), reason }
+    /// An [`SphError::InvalidParameter`].
+    pub fn param(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        SphError::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
     }
 }

@@ -50,7 +50,8 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         self.positions.is_empty()
     }
 
-    /// Permutes every per-particle array so that particle `k` becomes the old `order[k]`.
+    /// Permutes every per-particle array so that particle `k` becomes the old `order[k]`
+    /// (`order` may also be a subset: the particles not in it are dropped).
     pub fn reorder(&mut self, order: &[u32]) {
         fn permute<X: Copy>(v: &mut Vec<X>, order: &[u32]) {
             let p: Vec<X> = order.iter().map(|&i| v[i as usize]).collect();

@@ -173,6 +173,46 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
+    /// Calls `f` with every point index in the cells overlapping the box `[lo, hi]`
+    /// (a superset of the points inside it; callers test distances).
+    pub fn for_each_point_near_box<T: Real>(&self, lo: &Vector<T, D>, hi: &Vector<T, D>, mut f: impl FnMut(u32)) {
+        if self.cells.is_empty() {
+            return;
+        }
+        let inv = 1.0 / self.cell_size;
+        let (a, b) = (cell_coord(lo, inv), cell_coord(hi, inv));
+        let span: f64 = (0..D).map(|k| (b[k] - a[k] + 1).max(0) as f64).product();
+        let in_range = |c: &[i64; D]| (0..D).all(|k| c[k] >= a[k] && c[k] <= b[k]);
+        if span > self.cells.len() as f64 {
+            // A box larger than the occupied grid: scan the non-empty cells instead.
+            for (ci, cell) in self.cells.iter().enumerate() {
+                if in_range(&cell.coord) {
+                    self.points_in(ci as u32).iter().for_each(|&p| f(p));
+                }
+            }
+            return;
+        }
+        let mut c = a;
+        loop {
+            if let Some(ci) = self.find(&c) {
+                self.points_in(ci).iter().for_each(|&p| f(p));
+            }
+            // Odometer increment over the coordinate box.
+            let mut k = 0;
+            while k < D {
+                c[k] += 1;
+                if c[k] <= b[k] {
+                    break;
+                }
+                c[k] = a[k];
+                k += 1;
+            }
+            if k == D {
+                return;
+            }
+        }
+    }
+
     /// Point indices in cell `c`.
     #[inline]
     pub fn points_in(&self, c: u32) -> &[u32] {

@@ -137,35 +137,60 @@ struct Chunk<T: Real, const D: usize> {
 pub struct NeighborSearch<T: Real, const D: usize> {
     /// Grid over fluid particles, rebuilt every step.
     pub fluid_grid: CellGrid<D>,
-    /// Grid over boundary particles, rebuilt only when boundaries move.
-    pub boundary_grid: CellGrid<D>,
+    /// Grid over boundary particles, rebuilt only when boundaries moved.
+    boundary_grid: CellGrid<D>,
     fluid_cell_nbrs: Vec<u32>,
     boundary_cell_nbrs: Vec<u32>,
     chunks: Vec<Chunk<T, D>>,
     n_fluid: usize,
     /// Fluid positions when the candidate lists were built.
     built_at: Vec<Vector<T, D>>,
-    boundary_moved: bool,
+    /// Boundary positions when the boundary grid was built.
+    boundary_built_at: Vec<Vector<T, D>>,
+    /// Lists must be rebuilt whatever the displacements (new boundary index).
+    lists_stale: bool,
+    /// Some boundary set moved since the boundary grid was built.
+    boundary_moving: bool,
 }
 
 impl<T: Real, const D: usize> NeighborSearch<T, D> {
     const STENCIL: usize = if D == 2 { 9 } else { 27 };
 
-    /// Indexes the boundary particles (call once for static walls, again when bodies move).
+    /// Indexes the boundary particles at positions `boundary` (once for static walls; moving
+    /// sets are re-indexed by [`Self::update`] when they moved far enough).
     pub fn index_boundary(&mut self, boundary: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
         self.boundary_grid.rebuild(boundary, crate::to_f64(kernel.support() + skin));
-        self.boundary_moved = true;
+        self.boundary_built_at.clear();
+        self.boundary_built_at.extend_from_slice(boundary);
+        self.lists_stale = true;
+        self.boundary_moving = false;
+    }
+
+    /// Notes that boundary particles moved (a rigid body's set was repositioned). The grid
+    /// and lists are rebuilt once some boundary particle moved more than `skin/2`.
+    pub fn boundary_moved(&mut self) {
+        self.boundary_moving = true;
     }
 
     /// True when the candidate lists must be rebuilt before the next [`Self::update`]: no
-    /// lists yet, boundaries moved, or some fluid particle moved more than `skin/2` since
-    /// they were built (two particles closing in then still cannot have crossed the skin).
-    pub fn rebuild_due(&self, x: &[Vector<T, D>], skin: T) -> bool {
-        if self.boundary_moved || self.built_at.len() != x.len() || skin <= T::zero() {
+    /// lists yet, or some fluid or boundary particle moved more than `skin/2` since they
+    /// were built (two particles closing in then still cannot have crossed the skin).
+    pub fn rebuild_due(&self, x: &[Vector<T, D>], xb: &[Vector<T, D>], skin: T) -> bool {
+        if self.lists_stale || self.built_at.len() != x.len() || skin <= T::zero() {
             return true;
         }
         let limit = skin * skin * crate::real::<T>(0.25);
-        x.par_iter().zip(self.built_at.par_iter()).any(|(a, b)| (a - b).norm_squared() > limit)
+        let moved = |now: &[Vector<T, D>], then: &[Vector<T, D>]| {
+            now.par_iter().zip(then.par_iter()).any(|(a, b)| (a - b).norm_squared() > limit)
+        };
+        moved(x, &self.built_at) || (self.boundary_moving && moved(xb, &self.boundary_built_at))
+    }
+
+    /// The grid over boundary particles. After [`Self::update`] it indexes positions within
+    /// `skin/2` of the current ones and its cells are `support + skin` wide, so a 3^D cell
+    /// query around a current position finds every boundary particle within the support.
+    pub fn boundary_grid(&self) -> &CellGrid<D> {
+        &self.boundary_grid
     }
 
     /// Finds the pairs of this step for fluid positions `x` and boundary positions `xb`
@@ -174,11 +199,14 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     /// listed candidates are tested, so a step costs about the neighbours found, not the
     /// 3^D cells around each particle.
     pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
-        if self.rebuild_due(x, skin) {
+        if self.rebuild_due(x, xb, skin) {
+            if self.boundary_moving {
+                self.index_boundary(xb, kernel, skin);
+            }
             self.build_candidates(x, xb, kernel.support() + skin);
             self.built_at.clear();
             self.built_at.extend_from_slice(x);
-            self.boundary_moved = false;
+            self.lists_stale = false;
         }
         let r2max = kernel.support_sq();
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
@@ -359,7 +387,7 @@ mod tests {
             for p in x.iter_mut() {
                 *p += Vector::<f64, 2>::new(rnd() - 0.5, rnd() - 0.5) * (0.5 * skin);
             }
-            let due = lists.rebuild_due(&x, skin);
+            let due = lists.rebuild_due(&x, &xb, skin);
             lists.update(&x, &xb, &kernel, skin);
             let mut fresh = NeighborSearch::<f64, 2>::default();
             fresh.index_boundary(&xb, &kernel, 0.0);
@@ -368,6 +396,6 @@ mod tests {
         }
         // Moving one particle beyond half the skin forces a rebuild.
         x[0] += Vector::<f64, 2>::new(0.6 * skin, 0.0);
-        assert!(lists.rebuild_due(&x, skin));
+        assert!(lists.rebuild_due(&x, &xb, skin));
     }
 }

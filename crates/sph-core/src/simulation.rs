@@ -24,7 +24,7 @@ pub struct SimulationBuilder<T: Real, const D: usize> {
     blocks: Vec<(Vector<T, D>, Vector<T, D>, Vector<T, D>)>,
     particles: Vec<(Vector<T, D>, Vector<T, D>)>,
     containers: Vec<(Vector<T, D>, Vector<T, D>, bool)>,
-    static_sets: Vec<(String, Vec<Vector<T, D>>)>,
+    sets: Vec<(String, Vec<Vector<T, D>>, bool)>,
 }
 
 impl<T: Real, const D: usize> SimulationBuilder<T, D> {
@@ -37,7 +37,7 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             blocks: Vec::new(),
             particles: Vec::new(),
             containers: Vec::new(),
-            static_sets: Vec::new(),
+            sets: Vec::new(),
         }
     }
 
@@ -120,8 +120,27 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
 
     /// A static boundary set from sampled points (weighted by the boundary model).
     pub fn static_boundary(mut self, name: impl Into<String>, points: Vec<Vector<T, D>>) -> Self {
-        self.static_sets.push((name.into(), points));
+        self.sets.push((name.into(), points, true));
         self
+    }
+
+    /// A boundary set that moves (the samples of a rigid body, at their initial world
+    /// positions); move it each step with [`Simulation::move_boundary_set`]. Sets are
+    /// numbered in the order added, after one set per container.
+    pub fn moving_boundary(mut self, name: impl Into<String>, points: Vec<Vector<T, D>>) -> Self {
+        self.sets.push((name.into(), points, false));
+        self
+    }
+
+    /// Number of containers added so far (each becomes one boundary set, numbered first).
+    pub fn container_count(&self) -> usize {
+        self.containers.len()
+    }
+
+    /// Number of boundary sets added so far with [`Self::static_boundary`] and
+    /// [`Self::moving_boundary`] (numbered after the containers, in order).
+    pub fn boundary_set_count(&self) -> usize {
+        self.sets.len()
     }
 
     /// Checks everything and builds the simulation.
@@ -167,7 +186,7 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
                 2.0 * area * layers
             })
             .sum::<f64>()
-            + self.static_sets.iter().map(|s| s.1.len() as f64).sum::<f64>();
+            + self.sets.iter().map(|s| s.1.len() as f64).sum::<f64>();
         let max = (u32::MAX - 1) as f64;
         for count in [n_fluid, n_boundary] {
             if count > max {
@@ -213,11 +232,14 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             boundary.add_set(format!("container {k}"), container.samples(model, &kernel, d, wall_spacing), true);
             walls.push(container.wall_box(model, &kernel, d, wall_spacing));
         }
-        for (name, pts) in self.static_sets {
+        for (name, pts, is_static) in self.sets {
             if let Some(k) = pts.iter().position(|x| !finite(x)) {
                 return Err(SphError::param("boundary point", format!("{name}[{k}]"), "must be finite"));
             }
-            boundary.add_set(name, pts, true);
+            if pts.is_empty() {
+                return Err(SphError::param("boundary set", name, "has no points"));
+            }
+            boundary.add_set(name, pts, is_static);
         }
         Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)
     }
@@ -252,6 +274,8 @@ pub struct Simulation<T: Real, const D: usize> {
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T, D>,
     pcisph_prototype: T,
+    /// Boundary sets moved since the last refresh.
+    moved_sets: Vec<usize>,
     time: f64,
     steps: u64,
     reordered_at: u64,
@@ -279,12 +303,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let skin = params.skin();
         nb.index_boundary(&boundary.positions, &kernel, skin);
         let all: Vec<u32> = (0..boundary.len() as u32).collect();
-        boundary.compute_volumes(&all, params.boundary_model, &nb.boundary_grid, &kernel, params.rest_density, params.spacing);
+        boundary.compute_volumes(&all, params.boundary_model, nb.boundary_grid(), &kernel, params.rest_density, params.spacing);
         let margin = kernel.support() + kernel.support();
         let domain = walls.iter().copied().reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d))).map(|(lo, hi)| {
             (lo.map(|v| v - margin), hi.map(|v| v + margin))
         });
         let n = fluid.len();
+        let boundary_sets = boundary.sets.len();
+        let boundary_static: Vec<bool> = boundary.sets.iter().map(|s| s.is_static).collect();
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
@@ -299,6 +325,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
             pcisph_prototype,
+            // Moving sets start "moved" so the first refresh records their contacts.
+            moved_sets: (0..boundary_sets).filter(|&k| !boundary_static[k]).collect(),
             time: 0.0,
             steps: 0,
             reordered_at: 0,
@@ -313,14 +341,20 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     pub fn refresh(&mut self) {
         let skin = self.params.skin();
         // Reorder only when the candidate lists are rebuilt anyway (indices change).
-        if self.steps >= self.reordered_at + self.params.reorder_interval as u64 && self.nb.rebuild_due(&self.fluid.positions, skin) {
+        if self.steps >= self.reordered_at + self.params.reorder_interval as u64 && self.nb.rebuild_due(&self.fluid.positions, &self.boundary.positions, skin) {
             self.nb.fluid_grid.rebuild(&self.fluid.positions, to_f64(self.kernel.support() + skin));
             let order = std::mem::take(&mut self.nb.fluid_grid.order);
             self.fluid.reorder(&order);
             self.nb.fluid_grid.order = order;
             self.reordered_at = self.steps;
         }
+        if !self.moved_sets.is_empty() {
+            self.nb.boundary_moved();
+        }
         self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel, skin);
+        let p = &self.params;
+        let moved = std::mem::take(&mut self.moved_sets);
+        self.boundary.update_contact_volumes(&moved, p.boundary_model, self.nb.boundary_grid(), &self.kernel, p.rest_density, p.spacing);
         let mut active = Vec::new();
         self.nb.for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
         active.sort_unstable();
@@ -419,6 +453,57 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         };
         self.steps += 1;
         Ok(&self.stats)
+    }
+
+    /// Places the particles of the moving boundary set `set` at world `positions` with
+    /// world `velocities` (in the set's particle order), e.g. from a rigid body's pose:
+    /// `x_b = R x_b⁰ + t`, `v_b = v + ω × (x_b − x_cm)`. Takes effect at the next step; `V_b`
+    /// is recomputed only where sets come within the support of each other.
+    pub fn move_boundary_set(&mut self, set: usize, positions: &[Vector<T, D>], velocities: &[Vector<T, D>]) -> Result<(), SphError> {
+        let Some(info) = self.boundary.sets.get(set) else {
+            return Err(SphError::param("boundary set", set, format!("no such set (the scene has {})", self.boundary.sets.len())));
+        };
+        if info.is_static {
+            return Err(SphError::param("boundary set", info.name.clone(), "is static and cannot move"));
+        }
+        let n = info.range.len();
+        if positions.len() != n || velocities.len() != n {
+            return Err(SphError::param(
+                "boundary set",
+                info.name.clone(),
+                format!("needs {n} positions and velocities, got {} and {}", positions.len(), velocities.len()),
+            ));
+        }
+        let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
+        if let Some(k) = positions.iter().chain(velocities).position(|v| !finite(v)) {
+            return Err(SphError::param("boundary set", format!("{}[{}]", info.name, k % n), "position and velocity must be finite"));
+        }
+        self.boundary.move_set(set, positions, velocities);
+        if !self.moved_sets.contains(&set) {
+            self.moved_sets.push(set);
+        }
+        Ok(())
+    }
+
+    /// Keeps only the fluid particles for which `keep(position)` holds (e.g. to carve the
+    /// volume of a body out of a fluid block) and refreshes neighbours and densities.
+    pub fn retain_fluid(&mut self, keep: impl Fn(&Vector<T, D>) -> bool) -> Result<(), SphError> {
+        let kept: Vec<u32> = (0..self.fluid.len() as u32).filter(|&i| keep(&self.fluid.positions[i as usize])).collect();
+        if kept.is_empty() {
+            return Err(SphError::EmptyFluid);
+        }
+        self.fluid.reorder(&kept);
+        let n = kept.len();
+        self.p_over_rho2 = vec![T::zero(); n];
+        self.non_pressure = vec![Vector::<T, D>::zeros(); n];
+        self.pcisph = PcisphState::default();
+        self.refresh();
+        Ok(())
+    }
+
+    /// Index of the boundary set called `name`.
+    pub fn boundary_set(&self, name: &str) -> Option<usize> {
+        self.boundary.sets.iter().position(|s| s.name == name)
     }
 
     fn check_finite(&self) -> Result<(), SphError> {

@@ -1,0 +1,339 @@
+//! The two-way coupling loop (Section 6): body poses → boundary particles, fluid step,
+//! boundary reactions → body force and torque (eq. 25) → rigid step.
+
+use crate::sampling::Point;
+use crate::world::{lift, BodyKind, BodyState, RigidWorld};
+use crate::CouplingError;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use sph_core::{to_f64, real, Real, Simulation, SimulationBuilder, StepStats, Vector};
+
+/// Prescribed motion of a kinematic body: a constant angular velocity, and either a
+/// constant linear velocity or a path of keyframes `(t, position of the body origin)`
+/// followed piecewise linearly (the body holds still outside the keyframes' span).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion<const D: usize> {
+    /// Linear velocity (m/s), used when `path` is empty.
+    pub linear_velocity: Point<D>,
+    /// Angular velocity (rad/s; 2D: z only).
+    pub angular_velocity: Vector3<f64>,
+    /// Keyframes `(time, origin position)`, increasing in time.
+    pub path: Vec<(f64, Point<D>)>,
+}
+
+impl<const D: usize> Default for Motion<D> {
+    fn default() -> Self {
+        Motion { linear_velocity: Point::<D>::zeros(), angular_velocity: Vector3::zeros(), path: Vec::new() }
+    }
+}
+
+impl<const D: usize> Motion<D> {
+    /// Linear velocity at time `t`.
+    pub fn linear_velocity_at(&self, t: f64) -> Point<D> {
+        if self.path.is_empty() {
+            return self.linear_velocity;
+        }
+        for w in self.path.windows(2) {
+            let ((t0, x0), (t1, x1)) = (w[0], w[1]);
+            if t >= t0 && t < t1 {
+                return (x1 - x0) / (t1 - t0);
+            }
+        }
+        Point::<D>::zeros()
+    }
+}
+
+/// A rigid body as the fluid sees it.
+#[derive(Clone, Debug)]
+pub struct CoupledBody<B, const D: usize> {
+    /// Name (scene key or user's).
+    pub name: String,
+    /// Handle in the rigid world.
+    pub handle: B,
+    /// Kind, read from the rigid world when added.
+    pub kind: BodyKind,
+    /// Boundary set index in the fluid simulation.
+    pub set: usize,
+    /// Samples in the body frame.
+    pub local_samples: Vec<Point<D>>,
+    /// Prescribed motion (kinematic bodies).
+    pub motion: Option<Motion<D>>,
+    /// Whether fluid overlapping the body is removed when the simulation is built.
+    pub carve: bool,
+    /// Fluid force `F` of the last step (eq. 25).
+    pub force: Point<D>,
+    /// Fluid torque `τ` about the centre of mass of the last step (eq. 25; 2D: z).
+    pub torque: Vector3<f64>,
+    /// Fluid particles deeper than half a spacing inside the body in the last step.
+    pub penetrating: usize,
+}
+
+/// A body to couple: its handle in the world, a name, what to do with fluid it overlaps,
+/// and the prescribed motion of a kinematic body.
+#[derive(Clone, Debug)]
+pub struct BodySpec<B, const D: usize> {
+    /// Handle of a body already inserted (with its colliders) into the rigid world.
+    pub handle: B,
+    /// Name for diagnostics.
+    pub name: String,
+    /// Remove fluid particles inside the body or within the fluid-wall rest gap of it;
+    /// without it, fluid inside the body is an error.
+    pub carve: bool,
+    /// Prescribed motion; required for kinematic bodies, refused for others.
+    pub motion: Option<Motion<D>>,
+}
+
+/// Per-step statistics of a coupled step: the fluid's, with the bodies' momentum included
+/// and the particles inside bodies counted as penetrating.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CoupledStats {
+    /// Fluid statistics; `linear_momentum`, `angular_momentum` and `penetrating_particles`
+    /// include the bodies.
+    pub fluid: StepStats,
+    /// Whether the rigid world was stepped (some body dynamic or kinematic).
+    pub rigid_stepped: bool,
+}
+
+/// A fluid simulation two-way coupled with a rigid world.
+pub struct Coupled<T: Real, W: RigidWorld<D>, const D: usize> {
+    sim: Simulation<T, D>,
+    world: W,
+    bodies: Vec<CoupledBody<W::Body, D>>,
+    owner: Vec<u32>,
+    steps_rigid: bool,
+    rigid_steps: u64,
+    stats: CoupledStats,
+}
+
+const NO_BODY: u32 = u32::MAX;
+
+impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
+    /// Samples every body into boundary particles (model and spacing from `builder`'s
+    /// parameters, in the body frame, placed by the body's pose), adds fixed colliders for
+    /// the containers so bodies rest on tank walls, and builds the fluid simulation.
+    pub fn new(mut builder: SimulationBuilder<T, D>, mut world: W, specs: Vec<BodySpec<W::Body, D>>) -> Result<Self, CouplingError> {
+        let p = builder.params_mut().clone();
+        let d = to_f64(p.spacing);
+        let kernel = sph_core::CubicSpline::<T, D>::new(p.h());
+        let layers = p.boundary_model.layers(&kernel, p.spacing);
+        let gap = to_f64(sph_core::sampling::rest_gap(p.boundary_model, &kernel, p.spacing, p.spacing));
+        let mut bodies = Vec::new();
+        let n_containers = builder.container_count();
+        let mut set = n_containers + builder.boundary_set_count();
+        for spec in specs {
+            let kind = world.kind(spec.handle);
+            let body_err = |reason: String| CouplingError::Body { body: spec.name.clone(), reason };
+            match (kind, &spec.motion) {
+                (BodyKind::Kinematic, None) => return Err(body_err("is kinematic but has no prescribed motion".into())),
+                (BodyKind::Fixed | BodyKind::Dynamic, Some(_)) => return Err(body_err("only kinematic bodies take a prescribed motion".into())),
+                _ => {}
+            }
+            let local = world.samples(spec.handle, d, layers).map_err(body_err)?;
+            let state = world.state(spec.handle);
+            let points: Vec<Vector<T, D>> = local.iter().map(|q| state.to_world(q).map(real::<T>)).collect();
+            builder = if kind == BodyKind::Fixed {
+                builder.static_boundary(spec.name.clone(), points)
+            } else {
+                builder.moving_boundary(spec.name.clone(), points)
+            };
+            bodies.push(CoupledBody {
+                name: spec.name,
+                handle: spec.handle,
+                kind,
+                set,
+                local_samples: local,
+                motion: spec.motion,
+                carve: spec.carve,
+                force: Point::<D>::zeros(),
+                torque: Vector3::zeros(),
+                penetrating: 0,
+            });
+            set += 1;
+        }
+        let sim = builder.build()?;
+        for (lo, hi) in sim.walls().iter().map(|(lo, hi)| (lo.map(to_f64), hi.map(to_f64))) {
+            add_wall_slabs(&mut world, lo, hi, sim.params().spacing, gap);
+        }
+        let mut owner = vec![NO_BODY; sim.boundary().len()];
+        for (k, b) in bodies.iter().enumerate() {
+            owner[sim.boundary().sets[b.set].range.clone()].fill(k as u32);
+        }
+        let mut sim = sim;
+        for b in &bodies {
+            let sd = |x: &Vector<T, D>| world.signed_distance(b.handle, &x.map(to_f64));
+            if b.carve {
+                sim.retain_fluid(|x| sd(x) >= gap)?;
+                continue;
+            }
+            let inside = sim.fluid().positions.iter().filter(|x| sd(x) < 0.0).count();
+            if inside > 0 {
+                return Err(CouplingError::Body {
+                    body: b.name.clone(),
+                    reason: format!("overlaps the fluid ({inside} fluid particles inside it): move the fluid block or the body, or set carve = true"),
+                });
+            }
+        }
+        let steps_rigid = bodies.iter().any(|b| b.kind != BodyKind::Fixed);
+        Ok(Coupled { sim, world, bodies, owner, steps_rigid, rigid_steps: 0, stats: CoupledStats::default() })
+    }
+}
+
+/// Fixed slabs just outside each face of a container's wall box `[lo, hi]` (the box its
+/// first boundary layer spans), so rapier sees the tank walls: a body's collider then
+/// rests where its surface meets the wall layer. Slabs are `10 d` thick; an open top has
+/// no lid slab (the container's lid layer is absent too, so the box top is the fluid top).
+fn add_wall_slabs<W: RigidWorld<D>, T: Real, const D: usize>(world: &mut W, lo: Point<D>, hi: Point<D>, d: T, _gap: f64) {
+    let t = 10.0 * to_f64(d);
+    for a in 0..D {
+        for side in [0, 1] {
+            let (mut slo, mut shi) = (lo.map(|v| v - t), hi.map(|v| v + t));
+            if side == 0 {
+                shi[a] = lo[a];
+            } else {
+                slo[a] = hi[a];
+            }
+            world.add_fixed_box(slo, shi);
+        }
+    }
+}
+
+impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
+    /// One coupled step of the fluid's `Δt` (32), with one rigid step of the same `Δt`:
+    ///
+    /// 1. kinematic bodies take their prescribed velocities at `t`;
+    /// 2. every moving body's samples are placed by its pose, `x_b = R x_b⁰ + t`, with
+    ///    `v_b = v + ω × (x_b − x_cm)` (sleeping and fixed bodies cost nothing);
+    /// 3. the fluid steps, leaving the reactions `f_b` (eq. 24) on active boundary particles;
+    /// 4. `F = Σ f_b`, `τ = Σ (x_b − x_cm) × f_b` over the body's active particles (eq. 25)
+    ///    replace the bodies' external loads, and rapier steps the bodies by the same `Δt`
+    ///    with gravity and contacts, unless no body is dynamic or kinematic.
+    ///
+    /// The rigid step uses the fluid's `Δt`, which the CFL and force bounds keep far below
+    /// anything rapier needs, so there is no substepping either way.
+    pub fn step(&mut self) -> Result<&CoupledStats, CouplingError> {
+        let t = self.sim.time();
+        for b in &self.bodies {
+            if let (BodyKind::Kinematic, Some(m)) = (b.kind, &b.motion) {
+                self.world.set_velocity(b.handle, m.linear_velocity_at(t), m.angular_velocity);
+            }
+        }
+        for b in &self.bodies {
+            if b.kind == BodyKind::Fixed || !self.world.is_moving(b.handle) {
+                continue;
+            }
+            let state = self.world.state(b.handle);
+            let (x, v): (Vec<Vector<T, D>>, Vec<Vector<T, D>>) = b
+                .local_samples
+                .par_iter()
+                .map(|q| {
+                    let x = state.to_world(q);
+                    (x.map(real::<T>), state.velocity_at(&x).map(real::<T>))
+                })
+                .unzip();
+            self.sim.move_boundary_set(b.set, &x, &v)?;
+        }
+        let fluid_stats = self.sim.step()?.clone();
+        let dt = fluid_stats.dt;
+        for b in self.bodies.iter_mut() {
+            let state = self.world.state(b.handle);
+            let boundary = self.sim.boundary();
+            let (f, tau) = boundary.active_in(b.set).iter().fold((Point::<D>::zeros(), Vector3::zeros()), |(f, tau), &k| {
+                let fb = boundary.forces[k as usize].map(to_f64);
+                let r = boundary.positions[k as usize].map(to_f64) - state.center_of_mass;
+                (f + fb, tau + lift(&r).cross(&lift(&fb)))
+            });
+            b.force = f;
+            b.torque = tau;
+            if b.kind == BodyKind::Dynamic {
+                self.world.set_fluid_load(b.handle, f, tau);
+            }
+        }
+        if self.steps_rigid {
+            let g = self.sim.params().gravity_at(t).map(to_f64);
+            self.world.step(dt, g);
+            self.rigid_steps += 1;
+        }
+        self.stats = CoupledStats { fluid: fluid_stats, rigid_stepped: self.steps_rigid };
+        self.count_penetrating();
+        self.add_body_momenta();
+        Ok(&self.stats)
+    }
+
+    /// Counts fluid particles more than half a spacing inside a body, testing only fluid
+    /// particles that have a neighbour on some body (cost ∝ fluid near bodies).
+    fn count_penetrating(&mut self) {
+        let half = 0.5 * to_f64(self.sim.params().spacing);
+        let (sim, world, owner, bodies) = (&self.sim, &self.world, &self.owner, &self.bodies);
+        let x = &sim.fluid().positions;
+        let mut per_body = vec![0usize; bodies.len()];
+        for i in 0..x.len() {
+            let nbr = sim.neighbors().of(i);
+            let mut seen = NO_BODY;
+            for &b in nbr.boundary.index {
+                let k = owner[b as usize];
+                if k != NO_BODY && k != seen {
+                    seen = k;
+                    if world.signed_distance(bodies[k as usize].handle, &x[i].map(to_f64)) < -half {
+                        per_body[k as usize] += 1;
+                    }
+                }
+            }
+        }
+        for (b, n) in self.bodies.iter_mut().zip(&per_body) {
+            b.penetrating = *n;
+        }
+        self.stats.fluid.penetrating_particles += per_body.iter().sum::<usize>();
+    }
+
+    /// Adds the bodies' linear momentum `m v` and angular momentum `x_cm × m v + I ω` to the
+    /// fluid's (dynamic and kinematic bodies; fixed ones hold no momentum).
+    fn add_body_momenta(&mut self) {
+        let s = &mut self.stats.fluid;
+        for b in self.bodies.iter().filter(|b| b.kind != BodyKind::Fixed) {
+            let state: BodyState<D> = self.world.state(b.handle);
+            let (m, spin) = self.world.mass_and_spin(b.handle);
+            let p = lift(&state.linear_velocity) * m;
+            let l = lift(&state.center_of_mass).cross(&p) + spin;
+            for a in 0..3 {
+                s.linear_momentum[a] += p[a];
+                s.angular_momentum[a] += l[a];
+            }
+        }
+    }
+
+    /// The fluid simulation.
+    pub fn fluid(&self) -> &Simulation<T, D> {
+        &self.sim
+    }
+
+    /// The rigid world.
+    pub fn world(&self) -> &W {
+        &self.world
+    }
+
+    /// The rigid world, e.g. to push a body or change a joint between steps.
+    pub fn world_mut(&mut self) -> &mut W {
+        &mut self.world
+    }
+
+    /// The coupled bodies, with their last fluid loads.
+    pub fn bodies(&self) -> &[CoupledBody<W::Body, D>] {
+        &self.bodies
+    }
+
+    /// Statistics of the last step.
+    pub fn stats(&self) -> &CoupledStats {
+        &self.stats
+    }
+
+    /// Number of rigid steps taken (zero when every body is fixed).
+    pub fn rigid_steps(&self) -> u64 {
+        self.rigid_steps
+    }
+}
+
+impl<T: Real, W: RigidWorld<D>, const D: usize> std::fmt::Debug for Coupled<T, W, D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Coupled {{ bodies: {}, fluid: {}, steps: {} }}", self.bodies.len(), self.sim.fluid().len(), self.sim.steps())
+    }
+}

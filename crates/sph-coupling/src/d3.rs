@@ -1,0 +1,21 @@
+//! The 3D coupling: rapier3d and parry3d.
+
+crate::world::rapier_world!(rapier3d, 3, shapes3);
+
+use crate::shapes3;
+
+fn angular_to_3(w: Vector) -> Vector3<f64> {
+    na(w)
+}
+
+fn angular_from_3(w: &Vector3<f64>) -> Vector {
+    glam(w)
+}
+
+/// `I ω` about the centre of mass, with the world inertia `R I_local Rᵀ`.
+fn spin(rb: &RigidBody) -> Vector3<f64> {
+    let mprops = &rb.mass_properties().local_mprops;
+    let local = mprops.reconstruct_inertia_matrix();
+    let w_local = rb.rotation().inverse() * rb.angvel();
+    na(*rb.rotation() * (local * w_local))
+}

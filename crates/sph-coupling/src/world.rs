@@ -1,0 +1,225 @@
+//! The rapier side of the coupling: one trait over rapier2d and rapier3d worlds, with the
+//! glam ↔ nalgebra conversions at this edge (rapier and parry use glam, sph-core nalgebra).
+
+use crate::sampling::Point;
+use nalgebra::{SMatrix, Vector3};
+
+/// Pose and velocities of a rigid body, in `f64`, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState<const D: usize> {
+    /// Position of the body frame's origin.
+    pub translation: Point<D>,
+    /// Orientation of the body frame.
+    pub rotation: SMatrix<f64, D, D>,
+    /// Centre of mass `x_cm`.
+    pub center_of_mass: Point<D>,
+    /// Linear velocity `v` of the centre of mass.
+    pub linear_velocity: Point<D>,
+    /// Angular velocity `ω` (2D: along z).
+    pub angular_velocity: Vector3<f64>,
+}
+
+impl<const D: usize> BodyState<D> {
+    /// World position of a body-frame point.
+    pub fn to_world(&self, local: &Point<D>) -> Point<D> {
+        self.rotation * local + self.translation
+    }
+
+    /// Rigid velocity at world point `x`: `v + ω × (x − x_cm)`.
+    pub fn velocity_at(&self, x: &Point<D>) -> Point<D> {
+        let w = self.angular_velocity.cross(&lift(&(x - self.center_of_mass)));
+        self.linear_velocity + Point::<D>::from_fn(|a, _| w[a])
+    }
+}
+
+/// A point or vector lifted to 3D (z = 0 in 2D), for cross products.
+pub fn lift<const D: usize>(v: &Point<D>) -> Vector3<f64> {
+    Vector3::from_fn(|a, _| if a < D { v[a] } else { 0.0 })
+}
+
+/// How a body moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyKind {
+    /// Never moves: sampled into a static boundary set.
+    Fixed,
+    /// Moved by the fluid load, gravity and contacts.
+    Dynamic,
+    /// Moved along a prescribed velocity; pushes fluid and bodies, is not pushed back.
+    Kinematic,
+}
+
+/// A rigid-body world the coupling can drive: rapier2d's (`D = 2`) or rapier3d's (`D = 3`).
+pub trait RigidWorld<const D: usize> {
+    /// Body handle.
+    type Body: Copy + std::fmt::Debug + PartialEq + Send + Sync;
+    /// Pose and velocities of `body`.
+    fn state(&self, body: Self::Body) -> BodyState<D>;
+    /// Kind of `body`.
+    fn kind(&self, body: Self::Body) -> BodyKind;
+    /// True if the body may have moved in the last rigid step (awake and not fixed).
+    fn is_moving(&self, body: Self::Body) -> bool;
+    /// Mass and angular momentum `I ω` about the centre of mass.
+    fn mass_and_spin(&self, body: Self::Body) -> (f64, Vector3<f64>);
+    /// Replaces the external force and torque on `body` (about its centre of mass) with the
+    /// fluid load, waking it when the load is non-zero.
+    fn set_fluid_load(&mut self, body: Self::Body, force: Point<D>, torque: Vector3<f64>);
+    /// Sets the velocities of a kinematic body.
+    fn set_velocity(&mut self, body: Self::Body, linear: Point<D>, angular: Vector3<f64>);
+    /// Advances the bodies by `dt` under `gravity`, with their contacts.
+    fn step(&mut self, dt: f64, gravity: Point<D>);
+    /// Samples of the body's colliders in the body frame at spacing about `d`, with
+    /// `layers` layers for solids (multi-layer model).
+    fn samples(&self, body: Self::Body, d: f64, layers: usize) -> Result<Vec<Point<D>>, String>;
+    /// Signed distance from world point `x` to the body's colliders (negative inside).
+    fn signed_distance(&self, body: Self::Body, x: &Point<D>) -> f64;
+    /// Adds a fixed box collider spanning `[lo, hi]` (container walls for body contacts).
+    fn add_fixed_box(&mut self, lo: Point<D>, hi: Point<D>);
+}
+
+/// Implements [`RigidWorld`] for one rapier crate; the per-dimension glue (angular
+/// quantities, inertia) comes from the invoking module.
+macro_rules! rapier_world {
+    ($rapier:ident, $D:literal, $shapes:ident) => {
+        use crate::sampling::Point;
+        use crate::world::{BodyKind, BodyState, RigidWorld};
+        use nalgebra::Vector3;
+        use $rapier::prelude::*;
+
+        fn glam(v: &Point<$D>) -> Vector {
+            Vector::from_array(std::array::from_fn(|a| v[a] as f32))
+        }
+
+        fn na(v: Vector) -> Point<$D> {
+            Point::<$D>::from(v.to_array().map(f64::from))
+        }
+
+        /// A rapier world with the state the coupling needs.
+        pub struct World {
+            /// The rapier world: bodies, colliders, joints and pipeline. Insert bodies here.
+            pub physics: PhysicsWorld,
+        }
+
+        impl Default for World {
+            fn default() -> Self {
+                World::new()
+            }
+        }
+
+        impl World {
+            /// An empty world. Gravity is set from the fluid scene at each step.
+            pub fn new() -> Self {
+                let mut physics = PhysicsWorld::default();
+                physics.gravity = Vector::ZERO;
+                World { physics }
+            }
+        }
+
+        impl std::fmt::Debug for World {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "World {{ bodies: {}, colliders: {} }}", self.physics.bodies.len(), self.physics.colliders.len())
+            }
+        }
+
+        impl RigidWorld<$D> for World {
+            type Body = RigidBodyHandle;
+
+            fn state(&self, body: RigidBodyHandle) -> BodyState<$D> {
+                let rb = &self.physics.bodies[body];
+                let pose = rb.position();
+                let rotation = nalgebra::SMatrix::<f64, $D, $D>::from_fn(|r, c| {
+                    let mut e = Point::<$D>::zeros();
+                    e[c] = 1.0;
+                    na(pose.transform_vector(glam(&e)))[r]
+                });
+                BodyState {
+                    translation: na(pose.translation),
+                    rotation,
+                    center_of_mass: na(rb.center_of_mass()),
+                    linear_velocity: na(rb.linvel()),
+                    angular_velocity: angular_to_3(rb.angvel()),
+                }
+            }
+
+            fn kind(&self, body: RigidBodyHandle) -> BodyKind {
+                let rb = &self.physics.bodies[body];
+                if rb.is_dynamic() {
+                    BodyKind::Dynamic
+                } else if rb.is_kinematic() {
+                    BodyKind::Kinematic
+                } else {
+                    BodyKind::Fixed
+                }
+            }
+
+            fn is_moving(&self, body: RigidBodyHandle) -> bool {
+                let rb = &self.physics.bodies[body];
+                !rb.is_fixed() && !rb.is_sleeping()
+            }
+
+            fn mass_and_spin(&self, body: RigidBodyHandle) -> (f64, Vector3<f64>) {
+                let rb = &self.physics.bodies[body];
+                (rb.mass() as f64, spin(rb))
+            }
+
+            fn set_fluid_load(&mut self, body: RigidBodyHandle, force: Point<$D>, torque: Vector3<f64>) {
+                let rb = &mut self.physics.bodies[body];
+                let load = force.norm() > 0.0 || torque.norm() > 0.0;
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+                rb.add_force(glam(&force), load);
+                rb.add_torque(angular_from_3(&torque), load);
+            }
+
+            fn set_velocity(&mut self, body: RigidBodyHandle, linear: Point<$D>, angular: Vector3<f64>) {
+                let rb = &mut self.physics.bodies[body];
+                rb.set_linvel(glam(&linear), true);
+                rb.set_angvel(angular_from_3(&angular), true);
+            }
+
+            fn step(&mut self, dt: f64, gravity: Point<$D>) {
+                self.physics.gravity = glam(&gravity);
+                self.physics.integration_parameters.dt = dt as f32;
+                self.physics.step();
+            }
+
+            fn samples(&self, body: RigidBodyHandle, d: f64, layers: usize) -> Result<Vec<Point<$D>>, String> {
+                let rb = &self.physics.bodies[body];
+                let mut out = Vec::new();
+                for &c in rb.colliders() {
+                    let col = &self.physics.colliders[c];
+                    let local = col.position_wrt_parent().copied().unwrap_or_default();
+                    for q in $shapes::sample(col.shape(), d, layers)? {
+                        out.push(na(local.transform_point(glam(&q))));
+                    }
+                }
+                if out.is_empty() {
+                    return Err("the body has no collider to sample".into());
+                }
+                Ok(out)
+            }
+
+            fn signed_distance(&self, body: RigidBodyHandle, x: &Point<$D>) -> f64 {
+                let rb = &self.physics.bodies[body];
+                let p = glam(x);
+                rb.colliders()
+                    .iter()
+                    .map(|&c| {
+                        let col = &self.physics.colliders[c];
+                        let proj = col.shape().project_point(col.position(), p, false);
+                        let dist = (proj.point - p).length() as f64;
+                        if proj.is_inside { -dist } else { dist }
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            }
+
+            fn add_fixed_box(&mut self, lo: Point<$D>, hi: Point<$D>) {
+                let centre = (lo + hi) * 0.5;
+                let half = (hi - lo) * 0.5;
+                let shape = SharedShape::new(Cuboid::new(glam(&half)));
+                let body = self.physics.insert_body(RigidBodyBuilder::fixed().translation(glam(&centre)));
+                self.physics.insert_collider(ColliderBuilder::new(shape).build(), Some(body));
+            }
+        }
+    };
+}
+pub(crate) use rapier_world;
