@@ -61,6 +61,15 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<2>>,
         surface.extend(resample_chain(chain, *closed, d));
     }
     dedup_close(&mut surface, 1e-9 * d.max(1e-300));
+    if let Some(c) = shape.as_capsule() {
+        // Samples taken on chords of the arcs go back onto the circle.
+        let (a, b, r) = (p(c.segment.a), p(c.segment.b), c.radius as f64);
+        for q in surface.iter_mut() {
+            let t = ((*q - a).dot(&(b - a)) / (b - a).norm_squared().max(1e-300)).clamp(0.0, 1.0);
+            let axis = a + (b - a) * t;
+            *q = axis + (*q - axis).normalize() * r;
+        }
+    }
     if solid {
         with_interior(shape, surface, d, layers)
     } else {

@@ -1,0 +1,165 @@
+//! Two-way coupling: action and reaction per boundary particle (eqs. 23-24), momentum of
+//! fluid + body conserved (eq. 25), volumes recomputed only where sets meet, rapier idle
+//! without moving bodies.
+
+use nalgebra::Vector2;
+use sph_core::forces::{pressure_acceleration, Viscosity};
+use sph_core::neighbors::{Neighbors, PairSlice};
+use sph_core::{wcsph, BoundaryModel, SimulationBuilder, SolverKind};
+use sph_coupling::rapier2d::prelude::*;
+use sph_coupling::{d2, BodySpec, Coupled2, RigidWorld};
+
+type V = Vector2<f64>;
+
+/// Every boundary particle's stored reaction `f_b` (eq. 24) is the exact negative of the
+/// forces its pairs exert on the fluid, recomputed here pair by pair from the fluid side
+/// with one-pair neighbour views: `m_i a_ib = −m_i m̂_b (P_i + Π_ib) ∇W_ib` (eqs. 16, 18, 23).
+#[test]
+fn reactions_are_the_negative_of_fluid_forces() {
+    let d = 0.01;
+    let square: Vec<V> = (0..40).map(|k| {
+        let s = (k % 10) as f64 * d;
+        match k / 10 { 0 => V::new(0.15 + s, 0.15), 1 => V::new(0.25, 0.15 + s), 2 => V::new(0.25 - s, 0.25), _ => V::new(0.15, 0.25 - s) }
+    }).collect();
+    let mut sim = SimulationBuilder::<f64, 2>::new(d, 1000.0)
+        .solver(SolverKind::Wcsph)
+        .sound_speed(20.0)
+        .viscosity(0.1)
+        .gravity(V::new(0.0, -9.81))
+        .fluid_block(V::new(0.0, 0.0), V::new(0.4, 0.14))
+        .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false)
+        .moving_boundary("square", square.clone())
+        .build()
+        .unwrap();
+    // Move the square down into the fluid with a velocity, so viscosity acts too.
+    let moved: Vec<V> = square.iter().map(|x| x - V::new(0.0, 0.04)).collect();
+    let vel = vec![V::new(0.1, -0.3); moved.len()];
+    sim.move_boundary_set(1, &moved, &vel).unwrap();
+    let mut before = sim.clone();
+    before.refresh();
+    sim.step().unwrap();
+
+    let p = before.params();
+    let (f, b) = (before.fluid(), before.boundary());
+    let visc = Viscosity::new(p.viscosity_alpha, p.h(), p.sound_speed, p.rest_density);
+    let q: Vec<f64> = f.densities.iter().map(|&r| wcsph::pressure(r, p.rest_density, p.sound_speed) / (r * r)).collect();
+    let mut from_fluid = vec![V::zeros(); b.len()];
+    let empty = PairSlice { index: &[], w: &[], grad: &[] };
+    for i in 0..f.len() {
+        let nbr = before.neighbors().of(i);
+        for k in 0..nbr.boundary.len() {
+            let one = Neighbors { fluid: empty, boundary: PairSlice { index: &nbr.boundary.index[k..=k], w: &nbr.boundary.w[k..=k], grad: &nbr.boundary.grad[k..=k] } };
+            let a = pressure_acceleration(i, &one, f.mass, &q, &b.masses) + visc.acceleration(i, &one, f, b);
+            from_fluid[nbr.boundary.index[k] as usize] += a * f.mass;
+        }
+    }
+    let mut worst: f64 = 0.0;
+    let mut scale: f64 = 0.0;
+    for (fb, ff) in sim.boundary().forces.iter().zip(&from_fluid) {
+        worst = worst.max((fb + ff).norm());
+        scale = scale.max(fb.norm());
+    }
+    println!("largest |f_b + Σ m_i a_ib| = {worst:.3e} N for |f_b| up to {scale:.3e} N");
+    assert!(scale > 0.0, "the square must touch the fluid");
+    // Both sides evaluate the same products in a different order: round-off only.
+    assert!(worst <= 1e-12 * scale, "action and reaction differ by {worst:e} N");
+}
+
+fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
+    let d = 0.01;
+    let mut world = d2::World::new();
+    let body = world.physics.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(0.3, 0.02)).rotation(0.3));
+    world.physics.insert_collider(ColliderBuilder::cuboid(0.05, 0.03).density(800.0).build(), Some(body));
+    // A blob flying at the body, off-centre so it spins: no gravity, no walls.
+    let fluid = SimulationBuilder::<f64, 2>::new(d, 1000.0)
+        .solver(SolverKind::Wcsph)
+        .sound_speed(30.0)
+        .viscosity(0.1)
+        .boundary_model(model)
+        .gravity(V::zeros())
+        .fluid_block_with_velocity(V::new(0.0, 0.0), V::new(0.12, 0.12), V::new(2.0, 0.0));
+    Coupled2::new(fluid, world, vec![BodySpec { handle: body, name: "box".into(), carve: false, motion: None }]).unwrap()
+}
+
+/// A fluid blob hits a free box in empty space: the total linear and angular momentum of
+/// fluid + body stay constant. The pair forces cancel exactly (eq. 23) and are central, so
+/// the only drift is round-off, dominated by rapier's f32 body state: each step rounds
+/// `v`, `ω` and the pose to 2^-24 relative, so over N steps the drift is bounded by about
+/// `N · 6e-8 · |p|`; we allow `N · 1e-7 · |p|` (N = 600 here: 6e-5).
+#[test]
+fn momentum_of_fluid_and_body_is_conserved() {
+    for model in [BoundaryModel::Single, BoundaryModel::Multi] {
+        let mut c = free_body_scene(model);
+        let first = c.step().unwrap().fluid.clone();
+        let (p0, l0) = (V::new(first.linear_momentum[0], first.linear_momentum[1]), first.angular_momentum[2]);
+        let steps = 600;
+        let (mut dp, mut dl) = (0.0f64, 0.0f64);
+        let mut max_force: f64 = 0.0;
+        for _ in 1..steps {
+            let s = c.step().unwrap().fluid.clone();
+            dp = dp.max((V::new(s.linear_momentum[0], s.linear_momentum[1]) - p0).norm());
+            dl = dl.max((s.angular_momentum[2] - l0).abs());
+            max_force = max_force.max(c.bodies()[0].force.norm());
+        }
+        let state = c.world().state(c.bodies()[0].handle);
+        println!(
+            "{}: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, ω = {:.3}, max |F| = {max_force:.1} N",
+            model.name(), p0.norm(), l0.abs(), state.linear_velocity.as_slice(), state.angular_velocity.z
+        );
+        assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the body");
+        let bound = steps as f64 * 1e-7;
+        assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
+        // Angular momentum about the origin: its scale is |x| |p| with |x| ~ 0.3 m.
+        assert!(dl <= bound * 0.3 * p0.norm(), "angular momentum drifted by {dl:e}");
+    }
+}
+
+/// After a moving set moves, its volumes and those of the sets it meets are exactly those
+/// a fresh build at the new positions computes: the contact-only update (cost ∝ particles
+/// near other sets) misses nothing.
+#[test]
+fn contact_volumes_match_a_fresh_computation() {
+    let d = 0.01;
+    let bar: Vec<V> = (0..21).map(|k| V::new(0.1 + k as f64 * d, 0.1)).collect();
+    let build = |pts: &[V]| {
+        SimulationBuilder::<f64, 2>::new(d, 1000.0)
+            .fluid_block(V::new(0.0, 0.2), V::new(0.1, 0.3))
+            .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false)
+            .moving_boundary("bar", pts.to_vec())
+            .build()
+            .unwrap()
+    };
+    let mut sim = build(&bar);
+    let zero = vec![V::zeros(); bar.len()];
+    for k in 1..=12 {
+        // Down towards the floor, through contact, then into the corner.
+        let offset = V::new(-0.008 * k as f64, -0.0085 * k as f64);
+        let pts: Vec<V> = bar.iter().map(|x| x + offset).collect();
+        sim.move_boundary_set(1, &pts, &zero).unwrap();
+        sim.refresh();
+        let fresh = build(&pts);
+        let worst = sim.boundary().volumes.iter().zip(&fresh.boundary().volumes).map(|(a, b)| ((a - b) / b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12, "step {k}: volumes differ by {worst:e} (relative)");
+        if k == 12 {
+            assert!(!sim.boundary().contacts().is_empty(), "the bar must end in contact with the walls");
+        }
+    }
+}
+
+/// A scene whose bodies are all fixed never steps rapier.
+#[test]
+fn fixed_bodies_never_step_rapier() {
+    let mut world = d2::World::new();
+    let plate = world.physics.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.2, 0.1)));
+    world.physics.insert_collider(ColliderBuilder::segment(Vector::new(-0.1, 0.0), Vector::new(0.1, 0.0)).build(), Some(plate));
+    let fluid = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
+        .sound_speed(20.0)
+        .gravity(V::new(0.0, -9.81))
+        .fluid_block(V::new(0.1, 0.13), V::new(0.3, 0.25))
+        .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false);
+    let mut c = Coupled2::new(fluid, world, vec![BodySpec { handle: plate, name: "plate".into(), carve: false, motion: None }]).unwrap();
+    for _ in 0..20 {
+        assert!(!c.step().unwrap().rigid_stepped);
+    }
+    assert_eq!(c.rigid_steps(), 0);
+}
