@@ -3,7 +3,8 @@
 //! Fast, accurate SPH fluids with single-layer, volume-corrected boundary particles
 //! (Hrytsyshyn & Trushevskyy 2025), in WCSPH and PCISPH, 2D and 3D, `f32` and `f64`.
 //!
-//! This crate re-exports the solver ([`core`], the `sph-core` crate), reads scene files
+//! This crate re-exports the solver ([`core`], the `sph-core` crate) and the rigid-body
+//! coupling ([`coupling`], the `sph-coupling` crate, with rapier), reads scene files
 //! ([`Scene`]) and runs them ([`run()`]). A scene can be built in code as well:
 //!
 //! ```
@@ -22,9 +23,11 @@
 //! # Ok::<(), splashdown::core::SphError>(())
 //! ```
 
+pub mod bodies;
 pub mod run;
 pub mod scene;
 
 pub use run::{run, RunError, RunOptions, Summary};
 pub use scene::{Scene, SceneError};
 pub use sph_core as core;
+pub use sph_coupling as coupling;

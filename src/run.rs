@@ -137,24 +137,59 @@ pub enum RunError {
     },
 }
 
-/// Runs `scene` in its dimension and precision.
-pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
-    scene.check()?;
-    match (scene.dimension, scene.precision.as_str()) {
-        (2, "f32") => run_in::<f32, 2>(scene, opts),
-        (2, _) => run_in::<f64, 2>(scene, opts),
-        (3, "f32") => run_in::<f32, 3>(scene, opts),
-        _ => run_in::<f64, 3>(scene, opts),
+/// Something that steps a fluid: a plain simulation or one coupled with rigid bodies.
+pub trait Stepper<T: Real, const D: usize> {
+    /// Advances one step.
+    fn advance(&mut self) -> Result<&StepStats, SphError>;
+    /// The fluid simulation.
+    fn simulation(&self) -> &Simulation<T, D>;
+}
+
+impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
+    fn advance(&mut self) -> Result<&StepStats, SphError> {
+        self.step()
+    }
+    fn simulation(&self) -> &Simulation<T, D> {
+        self
     }
 }
 
-fn run_in<T: Real, const D: usize>(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
+impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for sph_coupling::Coupled<T, W, D> {
+    fn advance(&mut self) -> Result<&StepStats, SphError> {
+        match self.step() {
+            Ok(s) => Ok(&s.fluid),
+            Err(sph_coupling::CouplingError::Fluid(e)) => Err(e),
+            Err(e) => Err(SphError::param("body", e, "the coupling failed")),
+        }
+    }
+    fn simulation(&self) -> &Simulation<T, D> {
+        self.fluid()
+    }
+}
+
+/// Runs `scene` in its dimension and precision, with its bodies coupled if it has any.
+pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
+    scene.check()?;
+    let coupled = !scene.body.is_empty();
+    match (scene.dimension, scene.precision.as_str(), coupled) {
+        (2, "f32", false) => run_in(scene, opts, scene.build::<f32, 2>()?),
+        (2, _, false) => run_in(scene, opts, scene.build::<f64, 2>()?),
+        (3, "f32", false) => run_in(scene, opts, scene.build::<f32, 3>()?),
+        (3, _, false) => run_in(scene, opts, scene.build::<f64, 3>()?),
+        (2, "f32", true) => run_in(scene, opts, scene.build_coupled_2d::<f32>()?),
+        (2, _, true) => run_in(scene, opts, scene.build_coupled_2d::<f64>()?),
+        (3, "f32", true) => run_in(scene, opts, scene.build_coupled_3d::<f32>()?),
+        (_, _, _) => run_in(scene, opts, scene.build_coupled_3d::<f64>()?),
+    }
+}
+
+fn run_in<T: Real, const D: usize, S: Stepper<T, D>>(scene: &Scene, opts: &RunOptions, mut stepper: S) -> Result<Summary, RunError> {
     let steps = opts.steps.or(if opts.time.is_some() { None } else { scene.run.steps });
     let end_time = opts.time.or(scene.run.end_time);
     if steps.is_none() && end_time.is_none() {
         return Err(RunError::NoDuration);
     }
-    let mut sim: Simulation<T, D> = scene.build()?;
+    let sim = stepper.simulation();
     let mut summary = Summary {
         scene: scene.name.clone(),
         dimension: D,
@@ -184,8 +219,8 @@ fn run_in<T: Real, const D: usize>(scene: &Scene, opts: &RunOptions) -> Result<S
         Some(n) => sim.steps() >= n,
         None => sim.time() >= end_time.unwrap_or(0.0) - 1e-12,
     };
-    while !done(&sim) {
-        match sim.step() {
+    while !done(stepper.simulation()) {
+        match stepper.advance() {
             Ok(s) => acc.add(s),
             Err(source) => {
                 acc.finish(&mut summary);
@@ -195,6 +230,7 @@ fn run_in<T: Real, const D: usize>(scene: &Scene, opts: &RunOptions) -> Result<S
             }
         }
         if let Some(b) = &bar {
+            let sim = stepper.simulation();
             b.set_position(if steps.is_some() { sim.steps() } else { (sim.time() * 1000.0) as u64 });
         }
     }
@@ -202,7 +238,7 @@ fn run_in<T: Real, const D: usize>(scene: &Scene, opts: &RunOptions) -> Result<S
         b.finish_and_clear();
     }
     acc.finish(&mut summary);
-    summary.sim_time = sim.time();
+    summary.sim_time = stepper.simulation().time();
     summary.wall_time_s = start.elapsed().as_secs_f64();
     summary.ns_per_particle_step = summary.wall_time_s * 1e9 / (summary.steps.max(1) as f64 * summary.fluid_particles as f64);
     summary.wall_time_per_sim_second = if summary.sim_time > 0.0 { summary.wall_time_s / summary.sim_time } else { 0.0 };

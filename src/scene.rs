@@ -42,6 +42,14 @@ pub enum SceneError {
         /// The solver's error.
         source: SphError,
     },
+    /// A body could not be coupled.
+    #[error("{path}: {source}")]
+    Coupling {
+        /// File.
+        path: String,
+        /// The coupling's error.
+        source: sph_coupling::CouplingError,
+    },
 }
 
 /// PCISPH settings.
@@ -205,6 +213,9 @@ pub struct Scene {
     /// Containers.
     #[serde(default)]
     pub container: Vec<Container>,
+    /// Rigid bodies, two-way coupled (see [`crate::bodies::Body`]).
+    #[serde(default)]
+    pub body: Vec<crate::bodies::Body>,
 }
 
 impl Scene {
@@ -231,11 +242,11 @@ impl Scene {
         serde_json::from_str(text).map_err(|e| SceneError::Parse { path: origin.into(), message: e.to_string() })
     }
 
-    fn invalid(&self, key: impl Into<String>, message: impl Into<String>) -> SceneError {
+    pub(crate) fn invalid(&self, key: impl Into<String>, message: impl Into<String>) -> SceneError {
         SceneError::Invalid { path: self.origin(), key: key.into(), message: message.into() }
     }
 
-    fn origin(&self) -> String {
+    pub(crate) fn origin(&self) -> String {
         if self.name.is_empty() { "<scene>".into() } else { format!("scene `{}`", self.name) }
     }
 
@@ -308,8 +319,38 @@ impl Scene {
         Ok(())
     }
 
-    /// Builds the simulation in precision `T` and dimension `D` (which must match `dimension`).
+    /// Builds the simulation in precision `T` and dimension `D` (which must match
+    /// `dimension`), without bodies (see [`Self::build_coupled_2d`] for scenes with bodies).
     pub fn build<T: Real, const D: usize>(&self) -> Result<sph_core::Simulation<T, D>, SceneError> {
+        if !self.body.is_empty() {
+            return Err(self.invalid("body", "this scene has bodies: build it with build_coupled_2d / build_coupled_3d"));
+        }
+        self.builder::<T, D>()?.build().map_err(|source| SceneError::Solver { path: self.origin(), source })
+    }
+
+    /// Builds a 2D scene with its bodies coupled through rapier2d.
+    pub fn build_coupled_2d<T: Real>(&self) -> Result<sph_coupling::Coupled2<T>, SceneError> {
+        let fluid = self.builder::<T, 2>()?;
+        let (world, specs) = crate::bodies::dim2::insert(self)?;
+        sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))
+    }
+
+    /// Builds a 3D scene with its bodies coupled through rapier3d.
+    pub fn build_coupled_3d<T: Real>(&self) -> Result<sph_coupling::Coupled3<T>, SceneError> {
+        let fluid = self.builder::<T, 3>()?;
+        let (world, specs) = crate::bodies::dim3::insert(self)?;
+        sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))
+    }
+
+    fn coupling_error(&self, e: sph_coupling::CouplingError) -> SceneError {
+        match e {
+            sph_coupling::CouplingError::Fluid(source) => SceneError::Solver { path: self.origin(), source },
+            source => SceneError::Coupling { path: self.origin(), source },
+        }
+    }
+
+    /// The fluid part of the scene as a builder.
+    fn builder<T: Real, const D: usize>(&self) -> Result<SimulationBuilder<T, D>, SceneError> {
         self.check()?;
         if D != self.dimension {
             return Err(self.invalid("dimension", format!("scene is {}D, built as {D}D", self.dimension)));
@@ -344,7 +385,7 @@ impl Scene {
         for c in &self.container {
             b = b.container(v(&c.min), v(&c.max), c.open_top);
         }
-        b.build().map_err(|source| SceneError::Solver { path: self.origin(), source })
+        Ok(b)
     }
 }
 

@@ -1,0 +1,112 @@
+//! Scenes with rigid bodies: the paper's tank counts, a floating box (Archimedes), a thin
+//! plate that deflects fluid without leaking, a kinematic stirrer.
+
+mod common;
+use common::scene;
+use splashdown::coupling::RigidWorld;
+
+/// The paper's comparison (Section 8): the single layer needs fewer boundary particles and
+/// fewer fluid-boundary pairs than the multi-layer sampling of the same scene.
+#[test]
+fn paper_tank_single_layer_has_fewer_pairs() {
+    let mut counts = Vec::new();
+    for model in ["single", "multi"] {
+        let mut s = scene("paper_tank");
+        s.boundary = model.into();
+        let mut c = s.build_coupled_2d::<f32>().unwrap();
+        let mut pairs = 0usize;
+        for _ in 0..24 {
+            pairs += c.step().unwrap().fluid.fluid_boundary_pairs;
+        }
+        let (nf, nb) = (c.fluid().fluid().len(), c.fluid().boundary().len());
+        println!("{model}: {nf} fluid, {nb} boundary particles, {:.0} fluid-boundary pairs per step", pairs as f64 / 24.0);
+        counts.push((nb, pairs));
+    }
+    // h = d: the multi model has 2 layers, so about twice the particles (corners add a few).
+    assert!(counts[1].0 as f64 > 1.8 * counts[0].0 as f64);
+    assert!(counts[0].1 < counts[1].1, "single must have fewer pairs: {counts:?}");
+}
+
+/// A box of half the water's density, started at its Archimedes draft (half its height),
+/// floats there: after the gravity ramp and 1 s its draft below the measured free surface
+/// is within 10% of ρ_b/ρ0 · H = 0.05 m. The budget: the fluid rests 1.11 d from the box
+/// samples and 1.11 d from the walls (the wall gap of DESIGN.md), which moves the surface
+/// and the box by a fraction of d (d = 0.2 H here, so 0.1 d is 2% of the draft), plus the
+/// free-surface position taken as the top particle row + d/2 (±0.25 d, 5%).
+#[test]
+fn floating_box_holds_its_archimedes_draft() {
+    let s = scene("floating_box_2d");
+    let mut c = s.build_coupled_2d::<f64>().unwrap();
+    let mut lowest: f64 = f64::INFINITY;
+    while c.fluid().time() < 1.0 {
+        c.step().unwrap();
+        let y = c.world().state(c.bodies()[0].handle).translation[1];
+        if c.fluid().time() > 0.4 {
+            lowest = lowest.min(y);
+        }
+    }
+    let d = s.spacing;
+    let x = &c.fluid().fluid().positions;
+    // Free surface away from the box: top particle row in the outer fifths of the tank, + d/2.
+    let top = x.iter().filter(|p| p[0] < 0.2 || p[0] > 0.8).map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * d;
+    let state = c.world().state(c.bodies()[0].handle);
+    let bottom = state.translation[1] - 0.05;
+    let draft = top - bottom;
+    println!("surface {top:.4} m, box bottom {bottom:.4} m, draft {draft:.4} m (Archimedes 0.0500), lowest centre {lowest:.4} m, angle {:.3} rad", state.rotation[(1, 0)].asin());
+    assert!((draft - 0.05).abs() <= 0.1 * 0.05, "draft {draft} m");
+    assert_eq!(c.stats().fluid.penetrating_particles, 0);
+}
+
+/// A column falls on a fixed, one-particle-thick inclined plate: no fluid particle crosses
+/// the plate where it is (any particle near the plate line switching sides is a leak),
+/// and the fluid is deflected down the slope (it leaves past the plate's lower end).
+#[test]
+fn thin_plate_deflects_without_leaking() {
+    let s = scene("thin_plate_2d");
+    let mut c = s.build_coupled_2d::<f64>().unwrap();
+    let (a, b) = (nalgebra::Vector2::new(0.0, 0.5), nalgebra::Vector2::new(0.6, 0.35));
+    let t = (b - a).normalize();
+    let n = nalgebra::Vector2::new(-t.y, t.x);
+    let d = s.spacing;
+    let side = |x: &nalgebra::Vector2<f64>| {
+        let along = (x - a).dot(&t);
+        let off = (x - a).dot(&n);
+        (along > 0.0 && along < (b - a).norm() && off.abs() < 3.0 * d).then_some(off > 0.0)
+    };
+    let mut last: Vec<Option<bool>> = vec![None; c.fluid().fluid().len()];
+    let mut leaks = 0;
+    while c.fluid().time() < 0.45 {
+        c.step().unwrap();
+        let f = c.fluid().fluid();
+        for (x, &id) in f.positions.iter().zip(&f.ids) {
+            let now = side(x);
+            if let (Some(before), Some(after)) = (last[id as usize], now) {
+                leaks += (before && !after) as usize;
+            }
+            last[id as usize] = now;
+        }
+    }
+    let past_end = c.fluid().fluid().positions.iter().filter(|x| x[0] > 0.6).count();
+    println!("{leaks} crossings; {past_end} particles past the plate's lower end");
+    assert_eq!(leaks, 0);
+    assert!(past_end > 100, "the plate must deflect the column down its slope");
+}
+
+/// A kinematic paddle turning about z stirs the fluid: the fluid gains angular momentum
+/// about the tank axis in the paddle's sense, and no fluid ends up inside the paddle.
+#[test]
+fn kinematic_stirrer_spins_the_fluid() {
+    let s = scene("stirrer_3d");
+    let mut c = s.build_coupled_3d::<f32>().unwrap();
+    let mut max_penetrating = 0;
+    while c.fluid().time() < 0.3 {
+        max_penetrating = max_penetrating.max(c.step().unwrap().fluid.penetrating_particles);
+    }
+    let f = c.fluid().fluid();
+    let centre = nalgebra::Vector3::new(0.25f32, 0.25, 0.0);
+    let lz: f32 = f.positions.iter().zip(&f.velocities).map(|(x, v)| (x - centre).cross(v).z).sum::<f32>() * f.mass;
+    println!("fluid angular momentum about the tank axis {lz:.4} kg m²/s; max penetrating {max_penetrating}");
+    assert!(lz > 0.0, "the paddle turns counter-clockwise and must drag the fluid with it");
+    assert_eq!(max_penetrating, 0);
+    assert_eq!(c.world().state(c.bodies()[0].handle).angular_velocity.z, 3.0);
+}
