@@ -152,3 +152,45 @@ fn cli_reports_errors_in_one_line() {
     assert!(err.contains("--time"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Bodies: every wrong shape key, kind or overlap is named, never a panic.
+#[test]
+fn bad_bodies_are_named() {
+    let body = |extra: &str| format!("{GOOD}\n[[body]]\nname = \"b\"\nposition = [0.3, 0.3]\n{extra}\n");
+    for (extra, needle) in [
+        ("shape = \"ball\"", "body[0].radius"),
+        ("shape = \"ball\"\nradius = -0.1", "body[0].radius"),
+        ("shape = \"ball\"\nradius = 0.0", "body[0].radius"),
+        ("shape = \"cylinder\"\nradius = 0.1\nhalf_height = 0.1", "not a 2D shape"),
+        ("shape = \"cuboid\"\nhalf_extents = [0.1]", "body[0].half_extents"),
+        ("shape = \"cuboid\"\nhalf_extents = [0.1, 0.0]", "body[0].half_extents"),
+        ("shape = \"segment\"\npoints = [[0.0, 0.0], [0.0, 0.0]]", "two distinct points"),
+        ("shape = \"convex\"\npoints = [[0.0, 0.0], [0.1, 0.0], [0.2, 0.0]]", "degenerate"),
+        ("shape = \"ball\"\nradius = 0.05\nkind = \"floating\"", "body[0].kind"),
+        ("shape = \"ball\"\nradius = 0.05\nkind = \"kinematic\"\npath = [[1.0, 0.3, 0.3], [0.5, 0.3, 0.3]]", "does not increase"),
+        ("shape = \"ball\"\nradius = 0.05\npath = [[0.0, 0.3, 0.3]]", "only kinematic"),
+        ("shape = \"ball\"\nradius = 0.05\ndensity = -5.0", "body[0].density"),
+        ("shape = \"ball\"\nradius = 0.05\nposition_typo = 1", "unknown field"),
+    ] {
+        let text = body(extra);
+        let err = match Scene::from_toml_str(&text, "test.toml") {
+            Err(e) => e.to_string(),
+            Ok(s) => match s.build_coupled_2d::<f64>() {
+                Err(e) => e.to_string(),
+                Ok(_) => panic!("accepted:\n{extra}"),
+            },
+        };
+        println!("{extra:?} -> {err}");
+        assert!(err.contains(needle), "error for {extra:?} does not name {needle:?}: {err}");
+    }
+    // A body inside the fluid block without `carve` names the body; with it, it builds.
+    let overlap = GOOD.replace("position = [0.3, 0.3]", "") + "\n[[body]]\nname = \"rock\"\nshape = \"ball\"\nradius = 0.05\nposition = [0.1, 0.1]\n";
+    let err = Scene::from_toml_str(&overlap, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap_err().to_string();
+    assert!(err.contains("body `rock`") && err.contains("carve"), "{err}");
+    let carved = overlap + "carve = true\n";
+    let c = Scene::from_toml_str(&carved, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap();
+    assert!(c.fluid().fluid().len() < 100);
+    // The plain builder refuses scenes with bodies instead of silently dropping them.
+    let err = Scene::from_toml_str(&carved, "t.toml").unwrap().build::<f64, 2>().unwrap_err().to_string();
+    assert!(err.contains("body"), "{err}");
+}
