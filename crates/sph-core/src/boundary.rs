@@ -229,6 +229,11 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
         self.contacts = fresh;
     }
 
+    /// Bounding box of the particles of set `set` where they were last placed.
+    pub fn bounds(&self, set: usize) -> (Vector<T, D>, Vector<T, D>) {
+        self.bounds[set]
+    }
+
     /// Particles whose volume depended on another set at the last update.
     pub fn contacts(&self) -> &[u32] {
         &self.contacts

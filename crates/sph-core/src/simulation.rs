@@ -227,10 +227,12 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let model = p.boundary_model;
         let mut boundary = BoundaryParticles::default();
         let mut walls = Vec::new();
+        let mut containers = Vec::new();
         for (k, (lo, hi, open)) in self.containers.iter().enumerate() {
             let container = sampling::BoxContainer { min: *lo, max: *hi, open_top: *open };
             boundary.add_set(format!("container {k}"), container.samples(model, &kernel, d, wall_spacing), true);
             walls.push(container.wall_box(model, &kernel, d, wall_spacing));
+            containers.push(container);
         }
         for (name, pts, is_static) in self.sets {
             if let Some(k) = pts.iter().position(|x| !finite(x)) {
@@ -241,7 +243,9 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             }
             boundary.add_set(name, pts, is_static);
         }
-        Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)
+        let mut sim = Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)?;
+        sim.containers = containers;
+        Ok(sim)
     }
 }
 
@@ -269,6 +273,7 @@ pub struct Simulation<T: Real, const D: usize> {
     boundary: BoundaryParticles<T, D>,
     nb: NeighborSearch<T, D>,
     walls: Vec<(Vector<T, D>, Vector<T, D>)>,
+    containers: Vec<sampling::BoxContainer<T, D>>,
     domain: Option<(Vector<T, D>, Vector<T, D>)>,
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
@@ -320,6 +325,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             boundary,
             nb,
             walls,
+            containers: Vec::new(),
             domain,
             p_over_rho2: vec![T::zero(); n],
             non_pressure: vec![Vector::<T, D>::zeros(); n],
@@ -593,6 +599,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Neighbour lists of the last refresh.
     pub fn neighbors(&self) -> &NeighborSearch<T, D> {
         &self.nb
+    }
+
+    /// The containers of a built scene, in the order of [`Self::walls`] (boundary sets
+    /// `0..n`); empty for simulations assembled with [`Self::from_parts`].
+    pub fn containers(&self) -> &[sampling::BoxContainer<T, D>] {
+        &self.containers
     }
 
     /// Container wall boxes (spanned by each container's first boundary layer).

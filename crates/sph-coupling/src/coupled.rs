@@ -66,6 +66,9 @@ pub struct CoupledBody<B, const D: usize> {
     pub torque: Vector3<f64>,
     /// Fluid particles deeper than half a spacing inside the body in the last step.
     pub penetrating: usize,
+    /// True when the body was out of the fluid's reach in the last step, so its samples
+    /// were left where they were last placed (it cost nothing but its rigid step).
+    pub parked: bool,
 }
 
 /// A body to couple: its handle in the world, a name, what to do with fluid it overlaps,
@@ -147,12 +150,18 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 force: Point::<D>::zeros(),
                 torque: Vector3::zeros(),
                 penetrating: 0,
+                parked: false,
             });
             set += 1;
         }
         let sim = builder.build()?;
-        for (lo, hi) in sim.walls().iter().map(|(lo, hi)| (lo.map(to_f64), hi.map(to_f64))) {
-            add_wall_slabs(&mut world, lo, hi, sim.params().spacing, gap);
+        for (c, (lo, hi)) in sim.containers().iter().zip(sim.walls()) {
+            let (lo, mut hi) = (lo.map(to_f64), hi.map(to_f64));
+            if c.open_top {
+                // The side walls end at the top of the fluid region, as the SPH walls do.
+                hi[D - 1] = to_f64(c.max[D - 1]);
+            }
+            add_wall_slabs(&mut world, lo, hi, d, c.open_top);
         }
         let mut owner = vec![NO_BODY; sim.boundary().len()];
         for (k, b) in bodies.iter().enumerate() {
@@ -181,11 +190,14 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
 /// Fixed slabs just outside each face of a container's wall box `[lo, hi]` (the box its
 /// first boundary layer spans), so rapier sees the tank walls: a body's collider then
 /// rests where its surface meets the wall layer. Slabs are `10 d` thick; an open top has
-/// no lid slab (the container's lid layer is absent too, so the box top is the fluid top).
-fn add_wall_slabs<W: RigidWorld<D>, T: Real, const D: usize>(world: &mut W, lo: Point<D>, hi: Point<D>, d: T, _gap: f64) {
-    let t = 10.0 * to_f64(d);
+/// no lid slab, as it has no lid layer.
+fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(world: &mut W, lo: Point<D>, hi: Point<D>, d: f64, open_top: bool) {
+    let t = 10.0 * d;
     for a in 0..D {
         for side in [0, 1] {
+            if open_top && a == D - 1 && side == 1 {
+                continue;
+            }
             let (mut slo, mut shi) = (lo.map(|v| v - t), hi.map(|v| v + t));
             if side == 0 {
                 shi[a] = lo[a];
@@ -217,8 +229,25 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 self.world.set_velocity(b.handle, m.linear_velocity_at(t), m.angular_velocity);
             }
         }
-        for b in &self.bodies {
+        // Bodies whose new and last placed boxes are both out of reach of the fluid (two
+        // supports plus the skin: their samples could affect neither a fluid particle nor
+        // the volume of a sample near one) stay parked: no placement, no volume update.
+        let reach = to_f64(self.sim.kernel().support() * real::<T>(2.0) + self.sim.params().skin());
+        let fluid_box = self.sim.fluid().positions.par_iter().fold(
+            || (Point::<D>::repeat(f64::INFINITY), Point::<D>::repeat(f64::NEG_INFINITY)),
+            |(lo, hi), x| {
+                let x = x.map(to_f64);
+                (lo.inf(&x), hi.sup(&x))
+            },
+        ).reduce(|| (Point::<D>::repeat(f64::INFINITY), Point::<D>::repeat(f64::NEG_INFINITY)), |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
+        let near_fluid = |(lo, hi): (Point<D>, Point<D>)| (0..D).all(|a| lo[a] <= fluid_box.1[a] + reach && hi[a] >= fluid_box.0[a] - reach);
+        for b in self.bodies.iter_mut() {
             if b.kind == BodyKind::Fixed || !self.world.is_moving(b.handle) {
+                continue;
+            }
+            let placed = self.sim.boundary().bounds(b.set);
+            b.parked = !near_fluid(self.world.aabb(b.handle)) && !near_fluid((placed.0.map(to_f64), placed.1.map(to_f64)));
+            if b.parked {
                 continue;
             }
             let state = self.world.state(b.handle);

@@ -70,6 +70,8 @@ pub trait RigidWorld<const D: usize> {
     /// Samples of the body's colliders in the body frame at spacing about `d`, with
     /// `layers` layers for solids (multi-layer model).
     fn samples(&self, body: Self::Body, d: f64, layers: usize) -> Result<Vec<Point<D>>, String>;
+    /// World bounding box of the body's colliders.
+    fn aabb(&self, body: Self::Body) -> (Point<D>, Point<D>);
     /// Signed distance from world point `x` to the body's colliders (negative inside).
     fn signed_distance(&self, body: Self::Body, x: &Point<D>) -> f64;
     /// Adds a fixed box collider spanning `[lo, hi]` (container walls for body contacts).
@@ -196,6 +198,16 @@ macro_rules! rapier_world {
                     return Err("the body has no collider to sample".into());
                 }
                 Ok(out)
+            }
+
+            fn aabb(&self, body: RigidBodyHandle) -> (Point<$D>, Point<$D>) {
+                let rb = &self.physics.bodies[body];
+                let mut b = (Point::<$D>::repeat(f64::INFINITY), Point::<$D>::repeat(f64::NEG_INFINITY));
+                for &c in rb.colliders() {
+                    let aabb = self.physics.colliders[c].compute_aabb();
+                    b = (b.0.inf(&na(aabb.mins)), b.1.sup(&na(aabb.maxs)));
+                }
+                b
             }
 
             fn signed_distance(&self, body: RigidBodyHandle, x: &Point<$D>) -> f64 {

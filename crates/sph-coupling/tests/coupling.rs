@@ -163,3 +163,39 @@ fn fixed_bodies_never_step_rapier() {
     }
     assert_eq!(c.rigid_steps(), 0);
 }
+
+/// A ball falling from high above the tank is parked (its samples stay where they were
+/// placed, no placement or volume work) until it comes within reach of the fluid; from then
+/// on it is placed every step.
+#[test]
+fn far_bodies_are_parked_until_they_reach_the_fluid() {
+    let mut world = d2::World::new();
+    let ball = world.physics.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(0.2, 0.9)).linvel(Vector::new(0.0, -3.0)));
+    world.physics.insert_collider(ColliderBuilder::ball(0.04).density(700.0).build(), Some(ball));
+    let fluid = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
+        .sound_speed(20.0)
+        .gravity(V::new(0.0, -9.81))
+        .fluid_block(V::new(0.0, 0.0), V::new(0.4, 0.2))
+        .container(V::new(0.0, 0.0), V::new(0.4, 1.0), false);
+    let mut c = Coupled2::new(fluid, world, vec![BodySpec { handle: ball, name: "ball".into(), carve: false, motion: None }]).unwrap();
+    let set = c.bodies()[0].set;
+    let first = c.fluid().boundary().positions[c.fluid().boundary().sets[set].range.clone()].to_vec();
+    let (mut parked, mut placed) = (0, 0);
+    while c.fluid().time() < 0.25 {
+        c.step().unwrap();
+        let b = &c.bodies()[0];
+        let now = &c.fluid().boundary().positions[c.fluid().boundary().sets[set].range.clone()];
+        if b.parked {
+            parked += 1;
+            assert_eq!(now, &first[..], "a parked body's samples must not move");
+        } else {
+            placed += 1;
+        }
+    }
+    let b = &c.bodies()[0];
+    let state = c.world().state(b.handle);
+    let y = state.translation[1];
+    println!("{parked} steps parked, {placed} placed; ball at y = {y:.3} m");
+    assert!(parked > 50 && placed > 50, "the ball must be parked high up and placed near the fluid");
+    assert!(!b.parked);
+}
