@@ -59,6 +59,9 @@ pub struct Summary {
     pub max_density_error: f64,
     /// Mean over steps of the mean density error.
     pub mean_density_error: f64,
+    /// Mean over steps of the signed mean density deviation of fluid particles next to a
+    /// boundary (negative: deficiency; see `StepStats::near_wall_density_error`).
+    pub mean_near_wall_density_error: f64,
     /// Max over steps of escaped fluid particles.
     pub escaped_particles: usize,
     /// Max over steps of fluid particles behind a wall.
@@ -80,6 +83,7 @@ pub struct Accumulator {
     active: f64,
     max_err: f64,
     mean_err: f64,
+    near_wall: f64,
     escaped: usize,
     penetrating: usize,
     last: StepStats,
@@ -96,6 +100,7 @@ impl Accumulator {
         self.active += s.active_boundary as f64;
         self.max_err = self.max_err.max(s.max_density_error);
         self.mean_err += s.mean_density_error;
+        self.near_wall += s.near_wall_density_error;
         self.escaped = self.escaped.max(s.escaped_particles);
         self.penetrating = self.penetrating.max(s.penetrating_particles);
         self.last = s.clone();
@@ -112,6 +117,7 @@ impl Accumulator {
         out.mean_active_boundary = self.active / n;
         out.max_density_error = self.max_err;
         out.mean_density_error = self.mean_err / n;
+        out.mean_near_wall_density_error = self.near_wall / n;
         out.escaped_particles = self.escaped;
         out.penetrating_particles = self.penetrating;
         out.final_kinetic_energy = self.last.kinetic_energy;

@@ -279,6 +279,8 @@ pub struct Simulation<T: Real, const D: usize> {
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T, D>,
     pcisph_prototype: T,
+    /// Neighbours of a particle inside a full lattice of spacing `d`.
+    full_support: usize,
     /// Boundary sets moved since the last refresh.
     moved_sets: Vec<usize>,
     time: f64,
@@ -317,6 +319,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let boundary_sets = boundary.sets.len();
         let boundary_static: Vec<bool> = boundary.sets.iter().map(|s| s.is_static).collect();
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
+        let full_support = lattice_neighbours(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
             kernel,
@@ -331,6 +334,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
             pcisph_prototype,
+            full_support,
             // Moving sets start "moved" so the first refresh records their contacts.
             moved_sets: (0..boundary_sets).filter(|&k| !boundary_static[k]).collect(),
             time: 0.0,
@@ -374,15 +378,21 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.refresh();
         let rho0 = self.params.rest_density;
         let n = self.fluid.len();
-        let (max_err, sum_err) = self
+        let nb = &self.nb;
+        let full = self.full_support;
+        let (max_err, sum_err, n_wall, sum_wall) = self
             .fluid
             .densities
             .par_iter()
-            .map(|&r| {
-                let e = to_f64((r / rho0 - T::one()).max(T::zero()));
-                (e, e)
+            .enumerate()
+            .map(|(i, &r)| {
+                let signed = to_f64(r / rho0 - T::one());
+                let e = signed.max(0.0);
+                let nbr = nb.of(i);
+                let wall = !nbr.boundary.is_empty() && 2 * nbr.fluid.len() > full;
+                (e, e, wall as usize, if wall { signed } else { 0.0 })
             })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1));
+            .reduce(|| (0.0, 0.0, 0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3));
         let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
         let dt = bounds.dt;
 
@@ -451,6 +461,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             active_boundary: self.boundary.active().len(),
             max_density_error: max_err,
             mean_density_error: sum_err / n as f64,
+            near_wall_particles: n_wall,
+            near_wall_density_error: if n_wall > 0 { sum_wall / n_wall as f64 } else { 0.0 },
             kinetic_energy: ke,
             linear_momentum: p,
             angular_momentum: l,
@@ -628,6 +640,25 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         });
         out
     }
+}
+
+/// Points of the lattice of spacing `d` within the support of the origin, the origin excluded.
+fn lattice_neighbours<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) -> usize {
+    let n = to_f64(kernel.support() / d).ceil() as i64;
+    let r2 = to_f64(kernel.support_sq() / (d * d));
+    let side = (2 * n + 1) as usize;
+    (0..side.pow(D as u32))
+        .filter(|&k| {
+            let mut rest = k;
+            let mut dist2 = 0.0;
+            for _ in 0..D {
+                let c = (rest % side) as i64 - n;
+                rest /= side;
+                dist2 += (c * c) as f64;
+            }
+            dist2 > 0.0 && dist2 < r2
+        })
+        .count()
 }
 
 fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {

@@ -25,6 +25,13 @@ pub struct StepStats {
     pub max_density_error: f64,
     /// Mean over particles of `max(ρ_i/ρ0 − 1, 0)`.
     pub mean_density_error: f64,
+    /// Submerged near-wall particles: fluid particles with a boundary neighbour and more
+    /// fluid neighbours than half a full lattice support (so not at the free surface).
+    pub near_wall_particles: usize,
+    /// Mean of `ρ_i/ρ0 − 1` over the submerged near-wall particles, signed: negative where
+    /// walls under-count (particle deficiency), positive where they over-count (walls
+    /// sampled denser than the fluid without correction).
+    pub near_wall_density_error: f64,
     /// Kinetic energy of the fluid after the step (J; J/m in 2D).
     pub kinetic_energy: f64,
     /// Linear momentum of the fluid after the step (z = 0 in 2D).

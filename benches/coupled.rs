@@ -1,0 +1,25 @@
+//! Cost of one coupled step of the paper's tank (Section 8) by boundary model: the fluid
+//! step plus body placement, reactions → loads, and the rapier step (ns per fluid
+//! particle-step via criterion's elements/s).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use splashdown::Scene;
+
+fn benches(c: &mut Criterion) {
+    let path = format!("{}/scenes/paper_tank.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut group = c.benchmark_group("paper_tank_step_f32");
+    for model in ["single", "single-uncorrected", "multi"] {
+        let mut scene = Scene::load(&path).expect("paper_tank loads");
+        scene.boundary = model.into();
+        let mut sim = scene.build_coupled_2d::<f32>().expect("paper_tank builds");
+        for _ in 0..5 {
+            sim.step().expect("warm-up step");
+        }
+        group.throughput(Throughput::Elements(sim.fluid().fluid().len() as u64));
+        group.bench_function(BenchmarkId::from_parameter(model), |b| b.iter(|| sim.step().map(|s| s.fluid.dt).unwrap()));
+    }
+    group.finish();
+}
+
+criterion_group! { name = coupled; config = Criterion::default().sample_size(10); targets = benches }
+criterion_main!(coupled);
