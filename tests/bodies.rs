@@ -110,3 +110,39 @@ fn kinematic_stirrer_spins_the_fluid() {
     assert_eq!(max_penetrating, 0);
     assert_eq!(c.world().state(c.bodies()[0].handle).angular_velocity.z, 3.0);
 }
+
+/// A kinematic body following a path reaches its keyframes: velocity-driven, it is at the
+/// last keyframe once the path is over (to within one step of motion) and holds still.
+#[test]
+fn kinematic_path_is_followed() {
+    let text = r#"
+dimension = 2
+spacing = 0.01
+sound_speed = 20.0
+[[container]]
+min = [0.0, 0.0]
+max = [0.6, 0.4]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.6, 0.15]
+[[body]]
+name = "piston"
+kind = "kinematic"
+shape = "cuboid"
+half_extents = [0.02, 0.08]
+position = [0.1, 0.3]
+path = [[0.0, 0.1, 0.3], [0.1, 0.1, 0.2], [0.2, 0.3, 0.2]]
+"#;
+    let s = splashdown::Scene::from_toml_str(text, "piston.toml").unwrap();
+    let mut c = s.build_coupled_2d::<f64>().unwrap();
+    let mut max_step = 0.0f64;
+    while c.fluid().time() < 0.3 {
+        max_step = max_step.max(c.step().unwrap().fluid.dt);
+    }
+    let x = c.world().state(c.bodies()[0].handle).translation;
+    println!("piston at {:.4?} (path end [0.3, 0.2]); largest step {max_step:.2e} s", x.as_slice());
+    // Keyframe crossings fall inside a step: the error is at most |v| Δt per crossing
+    // (|v| = 2 m/s on the second leg) plus rapier's f32 position round-off.
+    let tol = 2.0 * 2.0 * max_step + 1e-5;
+    assert!((x - nalgebra::Vector2::new(0.3, 0.2)).norm() <= tol, "piston at {x:?}");
+}

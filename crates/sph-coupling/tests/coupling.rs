@@ -114,6 +114,39 @@ fn momentum_of_fluid_and_body_is_conserved() {
     }
 }
 
+/// The same in 3D with a ball (isotropic inertia, so rapier's rotation update keeps `I ω`
+/// exact): a blob hits it off-centre; same round-off bound as in 2D.
+#[test]
+fn momentum_is_conserved_in_3d() {
+    use nalgebra::Vector3;
+    use sph_coupling::rapier3d::prelude as r3;
+    use sph_coupling::{d3, Coupled3};
+    let mut world = d3::World::new();
+    let ball = world.physics.insert_body(r3::RigidBodyBuilder::dynamic().translation(r3::Vector::new(0.17, 0.04, 0.06)));
+    world.physics.insert_collider(r3::ColliderBuilder::ball(0.04).density(800.0).build(), Some(ball));
+    let fluid = SimulationBuilder::<f64, 3>::new(0.01, 1000.0)
+        .sound_speed(30.0)
+        .viscosity(0.1)
+        .gravity(Vector3::zeros())
+        .fluid_block_with_velocity(Vector3::zeros(), Vector3::new(0.08, 0.08, 0.08), Vector3::new(2.0, 0.0, 0.0));
+    let mut c = Coupled3::new(fluid, world, vec![BodySpec { handle: ball, name: "ball".into(), carve: false, motion: None }]).unwrap();
+    let first = c.step().unwrap().fluid.clone();
+    let (p0, l0) = (Vector3::from(first.linear_momentum), Vector3::from(first.angular_momentum));
+    let steps = 300;
+    let (mut dp, mut dl) = (0.0f64, 0.0f64);
+    for _ in 1..steps {
+        let s = c.step().unwrap().fluid.clone();
+        dp = dp.max((Vector3::from(s.linear_momentum) - p0).norm());
+        dl = dl.max((Vector3::from(s.angular_momentum) - l0).norm());
+    }
+    let state = c.world().state(c.bodies()[0].handle);
+    println!("3D: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, ball v = {:.3?}, ω = {:.3?}", p0.norm(), l0.norm(), state.linear_velocity.as_slice(), state.angular_velocity.as_slice());
+    assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the ball");
+    let bound = steps as f64 * 1e-7;
+    assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
+    assert!(dl <= bound * 0.2 * p0.norm(), "angular momentum drifted by {dl:e}");
+}
+
 /// After a moving set moves, its volumes and those of the sets it meets are exactly those
 /// a fresh build at the new positions computes: the contact-only update (cost ∝ particles
 /// near other sets) misses nothing.
