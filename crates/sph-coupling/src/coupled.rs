@@ -121,9 +121,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         let layers = p.boundary_model.layers(&kernel, p.spacing);
         let gap = to_f64(sph_core::sampling::rest_gap(p.boundary_model, &kernel, p.spacing, p.spacing));
         let mut bodies = Vec::new();
-        let n_containers = builder.container_count();
-        let mut set = n_containers + builder.boundary_set_count();
-        for spec in specs {
+        let first_set = builder.container_count() + builder.boundary_set_count();
+        for (set, spec) in (first_set..).zip(specs) {
             let kind = world.kind(spec.handle);
             let body_err = |reason: String| CouplingError::Body { body: spec.name.clone(), reason };
             match (kind, &spec.motion) {
@@ -152,7 +151,6 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 penetrating: 0,
                 parked: false,
             });
-            set += 1;
         }
         let sim = builder.build()?;
         for (c, (lo, hi)) in sim.containers().iter().zip(sim.walls()) {
@@ -295,14 +293,14 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         let (sim, world, owner, bodies) = (&self.sim, &self.world, &self.owner, &self.bodies);
         let x = &sim.fluid().positions;
         let mut per_body = vec![0usize; bodies.len()];
-        for i in 0..x.len() {
+        for (i, xi) in x.iter().enumerate() {
             let nbr = sim.neighbors().of(i);
             let mut seen = NO_BODY;
             for &b in nbr.boundary.index {
                 let k = owner[b as usize];
                 if k != NO_BODY && k != seen {
                     seen = k;
-                    if world.signed_distance(bodies[k as usize].handle, &x[i].map(to_f64)) < -half {
+                    if world.signed_distance(bodies[k as usize].handle, &xi.map(to_f64)) < -half {
                         per_body[k as usize] += 1;
                     }
                 }
