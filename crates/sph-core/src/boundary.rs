@@ -131,7 +131,8 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
     /// within the support, `b` itself included (eq. 13), `V_b = 1/δ_b` (eq. 14) and
     /// `m̂_b = ρ0 V_b` (eq. 4). Neighbours are taken across all sets, so two bodies in contact
     /// share the wall volume. For the other models `V_b = d^D` and `m̂_b = ρ0 d^D`.
-    /// `grid` must index the current boundary positions.
+    /// `grid` must index the boundary positions as [`crate::neighbors::NeighborSearch::boundary_grid`]
+    /// does: current to within the slack of its cells beyond the support.
     pub fn compute_volumes(
         &mut self,
         which: &[u32],

@@ -107,6 +107,30 @@ pub struct CellGrid<const D: usize> {
     cell_size: f64,
 }
 
+/// Calls `f` with every integer coordinate in the box `[first, last]` (inclusive), first
+/// axis fastest.
+pub fn for_each_coord<const D: usize>(first: [i64; D], last: [i64; D], mut f: impl FnMut([i64; D])) {
+    if (0..D).any(|k| last[k] < first[k]) {
+        return;
+    }
+    let mut c = first;
+    loop {
+        f(c);
+        let mut k = 0;
+        while k < D {
+            c[k] += 1;
+            if c[k] <= last[k] {
+                break;
+            }
+            c[k] = first[k];
+            k += 1;
+        }
+        if k == D {
+            return;
+        }
+    }
+}
+
 /// Integer cell of a point for a given cell size.
 #[inline]
 pub fn cell_coord<T: Real, const D: usize>(x: &Vector<T, D>, inv_cell: f64) -> [i64; D] {
@@ -192,25 +216,11 @@ impl<const D: usize> CellGrid<D> {
             }
             return;
         }
-        let mut c = a;
-        loop {
+        for_each_coord(a, b, |c| {
             if let Some(ci) = self.find(&c) {
                 self.points_in(ci).iter().for_each(|&p| f(p));
             }
-            // Odometer increment over the coordinate box.
-            let mut k = 0;
-            while k < D {
-                c[k] += 1;
-                if c[k] <= b[k] {
-                    break;
-                }
-                c[k] = a[k];
-                k += 1;
-            }
-            if k == D {
-                return;
-            }
-        }
+        });
     }
 
     /// Point indices in cell `c`.

@@ -646,19 +646,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 fn lattice_neighbours<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) -> usize {
     let n = to_f64(kernel.support() / d).ceil() as i64;
     let r2 = to_f64(kernel.support_sq() / (d * d));
-    let side = (2 * n + 1) as usize;
-    (0..side.pow(D as u32))
-        .filter(|&k| {
-            let mut rest = k;
-            let mut dist2 = 0.0;
-            for _ in 0..D {
-                let c = (rest % side) as i64 - n;
-                rest /= side;
-                dist2 += (c * c) as f64;
-            }
-            dist2 > 0.0 && dist2 < r2
-        })
-        .count()
+    let mut count = 0;
+    crate::grid::for_each_coord([-n; D], [n; D], |c| {
+        let dist2: i64 = c.iter().map(|k| k * k).sum();
+        count += (dist2 > 0 && (dist2 as f64) < r2) as usize;
+    });
+    count
 }
 
 fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {

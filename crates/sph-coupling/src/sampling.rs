@@ -111,27 +111,13 @@ pub fn interior_layers<const D: usize>(
     let last: [i64; D] = std::array::from_fn(|a| ((hi[a] - centre[a]) / d).ceil() as i64);
     let max_depth = (layers as f64 - 0.5) * d;
     let mut out = Vec::new();
-    let mut c = first;
-    loop {
+    sph_core::grid::for_each_coord(first, last, |c| {
         let p = centre + Point::<D>::from_fn(|a, _| c[a] as f64 * d);
-        if let Some(depth) = depth(&p) {
-            if depth >= 0.5 * d && depth <= max_depth {
-                out.push(p);
-            }
+        if depth(&p).is_some_and(|depth| depth >= 0.5 * d && depth <= max_depth) {
+            out.push(p);
         }
-        let mut k = 0;
-        while k < D {
-            c[k] += 1;
-            if c[k] <= last[k] {
-                break;
-            }
-            c[k] = first[k];
-            k += 1;
-        }
-        if k == D {
-            return out;
-        }
-    }
+    });
+    out
 }
 
 /// An even point set at spacing about `d` on a triangle mesh surface (3D): dense
