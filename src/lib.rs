@@ -31,3 +31,4 @@ pub use run::{run, RunError, RunOptions, Summary};
 pub use scene::{Scene, SceneError};
 pub use sph_core as core;
 pub use sph_coupling as coupling;
+pub use sph_mcap as mcap;

@@ -13,6 +13,29 @@ struct Cli {
     command: Command,
 }
 
+/// Log settings shared by `run` and `resume`.
+#[derive(clap::Args)]
+struct LogArgs {
+    /// Write an MCAP log of the run to this file.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Simulated time between logged frames, s (overrides the scene's output.frame_interval).
+    #[arg(long)]
+    frame_interval: Option<f64>,
+    /// Simulated time between checkpoints, s (overrides output.checkpoint_interval).
+    #[arg(long)]
+    checkpoint_interval: Option<f64>,
+    /// Chunk compression of the log (overrides output.compression).
+    #[arg(long, value_parser = ["lz4", "zstd", "none"])]
+    compression: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print a JSON summary as the last line of stdout.
+    #[arg(long)]
+    json: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene file (TOML or JSON).
@@ -31,35 +54,40 @@ enum Command {
         /// Boundary model (overrides the scene).
         #[arg(long, value_parser = ["single", "single-uncorrected", "multi"])]
         boundary: Option<String>,
-        /// Worker threads (default: all cores).
+        #[command(flatten)]
+        log: LogArgs,
+    },
+    /// Continue a logged run from its last checkpoint.
+    Resume {
+        /// The log to continue.
+        log_file: PathBuf,
+        /// Steps to take from the checkpoint.
+        #[arg(long, conflicts_with = "time")]
+        steps: Option<u64>,
+        /// Simulated time to add from the checkpoint, s.
         #[arg(long)]
-        threads: Option<usize>,
-        /// Print a JSON summary as the last line of stdout.
-        #[arg(long)]
-        json: bool,
+        time: Option<f64>,
+        #[command(flatten)]
+        log: LogArgs,
+    },
+    /// Describe a log: duration, frames, particles, bodies, topics, size.
+    Info {
+        /// The log.
+        log_file: PathBuf,
     },
 }
 
+fn fail(message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::FAILURE
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
-        Command::Run { scene, steps, time, solver, boundary, threads, json } => {
-            if let Some(n) = threads {
-                if n == 0 {
-                    eprintln!("error: --threads must be >= 1");
-                    return ExitCode::FAILURE;
-                }
-                if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
-                    eprintln!("error: cannot start {n} threads: {e}");
-                    return ExitCode::FAILURE;
-                }
-            }
+    match Cli::parse().command {
+        Command::Run { scene, steps, time, solver, boundary, log } => {
             let mut sc = match Scene::load(&scene) {
                 Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::FAILURE;
-                }
+                Err(e) => return fail(e),
             };
             if let Some(s) = solver {
                 sc.solver = s;
@@ -67,37 +95,87 @@ fn main() -> ExitCode {
             if let Some(b) = boundary {
                 sc.boundary = b;
             }
-            if let Some(t) = time {
-                if !(t.is_finite() && t > 0.0) {
-                    eprintln!("error: --time {t} must be finite and > 0");
-                    return ExitCode::FAILURE;
-                }
-            }
-            let opts = RunOptions { steps, time, progress: std::io::stderr().is_terminal() };
-            match splashdown::run(&sc, &opts) {
-                Ok(summary) => {
-                    if json {
-                        println!("{}", serde_json::to_string(&summary).unwrap_or_default());
-                    } else {
-                        eprintln!(
-                            "{}: {} steps, {:.4} s simulated in {:.2} s ({:.0} ns per particle-step), max density error {:.4}",
-                            summary.scene, summary.steps, summary.sim_time, summary.wall_time_s, summary.ns_per_particle_step, summary.max_density_error
-                        );
-                    }
-                    ExitCode::SUCCESS
-                }
-                Err(RunError::BlowUp { source, summary }) => {
-                    if json {
-                        println!("{}", serde_json::to_string(&summary).unwrap_or_default());
-                    }
-                    eprintln!("error: {}: run stopped: {source}", scene.display());
-                    ExitCode::FAILURE
-                }
-                Err(e) => {
-                    eprintln!("error: {}: {e}", scene.display());
-                    ExitCode::FAILURE
-                }
-            }
+            execute(sc, steps, time, None, log, &scene.display().to_string())
         }
+        Command::Resume { log_file, steps, time, log } => {
+            let label = log_file.display().to_string();
+            let reader = match splashdown::mcap::LogReader::open(&log_file) {
+                Ok(r) => r,
+                Err(e) => return fail(e),
+            };
+            let scene = reader.metadata().and_then(|(_, scene)| {
+                serde_json::from_str::<Scene>(&scene).map_err(|e| splashdown::mcap::LogError::Content { path: label.clone(), message: format!("scene metadata: {e}") })
+            });
+            let (sc, checkpoint) = match scene.and_then(|s| reader.last_checkpoint().map(|c| (s, c))) {
+                Ok(x) => x,
+                Err(e) => return fail(e),
+            };
+            if steps.is_none() && time.is_none() {
+                return fail("resume needs --steps N or --time T");
+            }
+            execute(sc, steps, time, Some(checkpoint), log, &label)
+        }
+        Command::Info { log_file } => match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {
+            Ok(i) => {
+                println!("file       {} ({:.2} MB{})", log_file.display(), i.size as f64 / 1e6, if i.truncated { ", truncated: read up to its last complete chunk" } else { "" });
+                println!("written by splashdown {}", i.version);
+                println!("duration   {:.4} s simulated", i.duration);
+                println!("frames     {}", i.frames);
+                println!("particles  {}", i.particles);
+                println!("bodies     {}", i.bodies);
+                for (topic, n) in &i.topics {
+                    println!("topic      {topic:<18} {n} messages");
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e),
+        },
+    }
+}
+
+/// Runs `sc` (resumed from `checkpoint` if given) and reports as `run` does.
+fn execute(mut sc: Scene, steps: Option<u64>, time: Option<f64>, checkpoint: Option<Vec<u8>>, log: LogArgs, label: &str) -> ExitCode {
+    if let Some(n) = log.threads {
+        if n == 0 {
+            return fail("--threads must be >= 1");
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+            return fail(format!("cannot start {n} threads: {e}"));
+        }
+    }
+    if let Some(t) = time {
+        if !(t.is_finite() && t > 0.0) {
+            return fail(format!("--time {t} must be finite and > 0"));
+        }
+    }
+    if let Some(v) = log.frame_interval {
+        sc.output.frame_interval = v;
+    }
+    if let Some(v) = log.checkpoint_interval {
+        sc.output.checkpoint_interval = v;
+    }
+    if let Some(c) = log.compression {
+        sc.output.compression = c;
+    }
+    let opts = RunOptions { steps, time, progress: std::io::stderr().is_terminal(), out: log.out, resume: checkpoint };
+    match splashdown::run(&sc, &opts) {
+        Ok(summary) => {
+            if log.json {
+                println!("{}", serde_json::to_string(&summary).unwrap_or_default());
+            } else {
+                eprintln!(
+                    "{}: {} steps, {:.4} s simulated in {:.2} s ({:.0} ns per particle-step), max density error {:.4}",
+                    summary.scene, summary.steps, summary.sim_time, summary.wall_time_s, summary.ns_per_particle_step, summary.max_density_error
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(RunError::BlowUp { source, summary }) => {
+            if log.json {
+                println!("{}", serde_json::to_string(&summary).unwrap_or_default());
+            }
+            fail(format!("{label}: run stopped: {source}"))
+        }
+        Err(e) => fail(format!("{label}: {e}")),
     }
 }

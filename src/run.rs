@@ -2,7 +2,8 @@
 
 use crate::scene::{Scene, SceneError};
 use serde::Serialize;
-use sph_core::{Real, Simulation, SphError, StepStats};
+use sph_core::{to_f64, Real, Simulation, SphError, StepStats};
+use sph_mcap::{BodyCheckpoint, BodyPose, BodyShape, LogWriter};
 use std::time::Instant;
 
 /// How long to run and what to show.
@@ -14,6 +15,10 @@ pub struct RunOptions {
     pub time: Option<f64>,
     /// Draw a progress bar on stderr.
     pub progress: bool,
+    /// Write an MCAP log here (overrides the scene's `output.path`).
+    pub out: Option<std::path::PathBuf>,
+    /// Resume from the last checkpoint of this log instead of the scene's initial state.
+    pub resume: Option<Vec<u8>>,
 }
 
 /// The summary of a run: the keys of the CLI's JSON line.
@@ -133,6 +138,15 @@ pub enum RunError {
     /// Neither steps nor an end time were given.
     #[error("no duration: give --steps or --time, or set run.steps / run.end_time in the scene")]
     NoDuration,
+    /// The log could not be written or read.
+    #[error(transparent)]
+    Log(#[from] sph_mcap::LogError),
+    /// A checkpoint does not fit the scene.
+    #[error("cannot resume: {message}")]
+    Resume {
+        /// What does not fit.
+        message: String,
+    },
     /// The simulation blew up; the summary up to that step is attached.
     #[error("run stopped: {source}")]
     BlowUp {
@@ -149,6 +163,18 @@ pub trait Stepper<T: Real, const D: usize> {
     fn advance(&mut self) -> Result<&StepStats, SphError>;
     /// The fluid simulation.
     fn simulation(&self) -> &Simulation<T, D>;
+    /// Body poses for a log frame.
+    fn poses(&self) -> Vec<BodyPose> {
+        Vec::new()
+    }
+    /// Body shapes for the log.
+    fn shapes(&self) -> Vec<BodyShape> {
+        Vec::new()
+    }
+    /// A checkpoint, encoded (the next step rebuilds its lists, as a resumed run will).
+    fn checkpoint(&mut self) -> Vec<u8>;
+    /// Restores an encoded checkpoint.
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
 }
 
 impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
@@ -158,6 +184,27 @@ impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
     fn simulation(&self) -> &Simulation<T, D> {
         self
     }
+    fn checkpoint(&mut self) -> Vec<u8> {
+        let state = Simulation::checkpoint(self);
+        sph_mcap::checkpoint::encode(&state, &[])
+    }
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let c = sph_mcap::checkpoint::decode::<T, D>(bytes)?;
+        Simulation::restore(self, &c.state).map_err(|e| e.to_string())
+    }
+}
+
+/// A body pose as a log frame wants it: translation and quaternion in 3D.
+fn pose_of<const D: usize>(name: &str, s: &sph_coupling::BodyState<D>) -> BodyPose {
+    let mut m = nalgebra::Matrix3::<f64>::identity();
+    for r in 0..D {
+        for c in 0..D {
+            m[(r, c)] = s.rotation[(r, c)];
+        }
+    }
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
+    let t = sph_coupling::world::lift(&s.translation);
+    BodyPose { name: name.into(), translation: [t.x, t.y, t.z], rotation: [q.i, q.j, q.k, q.w] }
 }
 
 impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for sph_coupling::Coupled<T, W, D> {
@@ -170,6 +217,57 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
     }
     fn simulation(&self) -> &Simulation<T, D> {
         self.fluid()
+    }
+    fn poses(&self) -> Vec<BodyPose> {
+        self.bodies().iter().map(|b| pose_of(&b.name, &self.world().state(b.handle))).collect()
+    }
+    fn shapes(&self) -> Vec<BodyShape> {
+        let size = to_f64(self.fluid().params().spacing);
+        self.bodies()
+            .iter()
+            .map(|b| {
+                let samples = b.local_samples.iter().map(|p| sph_coupling::world::lift(p).into()).collect();
+                BodyShape { name: b.name.clone(), samples, size }
+            })
+            .collect()
+    }
+    fn checkpoint(&mut self) -> Vec<u8> {
+        let bodies: Vec<BodyCheckpoint> = self
+            .bodies()
+            .iter()
+            .map(|b| {
+                let s = self.world().state(b.handle);
+                BodyCheckpoint {
+                    name: b.name.clone(),
+                    translation: s.translation.iter().copied().collect(),
+                    rotation: s.rotation.transpose().iter().copied().collect(),
+                    linear_velocity: s.linear_velocity.iter().copied().collect(),
+                    angular_velocity: s.angular_velocity.iter().copied().collect(),
+                }
+            })
+            .collect();
+        let state = self.fluid_mut().checkpoint();
+        sph_mcap::checkpoint::encode(&state, &bodies)
+    }
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let c = sph_mcap::checkpoint::decode::<T, D>(bytes)?;
+        if c.bodies.len() != self.bodies().len() {
+            return Err(format!("checkpoint has {} bodies, the scene {}", c.bodies.len(), self.bodies().len()));
+        }
+        for (k, bc) in c.bodies.iter().enumerate() {
+            let b = &self.bodies()[k];
+            if bc.name != b.name || bc.translation.len() != D || bc.rotation.len() != D * D {
+                return Err(format!("checkpoint body {k} (`{}`) does not match the scene's `{}`", bc.name, b.name));
+            }
+            let handle = b.handle;
+            let mut s = self.world().state(handle);
+            s.translation = nalgebra::SVector::<f64, D>::from_fn(|a, _| bc.translation[a]);
+            s.rotation = nalgebra::SMatrix::<f64, D, D>::from_fn(|r, col| bc.rotation[r * D + col]);
+            s.linear_velocity = nalgebra::SVector::<f64, D>::from_fn(|a, _| bc.linear_velocity[a]);
+            s.angular_velocity = nalgebra::Vector3::from_fn(|a, _| bc.angular_velocity[a]);
+            self.world_mut().set_state(handle, &s);
+        }
+        self.fluid_mut().restore(&c.state).map_err(|e| e.to_string())
     }
 }
 
@@ -195,6 +293,19 @@ fn run_in<T: Real, const D: usize, S: Stepper<T, D>>(scene: &Scene, opts: &RunOp
     if steps.is_none() && end_time.is_none() {
         return Err(RunError::NoDuration);
     }
+    if let Some(bytes) = &opts.resume {
+        stepper.restore(bytes).map_err(|message| RunError::Resume { message })?;
+    }
+    let out = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into));
+    let mut log = match &out {
+        Some(path) => {
+            let scene_json = serde_json::to_string(scene).map_err(|e| RunError::Resume { message: e.to_string() })?;
+            let w = LogWriter::create(path, scene.log_options()?, &scene_json, env!("CARGO_PKG_VERSION"))?;
+            w.shapes(stepper.simulation().time(), &stepper.shapes());
+            Some(w)
+        }
+        None => None,
+    };
     let sim = stepper.simulation();
     let mut summary = Summary {
         scene: scene.name.clone(),
@@ -221,30 +332,63 @@ fn run_in<T: Real, const D: usize, S: Stepper<T, D>>(scene: &Scene, opts: &RunOp
     });
     let mut acc = Accumulator::default();
     let start = Instant::now();
+    // Durations count from the start state (the checkpoint's, when resuming).
+    let (start_steps, start_time) = (stepper.simulation().steps(), stepper.simulation().time());
     let done = |sim: &Simulation<T, D>| match steps {
-        Some(n) => sim.steps() >= n,
-        None => sim.time() >= end_time.unwrap_or(0.0) - 1e-12,
+        Some(n) => sim.steps() >= start_steps + n,
+        None => sim.time() >= start_time + end_time.unwrap_or(0.0) - 1e-12,
     };
+    let write_log = |stepper: &mut S, log: &mut Option<LogWriter>, last: bool| -> Result<(), RunError> {
+        if let Some(w) = log.as_mut() {
+            let t = stepper.simulation().time();
+            if last || w.frame_due(t) {
+                let poses = stepper.poses();
+                w.frame(stepper.simulation(), &poses)?;
+            }
+            if last || w.checkpoint_due(t) {
+                let bytes = stepper.checkpoint();
+                w.checkpoint(t, &bytes)?;
+            }
+        }
+        Ok(())
+    };
+    write_log(&mut stepper, &mut log, false)?;
     while !done(stepper.simulation()) {
         match stepper.advance() {
-            Ok(s) => acc.add(s),
+            Ok(s) => {
+                acc.add(s);
+                if let Some(w) = &log {
+                    w.stats(s);
+                }
+            }
             Err(source) => {
+                // The log keeps every frame before the failure and ends as a valid file.
+                if let Some(w) = log.take() {
+                    w.finish()?;
+                }
                 acc.finish(&mut summary);
                 summary.nan_detected = matches!(source, SphError::NonFinite { .. });
                 summary.wall_time_s = start.elapsed().as_secs_f64();
                 return Err(RunError::BlowUp { source, summary: Box::new(summary) });
             }
         }
+        if !done(stepper.simulation()) {
+            write_log(&mut stepper, &mut log, false)?;
+        }
         if let Some(b) = &bar {
             let sim = stepper.simulation();
-            b.set_position(if steps.is_some() { sim.steps() } else { (sim.time() * 1000.0) as u64 });
+            b.set_position(if steps.is_some() { sim.steps() - start_steps } else { ((sim.time() - start_time) * 1000.0) as u64 });
         }
     }
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    write_log(&mut stepper, &mut log, true)?;
+    if let Some(w) = log.take() {
+        w.finish()?;
+    }
     acc.finish(&mut summary);
-    summary.sim_time = stepper.simulation().time();
+    summary.sim_time = stepper.simulation().time() - start_time;
     summary.wall_time_s = start.elapsed().as_secs_f64();
     summary.ns_per_particle_step = summary.wall_time_s * 1e9 / (summary.steps.max(1) as f64 * summary.fluid_particles as f64);
     summary.wall_time_per_sim_second = if summary.sim_time > 0.0 { summary.wall_time_s / summary.sim_time } else { 0.0 };

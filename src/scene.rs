@@ -147,6 +147,34 @@ fn default_boundary() -> String {
     "single".into()
 }
 
+/// Logging to MCAP (`[output]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Log file; none by default (the command line's `--out` overrides it).
+    pub path: Option<String>,
+    /// Simulated time between point-cloud frames (s).
+    pub frame_interval: f64,
+    /// Simulated time between checkpoints (s).
+    pub checkpoint_interval: f64,
+    /// `"lz4"`, `"zstd"` or `"none"`.
+    pub compression: String,
+    /// Point-cloud fields beyond positions: any of `"velocity"`, `"density"` (density and pressure).
+    pub fields: Vec<String>,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        OutputConfig {
+            path: None,
+            frame_interval: 1.0 / 60.0,
+            checkpoint_interval: 0.5,
+            compression: "lz4".into(),
+            fields: vec!["velocity".into(), "density".into()],
+        }
+    }
+}
+
 /// A complete scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -216,6 +244,9 @@ pub struct Scene {
     /// Rigid bodies, two-way coupled (see [`crate::bodies::Body`]).
     #[serde(default)]
     pub body: Vec<crate::bodies::Body>,
+    /// Logging.
+    #[serde(default)]
+    pub output: OutputConfig,
 }
 
 impl Scene {
@@ -248,6 +279,28 @@ impl Scene {
 
     pub(crate) fn origin(&self) -> String {
         if self.name.is_empty() { "<scene>".into() } else { format!("scene `{}`", self.name) }
+    }
+
+    /// The log options of `[output]`, checked.
+    pub fn log_options(&self) -> Result<sph_mcap::LogOptions, SceneError> {
+        let o = &self.output;
+        for (key, v) in [("output.frame_interval", o.frame_interval), ("output.checkpoint_interval", o.checkpoint_interval)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(self.invalid(key, format!("{v} must be finite and > 0")));
+            }
+        }
+        let compression = sph_mcap::Compression::from_name(&o.compression)
+            .ok_or_else(|| self.invalid("output.compression", format!("`{}` is not one of \"lz4\", \"zstd\", \"none\"", o.compression)))?;
+        if let Some(f) = o.fields.iter().find(|f| f.as_str() != "velocity" && f.as_str() != "density") {
+            return Err(self.invalid("output.fields", format!("`{f}` is not one of \"velocity\", \"density\"")));
+        }
+        Ok(sph_mcap::LogOptions {
+            frame_interval: o.frame_interval,
+            checkpoint_interval: o.checkpoint_interval,
+            compression,
+            velocities: o.fields.iter().any(|f| f == "velocity"),
+            densities: o.fields.iter().any(|f| f == "density"),
+        })
     }
 
     /// The solver choice with its settings.

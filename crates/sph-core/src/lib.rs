@@ -36,6 +36,7 @@ pub mod params;
 pub mod pcisph;
 pub mod sampling;
 pub mod simulation;
+pub mod state;
 pub mod stats;
 pub mod timestep;
 pub mod wcsph;
@@ -47,6 +48,7 @@ pub use kernel::CubicSpline;
 pub use nalgebra::SVector;
 pub use params::{SolverKind, SolverParams};
 pub use simulation::{Simulation, SimulationBuilder};
+pub use state::SimulationState;
 pub use stats::StepStats;
 
 /// Floating-point type the solver runs in: `f32` or `f64`.

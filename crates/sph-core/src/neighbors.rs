@@ -166,6 +166,11 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         self.boundary_moving = false;
     }
 
+    /// Forces the next [`Self::update`] to rebuild the candidate lists.
+    pub fn invalidate(&mut self) {
+        self.lists_stale = true;
+    }
+
     /// Notes that boundary particles moved (a rigid body's set was repositioned). The grid
     /// and lists are rebuilt once some boundary particle moved more than `skin/2`.
     pub fn boundary_moved(&mut self) {

@@ -519,6 +519,47 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(())
     }
 
+    /// Step of the last Z-order reordering.
+    pub fn reordered_at(&self) -> u64 {
+        self.reordered_at
+    }
+
+    /// Makes the next step rebuild its neighbour candidate lists.
+    pub fn invalidate_neighbor_lists(&mut self) {
+        self.nb.invalidate();
+    }
+
+    /// Puts a checked [`crate::SimulationState`] in place (see [`Self::restore`]).
+    pub(crate) fn restore_parts(&mut self, s: &crate::SimulationState<T, D>) {
+        let n = s.positions.len();
+        self.time = s.time;
+        self.steps = s.steps;
+        self.reordered_at = s.reordered_at;
+        let f = &mut self.fluid;
+        f.positions.clone_from(&s.positions);
+        f.velocities.clone_from(&s.velocities);
+        f.accelerations.clone_from(&s.accelerations);
+        f.pressures.clone_from(&s.pressures);
+        f.ids.clone_from(&s.ids);
+        f.densities = vec![T::zero(); n];
+        self.p_over_rho2 = vec![T::zero(); n];
+        self.non_pressure = vec![Vector::<T, D>::zeros(); n];
+        self.pcisph = PcisphState::default();
+        self.boundary.positions.clone_from(&s.boundary_positions);
+        self.boundary.velocities.clone_from(&s.boundary_velocities);
+        let moving: Vec<usize> = (0..self.boundary.sets.len()).filter(|&k| !self.boundary.sets[k].is_static).collect();
+        for &k in &moving {
+            let r = self.boundary.sets[k].range.clone();
+            let (x, v) = (self.boundary.positions[r.clone()].to_vec(), self.boundary.velocities[r].to_vec());
+            self.boundary.move_set(k, &x, &v);
+        }
+        if !moving.is_empty() {
+            self.nb.boundary_moved();
+        }
+        self.moved_sets = moving;
+        self.nb.invalidate();
+    }
+
     /// Index of the boundary set called `name`.
     pub fn boundary_set(&self, name: &str) -> Option<usize> {
         self.boundary.sets.iter().position(|s| s.name == name)

@@ -328,6 +328,11 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         }
     }
 
+    /// The fluid simulation, e.g. to take or restore a checkpoint of the fluid.
+    pub fn fluid_mut(&mut self) -> &mut Simulation<T, D> {
+        &mut self.sim
+    }
+
     /// The fluid simulation.
     pub fn fluid(&self) -> &Simulation<T, D> {
         &self.sim

@@ -17,3 +17,8 @@ fn spin(rb: &RigidBody) -> Vector3<f64> {
     let inertia = rb.mass_properties().local_mprops.principal_inertia() as f64;
     Vector3::new(0.0, 0.0, inertia * rb.angvel() as f64)
 }
+
+/// The rotation of a 2x2 rotation matrix.
+fn rotation_from(m: &nalgebra::Matrix2<f64>) -> Rotation {
+    Rotation::from_angle(m[(1, 0)].atan2(m[(0, 0)]) as f32)
+}

@@ -19,3 +19,9 @@ fn spin(rb: &RigidBody) -> Vector3<f64> {
     let w_local = rb.rotation().inverse() * rb.angvel();
     na(*rb.rotation() * (local * w_local))
 }
+
+/// The rotation of a 3x3 rotation matrix.
+fn rotation_from(m: &nalgebra::Matrix3<f64>) -> Rotation {
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*m));
+    Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize()
+}

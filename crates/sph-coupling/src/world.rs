@@ -65,6 +65,9 @@ pub trait RigidWorld<const D: usize> {
     fn set_fluid_load(&mut self, body: Self::Body, force: Point<D>, torque: Vector3<f64>);
     /// Sets the velocities of a kinematic body.
     fn set_velocity(&mut self, body: Self::Body, linear: Point<D>, angular: Vector3<f64>);
+    /// Puts `body` at `state`'s pose with its velocities (resuming a run). Contact caches
+    /// of the rigid solver are not part of the state and start afresh.
+    fn set_state(&mut self, body: Self::Body, state: &BodyState<D>);
     /// Advances the bodies by `dt` under `gravity`, with their contacts.
     fn step(&mut self, dt: f64, gravity: Point<D>);
     /// Samples of the body's colliders in the body frame at spacing about `d`, with
@@ -176,6 +179,13 @@ macro_rules! rapier_world {
                 let rb = &mut self.physics.bodies[body];
                 rb.set_linvel(glam(&linear), true);
                 rb.set_angvel(angular_from_3(&angular), true);
+            }
+
+            fn set_state(&mut self, body: RigidBodyHandle, state: &BodyState<$D>) {
+                let rb = &mut self.physics.bodies[body];
+                rb.set_position(Pose::from_parts(glam(&state.translation), rotation_from(&state.rotation)), true);
+                rb.set_linvel(glam(&state.linear_velocity), true);
+                rb.set_angvel(angular_from_3(&state.angular_velocity), true);
             }
 
             fn step(&mut self, dt: f64, gravity: Point<$D>) {

@@ -1,0 +1,124 @@
+//! Lossless checkpoints: a one-line JSON header, then little-endian arrays.
+//!
+//! Layout of a `splashdown.checkpoint.v1` message: the header (UTF-8 JSON, ending in `\n`)
+//! holds `dimension`, `fluid`, `boundary`, `time`, `steps`, `reordered_at` and the bodies'
+//! states; then `f64` arrays of fluid positions, velocities, accelerations (each
+//! `fluid × dimension`), pressures (`fluid`), boundary positions and velocities
+//! (`boundary × dimension`), and the fluid ids as `u32`. Every value of an `f32` run is
+//! exact in `f64`, so the round trip is lossless in either precision.
+
+use serde::{Deserialize, Serialize};
+use sph_core::{real, to_f64, Real, SimulationState, Vector};
+
+/// Pose and velocities of one rigid body (world frame).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyCheckpoint {
+    /// Body name.
+    pub name: String,
+    /// Origin position (`D` values).
+    pub translation: Vec<f64>,
+    /// Orientation as a row-major `D x D` matrix.
+    pub rotation: Vec<f64>,
+    /// Linear velocity (`D` values).
+    pub linear_velocity: Vec<f64>,
+    /// Angular velocity (3 values; z only in 2D).
+    pub angular_velocity: Vec<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    dimension: usize,
+    fluid: usize,
+    boundary: usize,
+    time: f64,
+    steps: u64,
+    reordered_at: u64,
+    bodies: Vec<BodyCheckpoint>,
+}
+
+/// A decoded checkpoint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint<T: Real, const D: usize> {
+    /// The fluid state.
+    pub state: SimulationState<T, D>,
+    /// The bodies' states.
+    pub bodies: Vec<BodyCheckpoint>,
+}
+
+fn put_vectors<T: Real, const D: usize>(out: &mut Vec<u8>, v: &[Vector<T, D>]) {
+    for x in v {
+        for c in x.iter() {
+            out.extend_from_slice(&to_f64(*c).to_le_bytes());
+        }
+    }
+}
+
+/// Encodes a state and body states.
+pub fn encode<T: Real, const D: usize>(state: &SimulationState<T, D>, bodies: &[BodyCheckpoint]) -> Vec<u8> {
+    let header = Header {
+        dimension: D,
+        fluid: state.positions.len(),
+        boundary: state.boundary_positions.len(),
+        time: state.time,
+        steps: state.steps,
+        reordered_at: state.reordered_at,
+        bodies: bodies.to_vec(),
+    };
+    let mut out = serde_json::to_vec(&header).expect("a header always serialises");
+    out.push(b'\n');
+    put_vectors(&mut out, &state.positions);
+    put_vectors(&mut out, &state.velocities);
+    put_vectors(&mut out, &state.accelerations);
+    for p in &state.pressures {
+        out.extend_from_slice(&to_f64(*p).to_le_bytes());
+    }
+    put_vectors(&mut out, &state.boundary_positions);
+    put_vectors(&mut out, &state.boundary_velocities);
+    for id in &state.ids {
+        out.extend_from_slice(&id.to_le_bytes());
+    }
+    out
+}
+
+/// Decodes a checkpoint of dimension `D`; `Err` names what is wrong.
+pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>, String> {
+    let end = bytes.iter().position(|&b| b == b'\n').ok_or("checkpoint without header")?;
+    let h: Header = serde_json::from_slice(&bytes[..end]).map_err(|e| format!("checkpoint header: {e}"))?;
+    if h.dimension != D {
+        return Err(format!("checkpoint is {}D, expected {D}D", h.dimension));
+    }
+    let body = &bytes[end + 1..];
+    let need = 8 * (3 * h.fluid * D + h.fluid + 2 * h.boundary * D) + 4 * h.fluid;
+    if body.len() != need {
+        return Err(format!("checkpoint holds {} bytes of arrays, expected {need}", body.len()));
+    }
+    let mut at = 0usize;
+    let mut f64s = |n: usize| -> Vec<f64> {
+        let v = body[at..at + 8 * n].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))).collect();
+        at += 8 * n;
+        v
+    };
+    let vectors = |v: Vec<f64>| -> Vec<Vector<T, D>> { v.chunks_exact(D).map(|c| Vector::<T, D>::from_fn(|a, _| real(c[a]))).collect() };
+    let positions = vectors(f64s(h.fluid * D));
+    let velocities = vectors(f64s(h.fluid * D));
+    let accelerations = vectors(f64s(h.fluid * D));
+    let pressures = f64s(h.fluid).into_iter().map(real).collect();
+    let boundary_positions = vectors(f64s(h.boundary * D));
+    let boundary_velocities = vectors(f64s(h.boundary * D));
+    let ids = body[at..].chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes"))).collect();
+    Ok(Checkpoint {
+        state: SimulationState {
+            time: h.time,
+            steps: h.steps,
+            reordered_at: h.reordered_at,
+            positions,
+            velocities,
+            accelerations,
+            pressures,
+            ids,
+            boundary_positions,
+            boundary_velocities,
+        },
+        bodies: h.bodies,
+    })
+}
