@@ -14,13 +14,10 @@ pub fn scene(name: &str) -> Scene {
     Scene::load(scene_path(name)).expect("shipped scene loads")
 }
 
-/// Path of a reference data file in `shared/data`.
+/// Path of a reference data file (copies of the project's reference data live in
+/// `tests/data`, so the suite runs from any checkout).
 pub fn data_path(file: &str) -> String {
-    let local = format!("{}/../shared/data/{file}", env!("CARGO_MANIFEST_DIR"));
-    if std::path::Path::new(&local).exists() {
-        return local;
-    }
-    format!("{}/shared/data/{file}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// Reads a two-column CSV with `#` comments and a header line.
