@@ -62,6 +62,9 @@ impl LogReader {
     pub fn open(path: impl AsRef<Path>) -> Result<Self, LogError> {
         let p = path.as_ref().display().to_string();
         let buf = std::fs::read(path.as_ref()).map_err(|source| LogError::Io { path: p.clone(), source })?;
+        if !buf.starts_with(mcap::MAGIC) {
+            return Err(LogError::NotMcap { path: p, message: "it does not start with the MCAP magic bytes".into() });
+        }
         LinearReader::new_with_options(&buf, Options::IgnoreEndMagic.into()).map_err(|e| LogError::NotMcap { path: p.clone(), message: e.to_string() })?;
         Ok(LogReader { path: p, buf })
     }
@@ -89,7 +92,9 @@ impl LogReader {
         let reader = LinearReader::new_with_options(&self.buf, Options::IgnoreEndMagic.into())
             .map_err(|e| LogError::NotMcap { path: self.path.clone(), message: e.to_string() })?;
         for r in reader {
-            let Ok(r) = r else { break };
+            let Ok(r) = r else {
+                return Err(self.content(format!("the file ends early (truncated) before its `{METADATA}` metadata record")));
+            };
             if let Record::Metadata(m) = r {
                 if m.name == METADATA {
                     let get = |k: &str| m.metadata.get(k).cloned().ok_or_else(|| self.content(format!("metadata `{METADATA}` lacks `{k}`")));

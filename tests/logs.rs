@@ -1,0 +1,162 @@
+//! MCAP logs: read back by Python's `mcap` packages, resumed bitwise, readable after a
+//! SIGKILL, and refused with a clear error when they are not splashdown logs.
+
+mod common;
+use common::scene;
+use splashdown::core::{Real, Simulation};
+use splashdown::mcap::{checkpoint, LogOptions, LogReader, LogWriter};
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_splashdown"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("splashdown-logs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn write_scene(name: &str, text: String) -> PathBuf {
+    let p = tmp(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A log written by `splashdown run` decodes with Python's `mcap` + `mcap-protobuf-support`:
+/// PointCloud fields equal the simulator's arrays (compared bitwise with the checkpoint the
+/// run wrote at the same instant), stats decode, the checkpoint topic exists.
+#[test]
+fn python_reads_the_log() {
+    for precision in ["f32", "f64"] {
+        let text = std::fs::read_to_string(common::scene_path("hydrostatic_2d")).unwrap().replacen("dimension = 2", &format!("dimension = 2\nprecision = \"{precision}\""), 1);
+        let sc = write_scene(&format!("h_{precision}.toml"), text);
+        let log = tmp(&format!("h_{precision}.mcap"));
+        let st = bin().args(["run", sc.to_str().unwrap(), "--steps", "120", "--frame-interval", "0.004", "--out", log.to_str().unwrap()]).status().unwrap();
+        assert!(st.success());
+        let out = Command::new("python3").arg(format!("{}/tests/read_log.py", env!("CARGO_MANIFEST_DIR"))).arg(&log).output().expect("python3 runs (.ci/run installs mcap and mcap-protobuf-support)");
+        let (so, se) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        println!("{precision}: {so}{se}");
+        assert!(out.status.success(), "Python could not read the log: {se}");
+        assert!(so.contains(precision));
+    }
+}
+
+fn straight_and_resumed<T: Real, const D: usize>(build: impl Fn() -> Simulation<T, D>, n: usize) -> (Simulation<T, D>, Simulation<T, D>) {
+    let mut a = build();
+    for _ in 0..n {
+        a.step().unwrap();
+    }
+    let bytes = checkpoint::encode(&a.checkpoint(), &[]);
+    for _ in 0..n {
+        a.step().unwrap();
+    }
+    let mut b = build();
+    b.restore(&checkpoint::decode::<T, D>(&bytes).unwrap().state).unwrap();
+    for _ in 0..n {
+        b.step().unwrap();
+    }
+    (a, b)
+}
+
+/// 2N steps straight (checkpoint taken at N) and N steps + resume from the encoded
+/// checkpoint + N steps end in the same state, bit for bit, at the same thread count:
+/// WCSPH (lists reused with a skin) in f64, PCISPH in f32, and a 3D scene.
+#[test]
+fn resume_is_bitwise() {
+    let mut wcsph = scene("hydrostatic_2d");
+    wcsph.gravity_ramp = 0.0;
+    let (a, b) = straight_and_resumed(|| wcsph.build::<f64, 2>().unwrap(), 150);
+    assert_eq!(a.fluid().positions, b.fluid().positions);
+    assert_eq!(a.fluid().velocities, b.fluid().velocities);
+    assert_eq!(a.time(), b.time());
+    let mut pcisph = scene("hydrostatic_2d");
+    pcisph.solver = "pcisph".into();
+    let (a, b) = straight_and_resumed(|| pcisph.build::<f32, 2>().unwrap(), 40);
+    assert_eq!(a.fluid().positions, b.fluid().positions);
+    assert_eq!(a.fluid().pressures, b.fluid().pressures);
+    let three = scene("hydrostatic_3d");
+    let (a, b) = straight_and_resumed(|| three.build::<f64, 3>().unwrap(), 20);
+    assert_eq!(a.fluid().positions, b.fluid().positions);
+}
+
+/// The command line does the same: `run --steps N --out A`, `resume A --steps N --out B`
+/// ends where N steps + checkpoint + N steps end in process.
+#[test]
+fn cli_resume_continues_the_run() {
+    let sc = common::scene_path("dam_break_2d");
+    let (a, b) = (tmp("dam_a.mcap"), tmp("dam_b.mcap"));
+    assert!(bin().args(["run", &sc, "--steps", "100", "--out", a.to_str().unwrap()]).status().unwrap().success());
+    assert!(bin().args(["resume", a.to_str().unwrap(), "--steps", "100", "--out", b.to_str().unwrap()]).status().unwrap().success());
+    let resumed = checkpoint::decode::<f64, 2>(&LogReader::open(&b).unwrap().last_checkpoint().unwrap()).unwrap().state;
+    let s = scene("dam_break_2d");
+    let (straight, _) = straight_and_resumed(|| s.build::<f64, 2>().unwrap(), 100);
+    assert_eq!(resumed.steps, 200);
+    assert_eq!(resumed.positions, straight.fluid().positions, "resumed run differs from the straight one");
+}
+
+/// A run killed with SIGKILL leaves a log whose frames all read back but for the chunk it
+/// was writing.
+#[test]
+fn killed_run_keeps_its_frames() {
+    let log = tmp("killed.mcap");
+    let sc = common::scene_path("dam_break_2d_20k");
+    let mut child = bin()
+        .args(["run", &sc, "--steps", "1000000", "--frame-interval", "0.0003", "--out", log.to_str().unwrap()])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // 20,000 particles x 48 bytes per frame: wait for about ten frames.
+    let start = std::time::Instant::now();
+    while std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0) < 8_000_000 {
+        assert!(start.elapsed().as_secs() < 120, "the run wrote too little");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    let r = LogReader::open(&log).unwrap();
+    let info = r.info().unwrap();
+    let frames = r.frames().unwrap();
+    println!("killed log: {} bytes, {} frames, truncated {}", info.size, frames.len(), info.truncated);
+    assert!(info.truncated, "a killed run's log has no footer");
+    assert!(frames.len() >= 5);
+    assert!(frames.iter().all(|f| f.len() == 20_000));
+    assert!(frames.windows(2).all(|w| w[1].time > w[0].time));
+    r.last_checkpoint().expect("the first checkpoint survives");
+}
+
+/// Not an MCAP file, a truncated one, and a log without the topics: one clear error line.
+#[test]
+fn bad_logs_are_refused() {
+    let text = tmp("not.mcap");
+    std::fs::write(&text, "dimension = 2\n").unwrap();
+    let good = tmp("good.mcap");
+    assert!(bin().args(["run", &common::scene_path("hydrostatic_2d"), "--steps", "5", "--out", good.to_str().unwrap()]).status().unwrap().success());
+    let bytes = std::fs::read(&good).unwrap();
+    let cut = tmp("cut.mcap");
+    std::fs::write(&cut, &bytes[..40]).unwrap();
+    let empty = tmp("empty.mcap");
+    let scene_json = serde_json::to_string(&scene("hydrostatic_2d")).unwrap();
+    LogWriter::create(&empty, LogOptions::default(), &scene_json, "test").unwrap().finish().unwrap();
+    let missing = tmp("missing.mcap");
+    for (file, cmd, needle) in [
+        (&text, "info", "not a readable MCAP"),
+        (&cut, "info", "ends early"),
+        (&empty, "info", "no `/fluid/particles` frames"),
+        (&empty, "resume", "no `/checkpoint`"),
+        (&missing, "info", "No such file"),
+    ] {
+        let mut c = bin();
+        c.args([cmd, file.to_str().unwrap()]);
+        if cmd == "resume" {
+            c.args(["--steps", "1"]);
+        }
+        let out = c.output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        println!("{cmd} {}: {err}", file.display());
+        assert!(!out.status.success());
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+        assert!(err.contains(needle), "{err} should contain {needle}");
+    }
+}
