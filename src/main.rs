@@ -70,6 +70,26 @@ enum Command {
         #[command(flatten)]
         log: LogArgs,
     },
+    /// Frames of a log back out: PNG pictures, and a plot of fluid-boundary pairs over time.
+    Replay {
+        /// The log.
+        log_file: PathBuf,
+        /// Write one PNG per frame into this folder.
+        #[arg(long)]
+        render: Option<PathBuf>,
+        /// 3D: the axis to look along (0 = x, 1 = y, 2 = z).
+        #[arg(long, default_value_t = 1)]
+        axis: usize,
+        /// Picture width in pixels.
+        #[arg(long, default_value_t = 800)]
+        width: usize,
+        /// Write a plot of fluid-boundary pairs per step over time to this PNG.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// More logs to draw on the same plot (e.g. the multi-layer run).
+        #[arg(long)]
+        compare: Vec<PathBuf>,
+    },
     /// Describe a log: duration, frames, particles, bodies, topics, size.
     Info {
         /// The log.
@@ -114,6 +134,48 @@ fn main() -> ExitCode {
                 return fail("resume needs --steps N or --time T");
             }
             execute(sc, steps, time, Some(checkpoint), log, &label)
+        }
+        Command::Replay { log_file, render, axis, width, plot, compare } => {
+            if render.is_none() && plot.is_none() {
+                return fail("replay needs --render DIR and/or --plot FILE.png");
+            }
+            let open = |p: &PathBuf| splashdown::mcap::LogReader::open(p);
+            let reader = match open(&log_file) {
+                Ok(r) => r,
+                Err(e) => return fail(e),
+            };
+            if let Some(dir) = render {
+                let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(0));
+                let opts = splashdown::mcap::render::RenderOptions { width, axis, max_speed: None };
+                let done = splashdown::mcap::render::render_frames(&reader, &dir, &opts, |k, n| {
+                    if let Some(b) = &bar {
+                        b.set_length(n as u64);
+                        b.set_position(k as u64);
+                    }
+                });
+                if let Some(b) = bar {
+                    b.finish_and_clear();
+                }
+                match done {
+                    Ok(files) => eprintln!("{} frames written to {}", files.len(), dir.display()),
+                    Err(e) => return fail(e),
+                }
+            }
+            if let Some(png) = plot {
+                let mut others = Vec::new();
+                for c in &compare {
+                    match open(c) {
+                        Ok(r) => others.push(r),
+                        Err(e) => return fail(e),
+                    }
+                }
+                let logs: Vec<&splashdown::mcap::LogReader> = std::iter::once(&reader).chain(others.iter()).collect();
+                if let Err(e) = splashdown::mcap::render::plot_pairs(&logs, &png, 800, 400) {
+                    return fail(e);
+                }
+                eprintln!("plot of fluid-boundary pairs written to {}", png.display());
+            }
+            ExitCode::SUCCESS
         }
         Command::Info { log_file } => match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {
             Ok(i) => {

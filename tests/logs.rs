@@ -160,3 +160,62 @@ fn bad_logs_are_refused() {
         assert!(err.contains(needle), "{err} should contain {needle}");
     }
 }
+
+/// `replay --render` writes one PNG per frame of the chosen width; particle pixels cover
+/// the fluid's blocks and leave the gap between them empty. `--plot` writes the pairs plot.
+#[test]
+fn replay_renders_frames() {
+    let text = r#"
+dimension = 2
+spacing = 0.01
+sound_speed = 20.0
+gravity_ramp = 0.1
+[run]
+steps = 30
+[[container]]
+min = [0.0, 0.0]
+max = [0.5, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[fluid]]
+min = [0.4, 0.0]
+max = [0.5, 0.1]
+"#;
+    let sc = write_scene("two_blocks.toml", text.into());
+    let (log, dir, plot) = (tmp("two_blocks.mcap"), tmp("two_blocks_frames"), tmp("two_blocks_pairs.png"));
+    assert!(bin().args(["run", sc.to_str().unwrap(), "--frame-interval", "0.001", "--out", log.to_str().unwrap()]).status().unwrap().success());
+    let st = bin().args(["replay", log.to_str().unwrap(), "--render", dir.to_str().unwrap(), "--width", "400", "--plot", plot.to_str().unwrap()]).status().unwrap();
+    assert!(st.success());
+    let frames = LogReader::open(&log).unwrap().frames().unwrap().len();
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), frames);
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(files.last().unwrap()).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let (w, h) = (info.width as usize, info.height as usize);
+    assert_eq!(w, 400);
+    // View: fluid x from 0.005 to 0.495 plus a 2 d margin, so 0.51 m over 400 px.
+    let scale = 400.0 / 0.53;
+    let px = |x: f64| ((x + 0.015) * scale) as usize;
+    let py = |y: f64| (h as f64 - (y + 0.015) * scale) as usize;
+    let coloured = |x0: f64, x1: f64| {
+        let (mut n, mut c) = (0, 0);
+        for y in py(0.08)..py(0.02) {
+            for x in px(x0)..px(x1) {
+                let k = 3 * (y * w + x);
+                n += 1;
+                c += (buf[k..k + 3] != [255, 255, 255]) as usize;
+            }
+        }
+        c as f64 / n as f64
+    };
+    let (block, gap) = (coloured(0.02, 0.08), coloured(0.2, 0.3));
+    println!("{w} x {h} px; coloured fraction in a block {block:.2}, in the gap {gap:.2}");
+    // Discs of diameter d on a lattice of spacing d cover π/4 = 0.785 of the area.
+    assert!(block > 0.7, "the fluid block is not drawn");
+    assert!(gap < 0.01, "the empty gap is drawn");
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+}

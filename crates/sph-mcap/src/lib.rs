@@ -18,6 +18,7 @@
 
 pub mod checkpoint;
 pub mod reader;
+pub mod render;
 pub mod writer;
 
 pub use checkpoint::{BodyCheckpoint, Checkpoint};

@@ -1,0 +1,248 @@
+//! Pictures of a logged run: frames as PNG (particles coloured by speed from blue to red,
+//! as in the paper's Fig. 1; bodies drawn from their samples), and a plot of the
+//! fluid-boundary pairs per step over time (the paper's Fig. 2).
+
+use crate::reader::{Frame, LogReader};
+use crate::{LogError, BODIES, SHAPES};
+use foxglove::messages::{FrameTransforms, SceneUpdate};
+use foxglove::Decode;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// An RGB image.
+pub struct Image {
+    /// Width (px).
+    pub width: usize,
+    /// Height (px).
+    pub height: usize,
+    /// Row-major RGB bytes, top row first.
+    pub rgb: Vec<u8>,
+}
+
+impl Image {
+    /// A white image.
+    pub fn new(width: usize, height: usize) -> Self {
+        Image { width, height, rgb: vec![255; width * height * 3] }
+    }
+
+    /// Colour of pixel `(x, y)` (`y` from the top).
+    pub fn pixel(&self, x: usize, y: usize) -> [u8; 3] {
+        let k = 3 * (y * self.width + x);
+        [self.rgb[k], self.rgb[k + 1], self.rgb[k + 2]]
+    }
+
+    fn disc(&mut self, cx: f64, cy: f64, r: f64, c: [u8; 3]) {
+        let (x0, x1) = ((cx - r).floor().max(0.0) as usize, ((cx + r).ceil() as usize).min(self.width.saturating_sub(1)));
+        let (y0, y1) = ((cy - r).floor().max(0.0) as usize, ((cy + r).ceil() as usize).min(self.height.saturating_sub(1)));
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
+                if dx * dx + dy * dy <= r * r.max(0.5) {
+                    let k = 3 * (y * self.width + x);
+                    self.rgb[k..k + 3].copy_from_slice(&c);
+                }
+            }
+        }
+    }
+
+    fn line(&mut self, (x0, y0): (f64, f64), (x1, y1): (f64, f64), c: [u8; 3]) {
+        let n = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            self.disc(x0 + (x1 - x0) * t, y0 + (y1 - y0) * t, 0.8, c);
+        }
+    }
+
+    /// Writes the image as PNG.
+    pub fn save(&self, path: &Path) -> Result<(), LogError> {
+        let p = path.display().to_string();
+        let file = std::fs::File::create(path).map_err(|source| LogError::Io { path: p.clone(), source })?;
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), self.width as u32, self.height as u32);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let werr = |e: png::EncodingError| LogError::Write { path: p.clone(), message: e.to_string() };
+        enc.write_header().map_err(werr)?.write_image_data(&self.rgb).map_err(werr)
+    }
+}
+
+/// Blue (slow) to red (fast) through cyan, green and yellow.
+fn speed_colour(s: f64) -> [u8; 3] {
+    let s = s.clamp(0.0, 1.0) * 4.0;
+    let (r, g, b) = match s as usize {
+        0 => (0.0, s, 1.0),
+        1 => (0.0, 1.0, 2.0 - s),
+        2 => (s - 2.0, 1.0, 0.0),
+        _ => (1.0, (4.0 - s).max(0.0), 0.0),
+    };
+    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
+}
+
+/// How frames are drawn.
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    /// Image width (px); the height follows the scene's aspect.
+    pub width: usize,
+    /// 3D: the axis looked along (0, 1 or 2); the other two span the picture.
+    pub axis: usize,
+    /// Speed drawn red (m/s); `None`: the largest speed in the log.
+    pub max_speed: Option<f64>,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions { width: 800, axis: 1, max_speed: None }
+    }
+}
+
+/// Body samples in their frames (from `/bodies/shapes`) and poses per log time.
+struct Bodies {
+    shapes: BTreeMap<String, Vec<Vector3<f64>>>,
+    poses: BTreeMap<u64, Vec<(String, Vector3<f64>, UnitQuaternion<f64>)>>,
+}
+
+fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
+    let mut b = Bodies { shapes: BTreeMap::new(), poses: BTreeMap::new() };
+    reader.for_each_message(|topic, t, data| {
+        if topic == SHAPES {
+            if let Ok(u) = SceneUpdate::decode(data) {
+                for e in u.entities {
+                    let pts = e.spheres.iter().filter_map(|s| s.pose.as_ref()?.position.as_ref().map(|p| Vector3::new(p.x, p.y, p.z))).collect();
+                    b.shapes.insert(e.frame_id, pts);
+                }
+            }
+        } else if topic == BODIES {
+            if let Ok(m) = FrameTransforms::decode(data) {
+                let list = m
+                    .transforms
+                    .into_iter()
+                    .filter_map(|tf| {
+                        let (p, q) = (tf.translation?, tf.rotation?);
+                        Some((tf.child_frame_id, Vector3::new(p.x, p.y, p.z), UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z))))
+                    })
+                    .collect();
+                b.poses.insert(t, list);
+            }
+        }
+    })?;
+    Ok(b)
+}
+
+/// The two picture axes of a `dim`-dimensional frame.
+fn picture_axes(dim: usize, axis: usize) -> (usize, usize) {
+    if dim == 2 {
+        (0, 1)
+    } else {
+        match axis {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        }
+    }
+}
+
+/// Renders every frame of the log into `dir` as `frame_00000.png`, ...; `progress` is
+/// called after each frame with (done, total).
+pub fn render_frames(reader: &LogReader, dir: &Path, opts: &RenderOptions, mut progress: impl FnMut(usize, usize)) -> Result<Vec<PathBuf>, LogError> {
+    let frames = reader.frames()?;
+    let (_, scene) = reader.metadata()?;
+    let scene: serde_json::Value = serde_json::from_str(&scene).unwrap_or_default();
+    let spacing = scene["spacing"].as_f64().unwrap_or(0.01);
+    let dim = if frames[0].fields.contains_key("z") { 3 } else { 2 };
+    if opts.axis > 2 || opts.width < 16 {
+        return Err(LogError::Content { path: dir.display().to_string(), message: format!("axis {} / width {}: need axis 0-2 and width >= 16", opts.axis, opts.width) });
+    }
+    let (ax, ay) = picture_axes(dim, opts.axis);
+    let names = ["x", "y", "z"];
+    let col = |f: &Frame, a: usize| f.fields.get(names[a]).cloned().unwrap_or_default();
+    let bodies = bodies(reader)?;
+    // A fixed view: the box of every frame and body sample, plus a margin.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut grow = |x: f64, y: f64| {
+        lo = [lo[0].min(x), lo[1].min(y)];
+        hi = [hi[0].max(x), hi[1].max(y)];
+    };
+    for f in &frames {
+        for (x, y) in col(f, ax).iter().zip(col(f, ay).iter()) {
+            grow(*x, *y);
+        }
+    }
+    let world = |name: &str, p: &Vector3<f64>, t: u64| -> Option<Vector3<f64>> {
+        let (_, list) = bodies.poses.range(..=t).next_back()?;
+        let (_, tr, q) = list.iter().find(|(n, _, _)| n == name)?;
+        Some(tr + q * p)
+    };
+    for (&t, list) in &bodies.poses {
+        for (name, _, _) in list {
+            for p in bodies.shapes.get(name).into_iter().flatten() {
+                if let Some(w) = world(name, p, t) {
+                    grow(w[ax], w[ay]);
+                }
+            }
+        }
+    }
+    let margin = 2.0 * spacing;
+    let (lo, hi) = ([lo[0] - margin, lo[1] - margin], [hi[0] + margin, hi[1] + margin]);
+    let scale = opts.width as f64 / (hi[0] - lo[0]);
+    let height = (((hi[1] - lo[1]) * scale).ceil() as usize).clamp(16, 8 * opts.width);
+    let to_px = |x: f64, y: f64| ((x - lo[0]) * scale, height as f64 - (y - lo[1]) * scale);
+    let speed = |f: &Frame, i: usize| (0..dim).map(|a| f.fields.get(&format!("v{}", names[a])).map_or(0.0, |v| v[i] * v[i])).sum::<f64>().sqrt();
+    let vmax = opts.max_speed.unwrap_or_else(|| frames.iter().flat_map(|f| (0..f.len()).map(move |i| speed(f, i))).fold(1e-9, f64::max));
+    std::fs::create_dir_all(dir).map_err(|source| LogError::Io { path: dir.display().to_string(), source })?;
+    let r = (0.5 * spacing * scale).max(1.0);
+    let mut out = Vec::new();
+    for (k, f) in frames.iter().enumerate() {
+        let mut img = Image::new(opts.width, height);
+        let (xs, ys) = (col(f, ax), col(f, ay));
+        for i in 0..f.len() {
+            let (px, py) = to_px(xs[i], ys[i]);
+            img.disc(px, py, r, speed_colour(speed(f, i) / vmax));
+        }
+        let t = (f.time * 1e9).round() as u64;
+        for (name, pts) in &bodies.shapes {
+            for p in pts {
+                if let Some(w) = world(name, p, t) {
+                    let (px, py) = to_px(w[ax], w[ay]);
+                    img.disc(px, py, r, [60, 60, 60]);
+                }
+            }
+        }
+        let path = dir.join(format!("frame_{k:05}.png"));
+        img.save(&path)?;
+        out.push(path);
+        progress(k + 1, frames.len());
+    }
+    Ok(out)
+}
+
+/// Plots `fluid_boundary_pairs` per step against time for each log (one colour each:
+/// blue, red, green, ...), on common axes from zero, into a PNG at `path`.
+pub fn plot_pairs(logs: &[&LogReader], path: &Path, width: usize, height: usize) -> Result<(), LogError> {
+    let colours = [[30, 80, 220], [220, 40, 40], [30, 160, 60], [150, 60, 180]];
+    let series: Vec<Vec<(f64, f64)>> = logs
+        .iter()
+        .map(|r| {
+            Ok(r.stats()?
+                .iter()
+                .filter_map(|s| Some((s["time"].as_f64()?, s["fluid_boundary_pairs"].as_f64()?)))
+                .collect())
+        })
+        .collect::<Result<_, LogError>>()?;
+    if series.iter().all(Vec::is_empty) {
+        return Err(LogError::Content { path: path.display().to_string(), message: "no `/stats` messages to plot".into() });
+    }
+    let tmax = series.iter().flatten().map(|p| p.0).fold(1e-12, f64::max);
+    let ymax = series.iter().flatten().map(|p| p.1).fold(1.0, f64::max) * 1.1;
+    let mut img = Image::new(width, height);
+    let (l, r, t, b) = (40.0, width as f64 - 10.0, 10.0, height as f64 - 30.0);
+    let axes_colour = [0, 0, 0];
+    img.line((l, b), (r, b), axes_colour);
+    img.line((l, b), (l, t), axes_colour);
+    for (k, s) in series.iter().enumerate() {
+        let px = |p: &(f64, f64)| (l + (r - l) * p.0 / tmax, b - (b - t) * p.1 / ymax);
+        for w in s.windows(2) {
+            img.line(px(&w[0]), px(&w[1]), colours[k % colours.len()]);
+        }
+    }
+    img.save(path)
+}
