@@ -219,3 +219,23 @@ max = [0.5, 0.1]
     assert!(gap < 0.01, "the empty gap is drawn");
     assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
 }
+
+/// Bad `[output]` settings are named before anything is written.
+#[test]
+fn bad_output_settings_are_named() {
+    let base = std::fs::read_to_string(common::scene_path("hydrostatic_2d")).unwrap();
+    for (extra, needle) in [
+        ("[output]\ncompression = \"gzip\"", "output.compression"),
+        ("[output]\nframe_interval = 0.0", "output.frame_interval"),
+        ("[output]\ncheckpoint_interval = -1.0", "output.checkpoint_interval"),
+        ("[output]\nfields = [\"vorticity\"]", "output.fields"),
+    ] {
+        let sc = write_scene("bad_output.toml", format!("{base}\n{extra}\n"));
+        let log = tmp("bad_output.mcap");
+        let _ = std::fs::remove_file(&log);
+        let out = bin().args(["run", sc.to_str().unwrap(), "--steps", "2", "--out", log.to_str().unwrap()]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(needle), "{extra}: {err}");
+        assert!(!log.exists(), "no half-written log for a refused run");
+    }
+}
