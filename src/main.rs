@@ -28,6 +28,10 @@ struct LogArgs {
     /// Chunk compression of the log (overrides output.compression).
     #[arg(long, value_parser = ["lz4", "zstd", "none"])]
     compression: Option<String>,
+    /// Point-cloud fields beyond positions, comma-separated from `velocity,density`
+    /// (overrides output.fields; an empty value logs positions only).
+    #[arg(long, value_delimiter = ',')]
+    fields: Option<Vec<String>>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -218,6 +222,9 @@ fn execute(mut sc: Scene, steps: Option<u64>, time: Option<f64>, checkpoint: Opt
     }
     if let Some(c) = log.compression {
         sc.output.compression = c;
+    }
+    if let Some(f) = log.fields {
+        sc.output.fields = f.into_iter().filter(|s| !s.is_empty()).collect();
     }
     let opts = RunOptions { steps, time, progress: std::io::stderr().is_terminal(), out: log.out, resume: checkpoint };
     match splashdown::run(&sc, &opts) {
