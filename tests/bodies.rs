@@ -35,7 +35,14 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 /// free-surface position taken as the top particle row + d/2 (±0.25 d, 5%).
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
-    let s = scene("floating_box_2d");
+    for solver in ["wcsph", "pcisph"] {
+        let mut s = scene("floating_box_2d");
+        s.solver = solver.into();
+        floating_box_draft(&s);
+    }
+}
+
+fn floating_box_draft(s: &splashdown::Scene) {
     let mut c = s.build_coupled_2d::<f64>().unwrap();
     let mut lowest: f64 = f64::INFINITY;
     while c.fluid().time() < 1.0 {
@@ -52,7 +59,7 @@ fn floating_box_holds_its_archimedes_draft() {
     let state = c.world().state(c.bodies()[0].handle);
     let bottom = state.translation[1] - 0.05;
     let draft = top - bottom;
-    println!("surface {top:.4} m, box bottom {bottom:.4} m, draft {draft:.4} m (Archimedes 0.0500), lowest centre {lowest:.4} m, angle {:.3} rad", state.rotation[(1, 0)].asin());
+    println!("{}: surface {top:.4} m, box bottom {bottom:.4} m, draft {draft:.4} m (Archimedes 0.0500), lowest centre {lowest:.4} m, angle {:.3} rad", s.solver, state.rotation[(1, 0)].asin());
     assert!((draft - 0.05).abs() <= 0.1 * 0.05, "draft {draft} m");
     assert_eq!(c.stats().fluid.penetrating_particles, 0);
 }
