@@ -148,9 +148,11 @@ impl<'a> BodyCheck<'a> {
         }
         let lin = self.vector_or_zero("linear_velocity", &self.body.linear_velocity, D)?;
         let w = self.vector_or_zero("angular_velocity", &self.body.angular_velocity, ang)?;
-        let mut motion = sph_coupling::Motion::<D>::default();
-        motion.linear_velocity = nalgebra::SVector::<f64, D>::from_fn(|a, _| lin[a] as f64);
-        motion.angular_velocity = nalgebra::Vector3::from_fn(|a, _| if ang == 1 { if a == 2 { w[0] as f64 } else { 0.0 } } else { w[a] as f64 });
+        let mut motion = sph_coupling::Motion::<D> {
+            linear_velocity: nalgebra::SVector::<f64, D>::from_fn(|a, _| lin[a] as f64),
+            angular_velocity: nalgebra::Vector3::from_fn(|a, _| if ang == 1 { if a == 2 { w[0] as f64 } else { 0.0 } } else { w[a] as f64 }),
+            path: Vec::new(),
+        };
         if let Some(path) = &self.body.path {
             let mut last = f64::NEG_INFINITY;
             for (i, row) in path.iter().enumerate() {

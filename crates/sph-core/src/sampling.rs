@@ -88,7 +88,7 @@ pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpl
     let wall_volume = match model {
         BoundaryModel::Single => {
             let mut delta = 0.0;
-            for_lattice::<D>(reach, |p| delta += kd.w_of_distance(s * norm(&p)));
+            for_lattice::<D>(reach, |p| delta += kd.w_of_distance(s * norm(p)));
             1.0 / delta
         }
         _ => d.powi(D as i32),
@@ -96,7 +96,7 @@ pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpl
     let density = |g: f64| {
         let mut rho = 0.0;
         for_lattice::<D>(reach, |p| {
-            let r2 = d * d * norm2(&p);
+            let r2 = d * d * norm2(p);
             for k in 0..=reach {
                 let y = d * k as f64; // fluid rows k spacings above the particle
                 rho += d.powi(D as i32) * kd.w_of_distance((r2 + y * y).sqrt());
@@ -104,7 +104,7 @@ pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpl
         });
         let mut wall = 0.0;
         for_lattice::<D>(reach, |p| {
-            let r2 = s * s * norm2(&p);
+            let r2 = s * s * norm2(p);
             for l in 0..layers {
                 let y = g + d * l as f64;
                 wall += wall_volume * kd.w_of_distance((r2 + y * y).sqrt());
@@ -117,7 +117,7 @@ pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpl
         for_lattice::<D>(reach, |p| {
             for k in -reach..=reach {
                 let y = d * k as f64;
-                full += d.powi(D as i32) * kd.w_of_distance((d * d * norm2(&p) + y * y).sqrt());
+                full += d.powi(D as i32) * kd.w_of_distance((d * d * norm2(p) + y * y).sqrt());
             }
         });
         full

@@ -95,10 +95,13 @@ impl Default for RenderOptions {
     }
 }
 
+/// A body's name, position and orientation.
+type Placement = (String, Vector3<f64>, UnitQuaternion<f64>);
+
 /// Body samples in their frames (from `/bodies/shapes`) and poses per log time.
 struct Bodies {
     shapes: BTreeMap<String, Vec<Vector3<f64>>>,
-    poses: BTreeMap<u64, Vec<(String, Vector3<f64>, UnitQuaternion<f64>)>>,
+    poses: BTreeMap<u64, Vec<Placement>>,
 }
 
 fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
