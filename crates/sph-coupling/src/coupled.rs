@@ -227,9 +227,41 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 self.world.set_velocity(b.handle, m.linear_velocity_at(t), m.angular_velocity);
             }
         }
-        // Bodies whose new and last placed boxes are both out of reach of the fluid (two
-        // supports plus the skin: their samples could affect neither a fluid particle nor
-        // the volume of a sample near one) stay parked: no placement, no volume update.
+        if self.steps_rigid {
+            self.place_bodies()?;
+        }
+        let fluid_stats = self.sim.step()?.clone();
+        let dt = fluid_stats.dt;
+        for b in self.bodies.iter_mut() {
+            let state = self.world.state(b.handle);
+            let boundary = self.sim.boundary();
+            let (f, tau) = boundary.active_in(b.set).iter().fold((Point::<D>::zeros(), Vector3::zeros()), |(f, tau), &k| {
+                let fb = boundary.forces[k as usize].map(to_f64);
+                let r = boundary.positions[k as usize].map(to_f64) - state.center_of_mass;
+                (f + fb, tau + lift(&r).cross(&lift(&fb)))
+            });
+            b.force = f;
+            b.torque = tau;
+            if b.kind == BodyKind::Dynamic {
+                self.world.set_fluid_load(b.handle, f, tau);
+            }
+        }
+        if self.steps_rigid {
+            let g = self.sim.params().gravity_at(t).map(to_f64);
+            self.world.step(dt, g);
+            self.rigid_steps += 1;
+        }
+        self.stats = CoupledStats { fluid: fluid_stats, rigid_stepped: self.steps_rigid };
+        self.count_penetrating();
+        self.add_body_momenta();
+        Ok(&self.stats)
+    }
+
+    /// Places every awake, movable body's samples by its pose (step 2 of [`Self::step`]).
+    /// Bodies whose new and last placed boxes are both out of reach of the fluid (two
+    /// supports plus the skin: their samples could affect neither a fluid particle nor the
+    /// volume of a sample near one) stay parked: no placement, no volume update.
+    fn place_bodies(&mut self) -> Result<(), CouplingError> {
         let reach = to_f64(self.sim.kernel().support() * real::<T>(2.0) + self.sim.params().skin());
         let fluid_box = self.sim.fluid().positions.par_iter().fold(
             || (Point::<D>::repeat(f64::INFINITY), Point::<D>::repeat(f64::NEG_INFINITY)),
@@ -259,31 +291,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 .unzip();
             self.sim.move_boundary_set(b.set, &x, &v)?;
         }
-        let fluid_stats = self.sim.step()?.clone();
-        let dt = fluid_stats.dt;
-        for b in self.bodies.iter_mut() {
-            let state = self.world.state(b.handle);
-            let boundary = self.sim.boundary();
-            let (f, tau) = boundary.active_in(b.set).iter().fold((Point::<D>::zeros(), Vector3::zeros()), |(f, tau), &k| {
-                let fb = boundary.forces[k as usize].map(to_f64);
-                let r = boundary.positions[k as usize].map(to_f64) - state.center_of_mass;
-                (f + fb, tau + lift(&r).cross(&lift(&fb)))
-            });
-            b.force = f;
-            b.torque = tau;
-            if b.kind == BodyKind::Dynamic {
-                self.world.set_fluid_load(b.handle, f, tau);
-            }
-        }
-        if self.steps_rigid {
-            let g = self.sim.params().gravity_at(t).map(to_f64);
-            self.world.step(dt, g);
-            self.rigid_steps += 1;
-        }
-        self.stats = CoupledStats { fluid: fluid_stats, rigid_stepped: self.steps_rigid };
-        self.count_penetrating();
-        self.add_body_momenta();
-        Ok(&self.stats)
+        Ok(())
     }
 
     /// Counts fluid particles more than half a spacing inside a body, testing only fluid
