@@ -26,9 +26,11 @@
 pub mod bodies;
 pub mod run;
 pub mod scene;
+pub mod simulation;
 
 pub use run::{run, RunError, RunOptions, Summary};
 pub use scene::{Scene, SceneError};
+pub use simulation::{BodyReport, Field, SceneSimulation};
 pub use sph_core as core;
 pub use sph_coupling as coupling;
 pub use sph_mcap as mcap;

@@ -123,14 +123,7 @@ fn main() -> ExitCode {
         }
         Command::Resume { log_file, steps, time, log } => {
             let label = log_file.display().to_string();
-            let reader = match splashdown::mcap::LogReader::open(&log_file) {
-                Ok(r) => r,
-                Err(e) => return fail(e),
-            };
-            let scene = reader.metadata().and_then(|(_, scene)| {
-                serde_json::from_str::<Scene>(&scene).map_err(|e| splashdown::mcap::LogError::Content { path: label.clone(), message: format!("scene metadata: {e}") })
-            });
-            let (sc, checkpoint) = match scene.and_then(|s| reader.last_checkpoint().map(|c| (s, c))) {
+            let (sc, checkpoint) = match splashdown::SceneSimulation::resume_point(&log_file) {
                 Ok(x) => x,
                 Err(e) => return fail(e),
             };

@@ -1,10 +1,10 @@
 //! Running a scene to its end and summarising the run (the CLI's `--json` contract).
 
 use crate::scene::{Scene, SceneError};
+use crate::simulation::SceneSimulation;
 use serde::Serialize;
 use sph_core::{to_f64, Real, Simulation, SphError, StepStats};
-use sph_mcap::{BodyCheckpoint, BodyPose, BodyShape, LogWriter};
-use std::time::Instant;
+use sph_mcap::{BodyCheckpoint, BodyPose, BodyShape};
 
 /// How long to run and what to show.
 #[derive(Clone, Debug, Default)]
@@ -111,6 +111,11 @@ impl Accumulator {
         self.last = s.clone();
     }
 
+    /// The last step's statistics.
+    pub fn last(&self) -> &StepStats {
+        &self.last
+    }
+
     /// Fills the averaged fields of `out`.
     pub fn finish(&self, out: &mut Summary) {
         let n = self.n.max(1) as f64;
@@ -163,6 +168,16 @@ pub trait Stepper<T: Real, const D: usize> {
     fn advance(&mut self) -> Result<&StepStats, SphError>;
     /// The fluid simulation.
     fn simulation(&self) -> &Simulation<T, D>;
+    /// The fluid simulation, to set particle fields.
+    fn simulation_mut(&mut self) -> &mut Simulation<T, D>;
+    /// The bodies' states and last loads.
+    fn bodies(&self) -> Vec<crate::simulation::BodyReport> {
+        Vec::new()
+    }
+    /// Prescribes the velocities of a kinematic body.
+    fn set_motion(&mut self, body: usize, _linear: &[f64], _angular: &[f64]) -> Result<(), String> {
+        Err(format!("no such body: the scene has none (asked for body {body})"))
+    }
     /// Body poses for a log frame.
     fn poses(&self) -> Vec<BodyPose> {
         Vec::new()
@@ -182,6 +197,9 @@ impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
         self.step()
     }
     fn simulation(&self) -> &Simulation<T, D> {
+        self
+    }
+    fn simulation_mut(&mut self) -> &mut Simulation<T, D> {
         self
     }
     fn checkpoint(&mut self) -> Vec<u8> {
@@ -217,6 +235,53 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
     }
     fn simulation(&self) -> &Simulation<T, D> {
         self.fluid()
+    }
+    fn simulation_mut(&mut self) -> &mut Simulation<T, D> {
+        self.fluid_mut()
+    }
+    fn bodies(&self) -> Vec<crate::simulation::BodyReport> {
+        let angular = |w: &nalgebra::Vector3<f64>| if D == 2 { vec![w.z] } else { w.iter().copied().collect() };
+        self.bodies()
+            .iter()
+            .map(|b| {
+                let s = self.world().state(b.handle);
+                let rotation = if D == 2 {
+                    vec![s.rotation[(1, 0)].atan2(s.rotation[(0, 0)])]
+                } else {
+                    let m = nalgebra::Matrix3::from_fn(|r, c| s.rotation[(r, c)]);
+                    nalgebra::Rotation3::from_matrix_unchecked(m).scaled_axis().iter().copied().collect()
+                };
+                crate::simulation::BodyReport {
+                    name: b.name.clone(),
+                    kind: match b.kind {
+                        sph_coupling::BodyKind::Dynamic => "dynamic",
+                        sph_coupling::BodyKind::Fixed => "fixed",
+                        sph_coupling::BodyKind::Kinematic => "kinematic",
+                    },
+                    position: s.translation.iter().copied().collect(),
+                    rotation,
+                    linear_velocity: s.linear_velocity.iter().copied().collect(),
+                    angular_velocity: angular(&s.angular_velocity),
+                    force: b.force.iter().copied().collect(),
+                    torque: angular(&b.torque),
+                    penetrating: b.penetrating,
+                }
+            })
+            .collect()
+    }
+    fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String> {
+        let spin = if D == 2 { 1 } else { 3 };
+        if linear.len() != D || angular.len() != spin {
+            return Err(format!("linear_velocity needs {D} components and angular_velocity {spin}, got {} and {}", linear.len(), angular.len()));
+        }
+        let mut w = nalgebra::Vector3::zeros();
+        if D == 2 {
+            w.z = angular[0];
+        } else {
+            w.copy_from_slice(angular);
+        }
+        let motion = sph_coupling::Motion { linear_velocity: nalgebra::SVector::<f64, D>::from_fn(|a, _| linear[a]), angular_velocity: w, path: Vec::new() };
+        self.set_motion(body, motion).map_err(|e| e.to_string())
     }
     fn poses(&self) -> Vec<BodyPose> {
         self.bodies().iter().map(|b| pose_of(&b.name, &self.world().state(b.handle))).collect()
@@ -271,53 +336,22 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
     }
 }
 
-/// Runs `scene` in its dimension and precision, with its bodies coupled if it has any.
+/// Runs `scene` in its dimension and precision, with its bodies coupled if it has any, for
+/// the duration of `opts` (or the scene's), logging if asked; returns the summary.
 pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
-    scene.check()?;
-    let coupled = !scene.body.is_empty();
-    match (scene.dimension, scene.precision.as_str(), coupled) {
-        (2, "f32", false) => run_in(scene, opts, scene.build::<f32, 2>()?),
-        (2, _, false) => run_in(scene, opts, scene.build::<f64, 2>()?),
-        (3, "f32", false) => run_in(scene, opts, scene.build::<f32, 3>()?),
-        (3, _, false) => run_in(scene, opts, scene.build::<f64, 3>()?),
-        (2, "f32", true) => run_in(scene, opts, scene.build_coupled_2d::<f32>()?),
-        (2, _, true) => run_in(scene, opts, scene.build_coupled_2d::<f64>()?),
-        (3, "f32", true) => run_in(scene, opts, scene.build_coupled_3d::<f32>()?),
-        (_, _, _) => run_in(scene, opts, scene.build_coupled_3d::<f64>()?),
-    }
-}
-
-fn run_in<T: Real, const D: usize, S: Stepper<T, D>>(scene: &Scene, opts: &RunOptions, mut stepper: S) -> Result<Summary, RunError> {
     let steps = opts.steps.or(if opts.time.is_some() { None } else { scene.run.steps });
     let end_time = opts.time.or(scene.run.end_time);
     if steps.is_none() && end_time.is_none() {
+        scene.check()?;
         return Err(RunError::NoDuration);
     }
+    let mut sim = SceneSimulation::new(scene)?;
     if let Some(bytes) = &opts.resume {
-        stepper.restore(bytes).map_err(|message| RunError::Resume { message })?;
+        sim.restore(bytes)?;
     }
-    let out = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into));
-    let mut log = match &out {
-        Some(path) => {
-            let scene_json = serde_json::to_string(scene).map_err(|e| RunError::Resume { message: e.to_string() })?;
-            let w = LogWriter::create(path, scene.log_options()?, &scene_json, env!("CARGO_PKG_VERSION"))?;
-            w.shapes(stepper.simulation().time(), &stepper.shapes());
-            Some(w)
-        }
-        None => None,
-    };
-    let sim = stepper.simulation();
-    let mut summary = Summary {
-        scene: scene.name.clone(),
-        dimension: D,
-        precision: scene.precision.clone(),
-        solver: sim.params().solver.name().into(),
-        boundary: sim.params().boundary_model.name().into(),
-        threads: rayon::current_num_threads(),
-        fluid_particles: sim.fluid().len(),
-        boundary_particles: sim.boundary().len(),
-        ..Default::default()
-    };
+    if let Some(path) = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into)) {
+        sim.record(path)?;
+    }
     let bar = opts.progress.then(|| {
         let (len, unit) = match steps {
             Some(n) => (n, "steps"),
@@ -330,67 +364,21 @@ fn run_in<T: Real, const D: usize, S: Stepper<T, D>>(scene: &Scene, opts: &RunOp
         );
         b
     });
-    let mut acc = Accumulator::default();
-    let start = Instant::now();
     // Durations count from the start state (the checkpoint's, when resuming).
-    let (start_steps, start_time) = (stepper.simulation().steps(), stepper.simulation().time());
-    let done = |sim: &Simulation<T, D>| match steps {
+    let (start_steps, start_time) = sim.start();
+    let done = |sim: &SceneSimulation| match steps {
         Some(n) => sim.steps() >= start_steps + n,
         None => sim.time() >= start_time + end_time.unwrap_or(0.0) - 1e-12,
     };
-    let write_log = |stepper: &mut S, log: &mut Option<LogWriter>, last: bool| -> Result<(), RunError> {
-        if let Some(w) = log.as_mut() {
-            let t = stepper.simulation().time();
-            if last || w.frame_due(t) {
-                let poses = stepper.poses();
-                w.frame(stepper.simulation(), &poses)?;
-            }
-            if last || w.checkpoint_due(t) {
-                let bytes = stepper.checkpoint();
-                w.checkpoint(t, &bytes)?;
-            }
-        }
-        Ok(())
-    };
-    write_log(&mut stepper, &mut log, false)?;
-    while !done(stepper.simulation()) {
-        match stepper.advance() {
-            Ok(s) => {
-                acc.add(s);
-                if let Some(w) = &log {
-                    w.stats(s);
-                }
-            }
-            Err(source) => {
-                // The log keeps every frame before the failure and ends as a valid file.
-                if let Some(w) = log.take() {
-                    w.finish()?;
-                }
-                acc.finish(&mut summary);
-                summary.nan_detected = matches!(source, SphError::NonFinite { .. });
-                summary.wall_time_s = start.elapsed().as_secs_f64();
-                return Err(RunError::BlowUp { source, summary: Box::new(summary) });
-            }
-        }
-        if !done(stepper.simulation()) {
-            write_log(&mut stepper, &mut log, false)?;
-        }
+    while !done(&sim) {
+        sim.step()?;
         if let Some(b) = &bar {
-            let sim = stepper.simulation();
             b.set_position(if steps.is_some() { sim.steps() - start_steps } else { ((sim.time() - start_time) * 1000.0) as u64 });
         }
     }
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    write_log(&mut stepper, &mut log, true)?;
-    if let Some(w) = log.take() {
-        w.finish()?;
-    }
-    acc.finish(&mut summary);
-    summary.sim_time = stepper.simulation().time() - start_time;
-    summary.wall_time_s = start.elapsed().as_secs_f64();
-    summary.ns_per_particle_step = summary.wall_time_s * 1e9 / (summary.steps.max(1) as f64 * summary.fluid_particles as f64);
-    summary.wall_time_per_sim_second = if summary.sim_time > 0.0 { summary.wall_time_s / summary.sim_time } else { 0.0 };
-    Ok(summary)
+    sim.stop_recording()?;
+    Ok(sim.summary())
 }

@@ -503,6 +503,35 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(())
     }
 
+    /// Replaces the fluid positions (one per particle, in storage order: see
+    /// [`FluidParticles::ids`]); neighbours, activation and densities are re-evaluated at
+    /// once, so [`Self::fluid`] reads consistent densities before the next step.
+    pub fn set_fluid_positions(&mut self, positions: &[Vector<T, D>]) -> Result<(), SphError> {
+        self.check_fluid_field("fluid positions", positions)?;
+        self.fluid.positions.copy_from_slice(positions);
+        self.nb.invalidate();
+        self.refresh();
+        Ok(())
+    }
+
+    /// Replaces the fluid velocities (one per particle, in storage order).
+    pub fn set_fluid_velocities(&mut self, velocities: &[Vector<T, D>]) -> Result<(), SphError> {
+        self.check_fluid_field("fluid velocities", velocities)?;
+        self.fluid.velocities.copy_from_slice(velocities);
+        Ok(())
+    }
+
+    fn check_fluid_field(&self, name: &'static str, values: &[Vector<T, D>]) -> Result<(), SphError> {
+        let n = self.fluid.len();
+        if values.len() != n {
+            return Err(SphError::param(name, values.len(), format!("need one value per fluid particle ({n})")));
+        }
+        match values.iter().position(|v| v.iter().any(|c| !to_f64(*c).is_finite())) {
+            Some(i) => Err(SphError::param(name, format!("{:?} at row {i}", values[i].as_slice()), "must be finite")),
+            None => Ok(()),
+        }
+    }
+
     /// Keeps only the fluid particles for which `keep(position)` holds (e.g. to carve the
     /// volume of a body out of a fluid block) and refreshes neighbours and densities.
     pub fn retain_fluid(&mut self, keep: impl Fn(&Vector<T, D>) -> bool) -> Result<(), SphError> {

@@ -361,6 +361,30 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         &self.bodies
     }
 
+    /// Prescribes a new motion for kinematic body `body` (index into [`Self::bodies`]),
+    /// taking effect at the next step. Refused for dynamic and fixed bodies, and for
+    /// non-finite velocities or a path whose times do not increase.
+    pub fn set_motion(&mut self, body: usize, motion: Motion<D>) -> Result<(), CouplingError> {
+        let n = self.bodies.len();
+        let Some(b) = self.bodies.get_mut(body) else {
+            return Err(CouplingError::Body { body: body.to_string(), reason: format!("no such body (there are {n})") });
+        };
+        let refuse = |reason: &str| Err(CouplingError::Body { body: b.name.clone(), reason: reason.into() });
+        if b.kind != BodyKind::Kinematic {
+            return refuse("only a kinematic body takes a prescribed motion");
+        }
+        let finite = motion.linear_velocity.iter().chain(motion.angular_velocity.iter()).all(|c| c.is_finite())
+            && motion.path.iter().all(|(t, x)| t.is_finite() && x.iter().all(|c| c.is_finite()));
+        if !finite {
+            return refuse("prescribed motion must be finite");
+        }
+        if motion.path.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return refuse("path times must increase");
+        }
+        b.motion = Some(motion);
+        Ok(())
+    }
+
     /// Statistics of the last step.
     pub fn stats(&self) -> &CoupledStats {
         &self.stats

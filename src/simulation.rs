@@ -1,0 +1,407 @@
+//! A scene's simulation behind one type, whatever its dimension, precision and bodies: what
+//! the command line runs and the Python package steps. Particle fields cross this edge as
+//! `f64`, one row per particle in particle-id order (stable across the solver's internal
+//! Z-order reorderings), rows of `dimension` components for vectors.
+
+use crate::run::{Accumulator, RunError, Stepper, Summary};
+use crate::scene::{Scene, SceneError};
+use sph_core::{real, to_f64, Real, SphError, StepStats, Vector};
+use sph_mcap::{LogReader, LogWriter};
+use std::marker::PhantomData;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// A per-particle field of the fluid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    /// Positions x (m), `dimension` components.
+    Positions,
+    /// Velocities v (m/s), `dimension` components.
+    Velocities,
+    /// Densities ρ (kg/m^D), eq. (15).
+    Densities,
+    /// Pressures p (Pa).
+    Pressures,
+}
+
+impl Field {
+    /// The field's name, as the Python package spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Positions => "positions",
+            Field::Velocities => "velocities",
+            Field::Densities => "densities",
+            Field::Pressures => "pressures",
+        }
+    }
+}
+
+/// A rigid body's state and its last fluid load, in the scene's conventions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyReport {
+    /// Name (the scene's, or `body N`).
+    pub name: String,
+    /// `"dynamic"`, `"fixed"` or `"kinematic"`.
+    pub kind: &'static str,
+    /// Position of the body origin (m).
+    pub position: Vec<f64>,
+    /// Orientation: `[angle]` (rad) in 2D, the scaled rotation axis (rad) in 3D, as the
+    /// scene's `rotation` key.
+    pub rotation: Vec<f64>,
+    /// Linear velocity of the body origin's frame (m/s).
+    pub linear_velocity: Vec<f64>,
+    /// Angular velocity (rad/s): one value in 2D, three in 3D.
+    pub angular_velocity: Vec<f64>,
+    /// Fluid force of the last step, eq. (25) (N).
+    pub force: Vec<f64>,
+    /// Fluid torque about the centre of mass of the last step, eq. (25) (N m; one value in 2D).
+    pub torque: Vec<f64>,
+    /// Fluid particles more than half a spacing inside the body in the last step.
+    pub penetrating: usize,
+}
+
+/// What [`SceneSimulation`] needs of a typed stepper, with the types erased.
+trait Erased: Send {
+    fn advance(&mut self) -> Result<&StepStats, SphError>;
+    fn time(&self) -> f64;
+    fn steps(&self) -> u64;
+    fn fluid_len(&self) -> usize;
+    fn boundary_len(&self) -> usize;
+    fn names(&self) -> (&'static str, &'static str);
+    fn ids(&self) -> Vec<u32>;
+    fn field(&self, field: Field) -> Vec<f64>;
+    fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError>;
+    fn bodies(&self) -> Vec<BodyReport>;
+    fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String>;
+    fn frame(&self, log: &mut LogWriter) -> Result<(), sph_mcap::LogError>;
+    fn shapes(&self, log: &LogWriter);
+    fn checkpoint(&mut self) -> Vec<u8>;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
+}
+
+struct Typed<S, T, const D: usize>(S, PhantomData<T>);
+
+/// Storage index of each particle, in id order (ids are unique; carving leaves gaps).
+fn id_order(ids: &[u32]) -> Vec<usize> {
+    let len = ids.iter().max().map_or(0, |&m| m as usize + 1);
+    let mut slot = vec![usize::MAX; len];
+    for (i, &id) in ids.iter().enumerate() {
+        slot[id as usize] = i;
+    }
+    slot.into_iter().filter(|&i| i != usize::MAX).collect()
+}
+
+impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D> {
+    fn advance(&mut self) -> Result<&StepStats, SphError> {
+        self.0.advance()
+    }
+    fn time(&self) -> f64 {
+        self.0.simulation().time()
+    }
+    fn steps(&self) -> u64 {
+        self.0.simulation().steps()
+    }
+    fn fluid_len(&self) -> usize {
+        self.0.simulation().fluid().len()
+    }
+    fn boundary_len(&self) -> usize {
+        self.0.simulation().boundary().len()
+    }
+    fn names(&self) -> (&'static str, &'static str) {
+        let p = self.0.simulation().params();
+        (p.solver.name(), p.boundary_model.name())
+    }
+    fn ids(&self) -> Vec<u32> {
+        let ids = &self.0.simulation().fluid().ids;
+        id_order(ids).into_iter().map(|i| ids[i]).collect()
+    }
+    fn field(&self, field: Field) -> Vec<f64> {
+        let f = self.0.simulation().fluid();
+        let order = id_order(&f.ids);
+        let vectors = |v: &[Vector<T, D>]| order.iter().flat_map(|&i| v[i].iter().map(|&c| to_f64(c)).collect::<Vec<_>>()).collect();
+        let scalars = |s: &[T]| order.iter().map(|&i| to_f64(s[i])).collect();
+        match field {
+            Field::Positions => vectors(&f.positions),
+            Field::Velocities => vectors(&f.velocities),
+            Field::Densities => scalars(&f.densities),
+            Field::Pressures => scalars(&f.pressures),
+        }
+    }
+    fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
+        let sim = self.0.simulation_mut();
+        let n = sim.fluid().len();
+        if values.len() != n * D {
+            return Err(SphError::param(field.name(), values.len() / D.max(1), format!("rows given; need {n} rows of {D}")));
+        }
+        let order = id_order(&sim.fluid().ids);
+        let mut rows = vec![Vector::<T, D>::zeros(); n];
+        for (k, &i) in order.iter().enumerate() {
+            rows[i] = Vector::<T, D>::from_fn(|a, _| real(values[k * D + a]));
+        }
+        match field {
+            Field::Positions => sim.set_fluid_positions(&rows),
+            Field::Velocities => sim.set_fluid_velocities(&rows),
+            _ => Err(SphError::param(field.name(), "", "is computed by the solver and cannot be set")),
+        }
+    }
+    fn bodies(&self) -> Vec<BodyReport> {
+        self.0.bodies()
+    }
+    fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String> {
+        self.0.set_motion(body, linear, angular)
+    }
+    fn frame(&self, log: &mut LogWriter) -> Result<(), sph_mcap::LogError> {
+        log.frame(self.0.simulation(), &self.0.poses())
+    }
+    fn shapes(&self, log: &LogWriter) {
+        log.shapes(self.0.simulation().time(), &self.0.shapes());
+    }
+    fn checkpoint(&mut self) -> Vec<u8> {
+        self.0.checkpoint()
+    }
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.0.restore(bytes)
+    }
+}
+
+fn erase<T: Real, const D: usize, S: Stepper<T, D> + Send + 'static>(s: S) -> Box<dyn Erased> {
+    Box::new(Typed::<S, T, D>(s, PhantomData))
+}
+
+/// An open MCAP log and what was last written to it.
+struct Recording {
+    writer: LogWriter,
+    /// Step of the last frame and of the last checkpoint.
+    frame_step: Option<u64>,
+    checkpoint_step: Option<u64>,
+}
+
+/// The simulation of a [`Scene`] in its dimension and precision, coupled with its bodies
+/// if it has any, optionally recording to an MCAP log, and summarising its steps.
+pub struct SceneSimulation {
+    inner: Box<dyn Erased>,
+    scene: Scene,
+    recording: Option<Recording>,
+    acc: Accumulator,
+    wall: Duration,
+    start: (u64, f64),
+    nan_detected: bool,
+}
+
+impl std::fmt::Debug for SceneSimulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SceneSimulation {{ scene: {:?}, fluid: {}, steps: {} }}", self.scene.name, self.inner.fluid_len(), self.steps())
+    }
+}
+
+impl SceneSimulation {
+    /// Builds the scene.
+    pub fn new(scene: &Scene) -> Result<Self, SceneError> {
+        scene.check()?;
+        let coupled = !scene.body.is_empty();
+        let inner = match (scene.dimension, scene.precision.as_str(), coupled) {
+            (2, "f32", false) => erase::<f32, 2, _>(scene.build::<f32, 2>()?),
+            (2, _, false) => erase::<f64, 2, _>(scene.build::<f64, 2>()?),
+            (3, "f32", false) => erase::<f32, 3, _>(scene.build::<f32, 3>()?),
+            (3, _, false) => erase::<f64, 3, _>(scene.build::<f64, 3>()?),
+            (2, "f32", true) => erase::<f32, 2, _>(scene.build_coupled_2d::<f32>()?),
+            (2, _, true) => erase::<f64, 2, _>(scene.build_coupled_2d::<f64>()?),
+            (3, "f32", true) => erase::<f32, 3, _>(scene.build_coupled_3d::<f32>()?),
+            (_, _, _) => erase::<f64, 3, _>(scene.build_coupled_3d::<f64>()?),
+        };
+        Ok(SceneSimulation { inner, scene: scene.clone(), recording: None, acc: Accumulator::default(), wall: Duration::ZERO, start: (0, 0.0), nan_detected: false })
+    }
+
+    /// The scene and last checkpoint a log was written from, to continue it.
+    pub fn resume_point(log: impl AsRef<Path>) -> Result<(Scene, Vec<u8>), RunError> {
+        let reader = LogReader::open(&log)?;
+        let (_, text) = reader.metadata()?;
+        let label = log.as_ref().display().to_string();
+        let scene = serde_json::from_str::<Scene>(&text)
+            .map_err(|e| sph_mcap::LogError::Content { path: label, message: format!("scene metadata: {e}") })?;
+        Ok((scene, reader.last_checkpoint()?))
+    }
+
+    /// The scene of a log, built and restored to the log's last checkpoint.
+    pub fn resume(log: impl AsRef<Path>) -> Result<Self, RunError> {
+        let (scene, checkpoint) = Self::resume_point(log)?;
+        let mut sim = SceneSimulation::new(&scene)?;
+        sim.restore(&checkpoint)?;
+        Ok(sim)
+    }
+
+    /// Restores an encoded checkpoint; the summary counts from there.
+    pub fn restore(&mut self, checkpoint: &[u8]) -> Result<(), RunError> {
+        self.inner.restore(checkpoint).map_err(|message| RunError::Resume { message })?;
+        self.start = (self.steps(), self.time());
+        self.acc = Accumulator::default();
+        self.wall = Duration::ZERO;
+        Ok(())
+    }
+
+    /// Starts logging to `path` with the scene's `[output]` settings: the scene as metadata,
+    /// the body shapes, and a frame (and checkpoint) now and whenever due after a step.
+    pub fn record(&mut self, path: impl AsRef<Path>) -> Result<(), RunError> {
+        self.stop_recording()?;
+        let scene_json = serde_json::to_string(&self.scene).map_err(|e| RunError::Resume { message: e.to_string() })?;
+        let writer = LogWriter::create(path, self.scene.log_options()?, &scene_json, env!("CARGO_PKG_VERSION"))?;
+        self.inner.shapes(&writer);
+        self.recording = Some(Recording { writer, frame_step: None, checkpoint_step: None });
+        self.write_log(false)
+    }
+
+    /// Ends the log, if one is open: a last frame and checkpoint of the current state
+    /// (unless this step's are written already), then the file's index.
+    pub fn stop_recording(&mut self) -> Result<(), RunError> {
+        self.write_log(true)?;
+        match self.recording.take() {
+            Some(r) => Ok(r.writer.finish()?),
+            None => Ok(()),
+        }
+    }
+
+    /// True while a log is open.
+    pub fn is_recording(&self) -> bool {
+        self.recording.is_some()
+    }
+
+    fn write_log(&mut self, last: bool) -> Result<(), RunError> {
+        let (t, step) = (self.inner.time(), self.inner.steps());
+        let Some(r) = self.recording.as_mut() else { return Ok(()) };
+        if r.frame_step != Some(step) && (last || r.writer.frame_due(t)) {
+            self.inner.frame(&mut r.writer)?;
+            r.frame_step = Some(step);
+        }
+        if r.checkpoint_step != Some(step) && (last || r.writer.checkpoint_due(t)) {
+            let bytes = self.inner.checkpoint();
+            r.writer.checkpoint(t, &bytes)?;
+            r.checkpoint_step = Some(step);
+        }
+        Ok(())
+    }
+
+    /// Advances one step (logging it when recording). A step that fails ends the log as a
+    /// valid file holding every frame before it, and comes back as [`RunError::BlowUp`].
+    pub fn step(&mut self) -> Result<&StepStats, RunError> {
+        let started = Instant::now();
+        match self.inner.advance() {
+            Ok(s) => {
+                self.acc.add(s);
+                if let Some(r) = &self.recording {
+                    r.writer.stats(s);
+                }
+            }
+            Err(source) => {
+                if let Some(r) = self.recording.take() {
+                    r.writer.finish()?;
+                }
+                self.nan_detected = matches!(source, SphError::NonFinite { .. });
+                self.wall += started.elapsed();
+                return Err(RunError::BlowUp { source, summary: Box::new(self.summary()) });
+            }
+        }
+        self.write_log(false)?;
+        self.wall += started.elapsed();
+        Ok(self.acc.last())
+    }
+
+    /// The scene it was built from.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// 2 or 3.
+    pub fn dimension(&self) -> usize {
+        self.scene.dimension
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// Steps taken (counting those before a restored checkpoint).
+    pub fn steps(&self) -> u64 {
+        self.inner.steps()
+    }
+
+    /// Number of fluid particles.
+    pub fn fluid_len(&self) -> usize {
+        self.inner.fluid_len()
+    }
+
+    /// Number of boundary particles (walls and bodies).
+    pub fn boundary_len(&self) -> usize {
+        self.inner.boundary_len()
+    }
+
+    /// Statistics of the last step (all zero before the first).
+    pub fn stats(&self) -> &StepStats {
+        self.acc.last()
+    }
+
+    /// Particle ids, ascending: the row order of [`Self::field`].
+    pub fn ids(&self) -> Vec<u32> {
+        self.inner.ids()
+    }
+
+    /// A fluid field, flattened: `fluid_len` rows (of `dimension` values for vectors).
+    pub fn field(&self, field: Field) -> Vec<f64> {
+        self.inner.field(field)
+    }
+
+    /// Replaces positions or velocities (rows in id order); refused unless every value is
+    /// finite and there is one row per particle. New positions re-evaluate densities.
+    pub fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
+        self.inner.set_field(field, values)
+    }
+
+    /// The bodies, in scene order.
+    pub fn bodies(&self) -> Vec<BodyReport> {
+        self.inner.bodies()
+    }
+
+    /// Prescribes the velocities of kinematic body `body` (scene order) from the next step
+    /// on, replacing any path: `linear` of `dimension` values, `angular` one value in 2D,
+    /// three in 3D.
+    pub fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), SceneError> {
+        self.inner.set_motion(body, linear, angular).map_err(|m| self.scene.invalid(format!("body[{body}]"), m))
+    }
+
+    /// The summary of the steps since the build (or the restored checkpoint): the keys of
+    /// the command line's `--json` line.
+    pub fn summary(&self) -> Summary {
+        let (solver, boundary) = self.inner.names();
+        let mut s = Summary {
+            scene: self.scene.name.clone(),
+            dimension: self.scene.dimension,
+            precision: self.scene.precision.clone(),
+            solver: solver.into(),
+            boundary: boundary.into(),
+            threads: rayon::current_num_threads(),
+            fluid_particles: self.fluid_len(),
+            boundary_particles: self.boundary_len(),
+            nan_detected: self.nan_detected,
+            ..Default::default()
+        };
+        self.acc.finish(&mut s);
+        s.sim_time = self.time() - self.start.1;
+        s.wall_time_s = self.wall.as_secs_f64();
+        s.ns_per_particle_step = s.wall_time_s * 1e9 / (s.steps.max(1) as f64 * s.fluid_particles.max(1) as f64);
+        s.wall_time_per_sim_second = if s.sim_time > 0.0 { s.wall_time_s / s.sim_time } else { 0.0 };
+        s
+    }
+
+    /// Steps and simulated time at the start of the summary (build or restore).
+    pub fn start(&self) -> (u64, f64) {
+        self.start
+    }
+}
+
+impl Drop for SceneSimulation {
+    /// A log still open is closed as a valid file (errors cannot be reported here; call
+    /// [`SceneSimulation::stop_recording`] to see them).
+    fn drop(&mut self) {
+        let _ = self.stop_recording();
+    }
+}
