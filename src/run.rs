@@ -350,7 +350,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
         sim.restore(bytes)?;
     }
     if let Some(path) = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into)) {
-        sim.record(path)?;
+        sim.record(path, None)?;
     }
     let bar = opts.progress.then(|| {
         let (len, unit) = match steps {

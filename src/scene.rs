@@ -369,7 +369,12 @@ impl Scene {
         if !(self.reorder_interval >= 1.0 && self.reorder_interval.fract() == 0.0) {
             return Err(self.invalid("reorder_interval", format!("{} must be a whole number >= 1", self.reorder_interval)));
         }
-        Ok(())
+        // The solver's own range checks (spacing, densities, sound speed, CFL factors, ...).
+        let params = match self.dimension {
+            2 => self.builder_unchecked::<f64, 2>()?.params_mut().validate(),
+            _ => self.builder_unchecked::<f64, 3>()?.params_mut().validate(),
+        };
+        params.map_err(|source| SceneError::Solver { path: self.origin(), source })
     }
 
     /// Builds the simulation in precision `T` and dimension `D` (which must match
@@ -405,6 +410,11 @@ impl Scene {
     /// The fluid part of the scene as a builder.
     fn builder<T: Real, const D: usize>(&self) -> Result<SimulationBuilder<T, D>, SceneError> {
         self.check()?;
+        self.builder_unchecked()
+    }
+
+    /// [`Self::builder`] after the structural checks of [`Self::check`].
+    fn builder_unchecked<T: Real, const D: usize>(&self) -> Result<SimulationBuilder<T, D>, SceneError> {
         if D != self.dimension {
             return Err(self.invalid("dimension", format!("scene is {}D, built as {D}D", self.dimension)));
         }

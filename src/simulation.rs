@@ -133,6 +133,9 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
         if values.len() != n * D {
             return Err(SphError::param(field.name(), values.len() / D.max(1), format!("rows given; need {n} rows of {D}")));
         }
+        if let Some(k) = values.iter().position(|x| !x.is_finite()) {
+            return Err(SphError::param(field.name(), format!("{:?}", &values[k - k % D..][..D]), format!("row {} is not finite", k / D)));
+        }
         let order = id_order(&sim.fluid().ids);
         let mut rows = vec![Vector::<T, D>::zeros(); n];
         for (k, &i) in order.iter().enumerate() {
@@ -239,10 +242,17 @@ impl SceneSimulation {
         Ok(())
     }
 
-    /// Starts logging to `path` with the scene's `[output]` settings: the scene as metadata,
-    /// the body shapes, and a frame (and checkpoint) now and whenever due after a step.
-    pub fn record(&mut self, path: impl AsRef<Path>) -> Result<(), RunError> {
+    /// Starts logging to `path` with the scene's `[output]` settings, or with `output` in
+    /// their place: the scene as metadata, the body shapes, and a frame (and checkpoint)
+    /// now and whenever due after a step. A log already open is finished first.
+    pub fn record(&mut self, path: impl AsRef<Path>, output: Option<crate::scene::OutputConfig>) -> Result<(), RunError> {
         self.stop_recording()?;
+        if let Some(o) = output {
+            let mut scene = self.scene.clone();
+            scene.output = o;
+            scene.log_options()?;
+            self.scene = scene;
+        }
         let scene_json = serde_json::to_string(&self.scene).map_err(|e| RunError::Resume { message: e.to_string() })?;
         let writer = LogWriter::create(path, self.scene.log_options()?, &scene_json, env!("CARGO_PKG_VERSION"))?;
         self.inner.shapes(&writer);

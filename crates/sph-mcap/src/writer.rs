@@ -173,15 +173,7 @@ impl LogWriter {
 
     /// Writes the statistics of a step.
     pub fn stats(&self, s: &StepStats) {
-        let json = serde_json::json!({
-            "step": s.step, "time": s.time, "dt": s.dt, "iterations": s.iterations,
-            "solver_density_error": s.solver_density_error, "fluid_fluid_pairs": s.fluid_fluid_pairs,
-            "fluid_boundary_pairs": s.fluid_boundary_pairs, "active_boundary": s.active_boundary,
-            "max_density_error": s.max_density_error, "mean_density_error": s.mean_density_error,
-            "near_wall_particles": s.near_wall_particles, "near_wall_density_error": s.near_wall_density_error,
-            "kinetic_energy": s.kinetic_energy, "linear_momentum": s.linear_momentum, "angular_momentum": s.angular_momentum,
-            "escaped_particles": s.escaped_particles, "penetrating_particles": s.penetrating_particles,
-        });
+        let json = crate::stats_json(s);
         let bytes = serde_json::to_vec(&json).expect("statistics serialise");
         self.stats.log_with_meta(&bytes, PartialMetadata::with_log_time(nanos(s.time)));
     }

@@ -1,0 +1,318 @@
+//! `splashdown.Simulation`: a scene's simulation stepped from Python.
+//!
+//! Particle fields are returned as new float64 numpy arrays (copies, rows in particle-id
+//! order), so they stay valid whatever the simulation does next; setters copy in.
+
+use crate::{json_to_py, run_error, scene_error};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use splashdown::{BodyReport, Field, RunError, Scene, SceneSimulation};
+use std::sync::{Mutex, MutexGuard};
+
+/// A scene's simulation (see the package stubs for the Python-facing documentation).
+#[pyclass(module = "splashdown")]
+pub struct Simulation {
+    inner: Mutex<SceneSimulation>,
+}
+
+/// The scene an argument stands for: a path, or any object with `to_json()` (a
+/// `splashdown.Scene`), or a dict of scene keys.
+fn scene_of(obj: &Bound<'_, PyAny>) -> PyResult<Scene> {
+    let py = obj.py();
+    if obj.is_instance_of::<PyString>() || obj.hasattr("__fspath__")? {
+        let path: std::path::PathBuf = obj.extract()?;
+        return Scene::load(&path).map_err(scene_error);
+    }
+    let scene = if obj.is_instance_of::<PyDict>() { py.import("splashdown")?.getattr("Scene")?.call_method1("from_dict", (obj,))? } else { obj.clone() };
+    if !scene.hasattr("to_json")? {
+        return Err(PyTypeError::new_err(format!("expected a Scene, a dict of scene keys or a path, got {}", obj.get_type().name()?)));
+    }
+    let text: String = scene.call_method0("to_json")?.extract()?;
+    Scene::from_json_str(&text, "<scene>").map_err(scene_error)
+}
+
+fn vectors<'py>(py: Python<'py>, values: Vec<f64>, d: usize) -> PyResult<Bound<'py, PyAny>> {
+    let n = values.len() / d;
+    Ok(PyArray1::from_vec(py, values).reshape([n, d])?.into_any())
+}
+
+fn body_dict<'py>(py: Python<'py>, b: &BodyReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", &b.name)?;
+    d.set_item("kind", b.kind)?;
+    for (key, v) in [
+        ("position", &b.position),
+        ("rotation", &b.rotation),
+        ("linear_velocity", &b.linear_velocity),
+        ("angular_velocity", &b.angular_velocity),
+        ("force", &b.force),
+        ("torque", &b.torque),
+    ] {
+        d.set_item(key, PyArray1::from_slice(py, v))?;
+    }
+    d.set_item("penetrating", b.penetrating)?;
+    Ok(d)
+}
+
+/// A float64 vector of `len` values from any array-like (scalars count as one value).
+fn float_vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f64>> {
+    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> =
+        obj.extract().map_err(|_| PyValueError::new_err(format!("{name}: expected numbers, got {}", obj.repr().map(|r| r.to_string()).unwrap_or_default())))?;
+    let v: Vec<f64> = a.as_array().iter().copied().collect();
+    if v.len() != len {
+        return Err(PyValueError::new_err(format!("{name}: expected {len} values, got {}", v.len())));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!("{name}: {x} is not finite")));
+    }
+    Ok(v)
+}
+
+impl Simulation {
+    fn sim(&self) -> PyResult<MutexGuard<'_, SceneSimulation>> {
+        self.inner.lock().map_err(|_| PyRuntimeError::new_err("the simulation is unusable after an internal error in an earlier call"))
+    }
+
+    fn field<'py>(&self, py: Python<'py>, field: Field) -> PyResult<Bound<'py, PyAny>> {
+        let (values, d) = {
+            let s = self.sim()?;
+            (s.field(field), s.dimension())
+        };
+        match field {
+            Field::Positions | Field::Velocities => vectors(py, values, d),
+            Field::Densities | Field::Pressures => Ok(PyArray1::from_vec(py, values).into_any()),
+        }
+    }
+
+    fn set_field(&self, field: Field, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let mut s = self.sim()?;
+        let (n, d) = (s.fluid_len(), s.dimension());
+        let name = field.name();
+        let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = value
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers of shape ({n}, {d})")))?;
+        if a.shape() != [n, d] {
+            let shape: Vec<String> = a.shape().iter().map(usize::to_string).collect();
+            return Err(PyValueError::new_err(format!("{name}: expected shape ({n}, {d}), got ({})", shape.join(", "))));
+        }
+        let values: Vec<f64> = a.as_array().iter().copied().collect();
+        s.set_field(field, &values).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// One step with the GIL released; Ctrl-C is honoured after it.
+    fn advance(&self, py: Python<'_>) -> PyResult<()> {
+        py.detach(|| -> PyResult<()> {
+            let mut s = self.sim()?;
+            s.step().map(|_| ()).map_err(run_error)
+        })?;
+        py.check_signals()
+    }
+
+    fn body_index(&self, s: &SceneSimulation, name: &str) -> PyResult<usize> {
+        let bodies = s.bodies();
+        bodies.iter().position(|b| b.name == name).ok_or_else(|| {
+            let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+            PyKeyError::new_err(format!("no body named `{name}` (bodies: {names:?})"))
+        })
+    }
+}
+
+#[pymethods]
+impl Simulation {
+    #[new]
+    fn new(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let scene = scene_of(scene)?;
+        let sim = py.detach(|| SceneSimulation::new(&scene)).map_err(scene_error)?;
+        Ok(Simulation { inner: Mutex::new(sim) })
+    }
+
+    /// The simulation of a log's scene, restored to the log's last checkpoint.
+    #[staticmethod]
+    fn resume(py: Python<'_>, log: std::path::PathBuf) -> PyResult<Self> {
+        let sim = py.detach(|| SceneSimulation::resume(&log)).map_err(run_error)?;
+        Ok(Simulation { inner: Mutex::new(sim) })
+    }
+
+    #[pyo3(signature = (n = 1))]
+    fn step<'py>(&self, py: Python<'py>, n: u64) -> PyResult<Bound<'py, PyAny>> {
+        for _ in 0..n {
+            self.advance(py)?;
+        }
+        self.stats(py)
+    }
+
+    #[pyo3(signature = (time = None, steps = None))]
+    fn run<'py>(&self, py: Python<'py>, time: Option<f64>, steps: Option<u64>) -> PyResult<Bound<'py, PyAny>> {
+        let (t0, n0, scene_steps, scene_end) = {
+            let s = self.sim()?;
+            (s.time(), s.steps(), s.scene().run.steps, s.scene().run.end_time)
+        };
+        let (steps, time) = match (time, steps) {
+            (Some(_), Some(_)) => return Err(PyValueError::new_err("run: give time or steps, not both")),
+            (None, None) => (scene_steps, if scene_steps.is_some() { None } else { scene_end }),
+            (t, n) => (n, t),
+        };
+        if let Some(t) = time {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(PyValueError::new_err(format!("run: time = {t} must be finite and > 0")));
+            }
+        }
+        if steps.is_none() && time.is_none() {
+            return Err(run_error(RunError::NoDuration));
+        }
+        loop {
+            let done = {
+                let s = self.sim()?;
+                match (steps, time) {
+                    (Some(n), _) => s.steps() >= n0 + n,
+                    (None, Some(t)) => s.time() >= t0 + t - 1e-12,
+                    (None, None) => true,
+                }
+            };
+            if done {
+                break;
+            }
+            self.advance(py)?;
+        }
+        self.summary(py)
+    }
+
+    #[pyo3(signature = (path, every = None, checkpoint_every = None, compression = None, fields = None))]
+    fn record(&self, path: std::path::PathBuf, every: Option<f64>, checkpoint_every: Option<f64>, compression: Option<String>, fields: Option<Vec<String>>) -> PyResult<()> {
+        let mut s = self.sim()?;
+        let mut o = s.scene().output.clone();
+        o.frame_interval = every.unwrap_or(o.frame_interval);
+        o.checkpoint_interval = checkpoint_every.unwrap_or(o.checkpoint_interval);
+        o.compression = compression.unwrap_or(o.compression);
+        o.fields = fields.unwrap_or(o.fields);
+        s.record(&path, Some(o)).map_err(run_error)
+    }
+
+    fn stop_recording(&self) -> PyResult<()> {
+        self.sim()?.stop_recording().map_err(run_error)
+    }
+
+    #[getter]
+    fn recording(&self) -> PyResult<bool> {
+        Ok(self.sim()?.is_recording())
+    }
+
+    #[getter]
+    fn dimension(&self) -> PyResult<usize> {
+        Ok(self.sim()?.dimension())
+    }
+
+    #[getter]
+    fn time(&self) -> PyResult<f64> {
+        Ok(self.sim()?.time())
+    }
+
+    #[getter]
+    fn steps(&self) -> PyResult<u64> {
+        Ok(self.sim()?.steps())
+    }
+
+    #[getter]
+    fn fluid_count(&self) -> PyResult<usize> {
+        Ok(self.sim()?.fluid_len())
+    }
+
+    #[getter]
+    fn boundary_count(&self) -> PyResult<usize> {
+        Ok(self.sim()?.boundary_len())
+    }
+
+    #[getter]
+    fn scene<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = serde_json::to_string(self.sim()?.scene()).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("splashdown")?.getattr("Scene")?.call_method1("from_json", (text,))
+    }
+
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = splashdown::mcap::stats_json(self.sim()?.stats());
+        json_to_py(py, &v)
+    }
+
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(self.sim()?.summary()).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        json_to_py(py, &v)
+    }
+
+    #[getter]
+    fn ids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let ids: Vec<u32> = self.sim()?.ids();
+        Ok(PyArray1::from_vec(py, ids).into_any())
+    }
+
+    #[getter]
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.field(py, Field::Positions)
+    }
+
+    #[setter]
+    fn set_positions(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_field(Field::Positions, value)
+    }
+
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.field(py, Field::Velocities)
+    }
+
+    #[setter]
+    fn set_velocities(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_field(Field::Velocities, value)
+    }
+
+    #[getter]
+    fn densities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.field(py, Field::Densities)
+    }
+
+    #[getter]
+    fn pressures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.field(py, Field::Pressures)
+    }
+
+    #[getter]
+    fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.sim()?.bodies().iter().map(|b| body_dict(py, b)).collect()
+    }
+
+    fn body<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.sim()?;
+        let k = self.body_index(&s, name)?;
+        body_dict(py, &s.bodies()[k])
+    }
+
+    #[pyo3(signature = (name, linear_velocity, angular_velocity = None))]
+    fn set_body_motion(&self, name: &str, linear_velocity: &Bound<'_, PyAny>, angular_velocity: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let mut s = self.sim()?;
+        let k = self.body_index(&s, name)?;
+        let d = s.dimension();
+        let spin = if d == 2 { 1 } else { 3 };
+        let v = float_vector("linear_velocity", linear_velocity, d)?;
+        let w = match angular_velocity {
+            Some(w) => float_vector("angular_velocity", w, spin)?,
+            None => vec![0.0; spin],
+        };
+        s.set_motion(k, &v, &w).map_err(scene_error)
+    }
+
+    fn __repr__(&self) -> PyResult<String> {
+        let s = self.sim()?;
+        Ok(format!(
+            "Simulation(scene={:?}, dimension={}, fluid={}, boundary={}, bodies={}, time={:.6}, steps={})",
+            s.scene().name,
+            s.dimension(),
+            s.fluid_len(),
+            s.boundary_len(),
+            s.scene().body.len(),
+            s.time(),
+            s.steps()
+        ))
+    }
+}
