@@ -43,6 +43,24 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"{type(value).__name__} is not a scene value (numbers, strings, lists and dicts are)")
 
 
+def _to_json(keys: Dict[str, Any], origin: str) -> str:
+    """Scene keys as JSON text; JSON has no NaN or infinity, so those are refused here,
+    naming the key."""
+
+    def finite(value: Any, key: str) -> None:
+        if isinstance(value, dict):
+            for k, v in value.items():
+                finite(v, f"{key}.{k}" if key else str(k))
+        elif isinstance(value, (list, tuple, np.ndarray)):
+            for i, v in enumerate(value):
+                finite(v, f"{key}[{i}]")
+        elif isinstance(value, (float, np.floating)) and not np.isfinite(value):
+            raise ValueError(f"{origin}: key `{key}`: {value} is not finite")
+
+    finite(keys, "")
+    return json.dumps(keys, default=_plain)
+
+
 class Scene:
     """A scene: the keys of a scene file (see ``scenes/README.md``), held as a dict.
 
@@ -67,14 +85,17 @@ class Scene:
         """Checks a dict with the keys of a scene file."""
         if not isinstance(keys, dict):
             raise TypeError(f"a scene is a dict of scene keys, got {type(keys).__name__}")
-        text = json.dumps(keys, default=_plain)
-        return cls.from_json(_native.check_scene(text, "<scene dict>"))
+        return cls._checked(_to_json(keys, "<scene dict>"), "<scene dict>")
 
     @classmethod
     def from_json(cls, text: str) -> "Scene":
         """Checks a scene given as JSON text."""
+        return cls._checked(text, "<scene json>")
+
+    @classmethod
+    def _checked(cls, text: str, origin: str) -> "Scene":
         scene = cls.__new__(cls)
-        scene._keys = json.loads(_native.check_scene(text, "<scene json>"))
+        scene._keys = json.loads(_native.check_scene(text, origin))
         return scene
 
     def check(self) -> "Scene":
@@ -87,7 +108,7 @@ class Scene:
 
     def to_json(self) -> str:
         """The keys as JSON text (what :class:`Simulation` reads)."""
-        return json.dumps(self._keys, default=_plain)
+        return _to_json(self._keys, "<scene>")
 
     def set(self, **keys: Any) -> "Scene":
         """Sets top-level keys (``solver="pcisph"``, ``pcisph={"eta": 0.001}``, ...)."""

@@ -1,0 +1,89 @@
+"""Logs recorded from Python read back with the `mcap` package and with `read_log`, and a
+resumed simulation continues the logged run bit for bit."""
+
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+import splashdown as sd
+
+
+def record_dam_break(scenes, path, steps):
+    sim = sd.Simulation(scenes / "dam_break_2d.toml")
+    sim.record(path, every=0.002, checkpoint_every=0.004)
+    sim.step(steps)
+    sim.stop_recording()
+    return sim
+
+
+def test_a_log_from_python_reads_back_with_mcap_and_read_log(scenes, tmp_path):
+    path = tmp_path / "dam.mcap"
+    sim = record_dam_break(scenes, path, 60)
+    assert not sim.recording
+
+    clouds, stats = [], []
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, proto in reader.iter_decoded_messages(topics=["/fluid/particles"]):
+            assert schema.name == "foxglove.PointCloud"
+            clouds.append((message.log_time, proto))
+        for _, _, message in reader.iter_messages(topics=["/stats"]):
+            stats.append(json.loads(message.data))
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+    assert json.loads(meta["splashdown"]["scene"])["name"] == "dam_break_2d"
+    assert len(stats) == 60 and stats[-1]["step"] == 59
+
+    log = sd.read_log(path)
+    assert log.scene["name"] == "dam_break_2d"
+    assert len(log.frames) == len(clouds) >= 3
+    last_time, last_cloud = clouds[-1]
+    frame = log.frames[-1]
+    assert frame.time == pytest.approx(sim.time) and last_time == round(sim.time * 1e9)
+    n = sim.fluid_count
+    assert frame.positions.shape == (n, 2) and frame.velocities.shape == (n, 2)
+    assert frame.densities.shape == (n,) and frame.pressures.shape == (n,)
+    # The point cloud decoded by the mcap package holds the same numbers (x, y first, f64).
+    names = [f.name for f in last_cloud.fields]
+    assert names[:2] == ["x", "y"]
+    raw = np.frombuffer(last_cloud.data, dtype="<f8").reshape(n, last_cloud.point_stride // 8)
+    np.testing.assert_array_equal(raw[:, :2], frame.positions)
+    # Frames hold the simulation's particles: the same set of positions as the arrays.
+    np.testing.assert_array_equal(np.sort(frame.positions[:, 0]), np.sort(sim.positions[:, 0]))
+    assert [s["step"] for s in log.stats] == list(range(60))
+
+
+def test_resume_continues_a_logged_run_bit_for_bit(scenes, tmp_path):
+    path = tmp_path / "first.mcap"
+    # The recorded run goes on after its log closes. A checkpoint makes the next step
+    # rebuild its neighbour lists, as a resumed run does, so the two agree bit for bit
+    # (a run never checkpointed differs from them at round-off, 1e-14 relative).
+    straight = record_dam_break(scenes, path, 40)  # last checkpoint at the final step, 40
+    straight.step(30)
+    resumed = sd.Simulation.resume(path)
+    assert resumed.steps == 40
+    resumed.step(30)
+    assert resumed.time == straight.time
+    np.testing.assert_array_equal(resumed.positions, straight.positions)
+    np.testing.assert_array_equal(resumed.velocities, straight.velocities)
+
+
+def test_bad_log_input_raises(scenes, tmp_path):
+    with pytest.raises(OSError, match="missing.mcap"):
+        sd.read_log(tmp_path / "missing.mcap")
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"not an mcap file at all")
+    with pytest.raises(ValueError, match="not a readable MCAP file"):
+        sd.read_log(junk)
+    with pytest.raises(ValueError, match="not a readable MCAP file"):
+        sd.Simulation.resume(junk)
+    sim = sd.Simulation(scenes / "hydrostatic_2d.toml")
+    with pytest.raises(ValueError, match=r"output.frame_interval.*-1"):
+        sim.record(tmp_path / "x.mcap", every=-1.0)
+    with pytest.raises(ValueError, match=r"output.compression.*`gzip`"):
+        sim.record(tmp_path / "x.mcap", compression="gzip")
+    with pytest.raises(OSError, match="no_such_dir"):
+        sim.record(tmp_path / "no_such_dir" / "x.mcap")
+    assert not sim.recording

@@ -1,0 +1,45 @@
+"""Physics from Python: the hydrostatic tank's pressure profile, computed from the arrays."""
+
+import numpy as np
+
+import splashdown as sd
+
+G = 9.81
+
+
+def test_hydrostatic_pressure_follows_rho0_g_depth(scenes):
+    scene = sd.Scene.load(scenes / "hydrostatic_2d.toml").set(solver="pcisph")
+    sim = sd.Simulation(scene)
+    d, rho0 = scene["spacing"], scene["rest_density"]
+    height = scene["fluid"][0]["max"][1] - scene["fluid"][0]["min"][1]
+    end = scene["run"]["end_time"]
+    # After the 0.3 s gravity ramp and settling, average each particle's pressure (rows
+    # follow particle ids, so arrays of different steps add up row by row) over the last
+    # 0.5 s, as the Rust test does.
+    p_sum, samples, ke_peak = np.zeros(sim.fluid_count), 0, 0.0
+    while sim.time < end:
+        stats = sim.step()
+        ke_peak = max(ke_peak, stats["kinetic_energy"])
+        assert stats["escaped_particles"] == 0 and stats["penetrating_particles"] == 0
+        if sim.time > end - 0.5:
+            p_sum += sim.pressures
+            samples += 1
+    p = p_sum / samples
+    x = sim.positions
+    top = x[:, 1].max() + 0.5 * d
+    depth = top - x[:, 1]
+    (lo_x, hi_x), lo_y = (scene["container"][0]["min"][0], scene["container"][0]["max"][0]), scene["container"][0]["min"][1]
+    wall_dist = np.minimum.reduce([x[:, 0] - lo_x, hi_x - x[:, 0], x[:, 1] - lo_y])
+    # Interior: 4 spacings from the walls and below the free surface's partly filled
+    # supports (the near-wall overpressure that balances eq. 16's one-sided wall force
+    # relaxes over two supports; the Rust test checks the wall rows' densities).
+    interior = (wall_dist > 4 * d) & (depth > 4 * d)
+    error = np.abs(p[interior] - rho0 * G * depth[interior]).mean() / (rho0 * G * height)
+    # 2% of rho0 g H, the Rust test's bound: the lattice-sum error of the symmetric SPH
+    # pressure gradient at h = d is about 1.3%, plus what is left of the settling.
+    assert error < 0.02, f"interior pressure error {error:.4f} of rho0 g H"
+    assert abs(top - height) < d, f"column height {top:.4f} vs {height}"
+    # PCISPH holds every particle's density within its target eta of rho0.
+    eta = sim.scene["pcisph"]["eta"]
+    assert np.abs(sim.densities / rho0 - 1.0).max() < eta * 1.05
+    assert sim.stats["kinetic_energy"] < 0.2 * ke_peak
