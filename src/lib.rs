@@ -30,7 +30,7 @@ pub mod simulation;
 
 pub use run::{run, RunError, RunOptions, Summary};
 pub use scene::{Scene, SceneError};
-pub use simulation::{BodyReport, Field, SceneSimulation};
+pub use simulation::{BodyReport, Field, SceneSimulation, Span};
 pub use sph_core as core;
 pub use sph_coupling as coupling;
 pub use sph_mcap as mcap;

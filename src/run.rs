@@ -1,7 +1,7 @@
 //! Running a scene to its end and summarising the run (the CLI's `--json` contract).
 
 use crate::scene::{Scene, SceneError};
-use crate::simulation::SceneSimulation;
+use crate::simulation::{SceneSimulation, Span};
 use serde::Serialize;
 use sph_core::{to_f64, Real, Simulation, SphError, StepStats};
 use sph_mcap::{BodyCheckpoint, BodyPose, BodyShape};
@@ -143,6 +143,9 @@ pub enum RunError {
     /// Neither steps nor an end time were given.
     #[error("no duration: give --steps or --time, or set run.steps / run.end_time in the scene")]
     NoDuration,
+    /// The duration asked for is not one.
+    #[error("invalid duration: {0}")]
+    BadDuration(String),
     /// The log could not be written or read.
     #[error(transparent)]
     Log(#[from] sph_mcap::LogError),
@@ -339,12 +342,8 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
 /// Runs `scene` in its dimension and precision, with its bodies coupled if it has any, for
 /// the duration of `opts` (or the scene's), logging if asked; returns the summary.
 pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
-    let steps = opts.steps.or(if opts.time.is_some() { None } else { scene.run.steps });
-    let end_time = opts.time.or(scene.run.end_time);
-    if steps.is_none() && end_time.is_none() {
-        scene.check()?;
-        return Err(RunError::NoDuration);
-    }
+    scene.check()?;
+    let span = Span::resolve(opts.steps, opts.time, scene)?;
     let mut sim = SceneSimulation::new(scene)?;
     if let Some(bytes) = &opts.resume {
         sim.restore(bytes)?;
@@ -352,28 +351,21 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
     if let Some(path) = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into)) {
         sim.record(path, None)?;
     }
+    // Durations count from the start state (the checkpoint's, when resuming).
+    let start = sim.start();
     let bar = opts.progress.then(|| {
-        let (len, unit) = match steps {
-            Some(n) => (n, "steps"),
-            None => ((end_time.unwrap_or(0.0) * 1000.0).ceil() as u64, "ms"),
-        };
-        let b = indicatif::ProgressBar::new(len);
+        let unit = if matches!(span, Span::Steps(_)) { "steps" } else { "ms" };
+        let b = indicatif::ProgressBar::new(span.progress(&sim, start).1);
         b.set_style(
             indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed_precise}} eta {{eta}} {{msg}}"))
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     });
-    // Durations count from the start state (the checkpoint's, when resuming).
-    let (start_steps, start_time) = sim.start();
-    let done = |sim: &SceneSimulation| match steps {
-        Some(n) => sim.steps() >= start_steps + n,
-        None => sim.time() >= start_time + end_time.unwrap_or(0.0) - 1e-12,
-    };
-    while !done(&sim) {
+    while !span.reached(&sim, start) {
         sim.step()?;
         if let Some(b) = &bar {
-            b.set_position(if steps.is_some() { sim.steps() - start_steps } else { ((sim.time() - start_time) * 1000.0) as u64 });
+            b.set_position(span.progress(&sim, start).0);
         }
     }
     if let Some(b) = bar {

@@ -60,6 +60,55 @@ pub struct BodyReport {
     pub penetrating: usize,
 }
 
+/// How long to step: a number of steps or a span of simulated time, counted from a start
+/// state (the build's, or a restored checkpoint's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Span {
+    /// This many steps.
+    Steps(u64),
+    /// This much simulated time (s).
+    Time(f64),
+}
+
+impl Span {
+    /// The span asked for (`steps` or `time`, at most one), or else the scene's `[run]`
+    /// table (`steps` before `end_time`).
+    pub fn resolve(steps: Option<u64>, time: Option<f64>, scene: &Scene) -> Result<Span, RunError> {
+        let span = match (steps, time) {
+            (Some(_), Some(_)) => return Err(RunError::BadDuration("give a number of steps or a time, not both".into())),
+            (Some(n), None) => Span::Steps(n),
+            (None, Some(t)) => Span::Time(t),
+            (None, None) => match (scene.run.steps, scene.run.end_time) {
+                (Some(n), _) => Span::Steps(n),
+                (None, Some(t)) => Span::Time(t),
+                (None, None) => return Err(RunError::NoDuration),
+            },
+        };
+        if let Span::Time(t) = span {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(RunError::BadDuration(format!("time {t} must be finite and > 0")));
+            }
+        }
+        Ok(span)
+    }
+
+    /// True once `sim` has stepped through the span from `start` (steps, time).
+    pub fn reached(&self, sim: &SceneSimulation, start: (u64, f64)) -> bool {
+        match *self {
+            Span::Steps(n) => sim.steps() >= start.0 + n,
+            Span::Time(t) => sim.time() >= start.1 + t - 1e-12,
+        }
+    }
+
+    /// Progress through the span from `start`, as (done, total) in steps or milliseconds.
+    pub fn progress(&self, sim: &SceneSimulation, start: (u64, f64)) -> (u64, u64) {
+        match *self {
+            Span::Steps(n) => (sim.steps() - start.0, n),
+            Span::Time(t) => (((sim.time() - start.1) * 1000.0) as u64, (t * 1000.0).ceil() as u64),
+        }
+    }
+}
+
 /// What [`SceneSimulation`] needs of a typed stepper, with the types erased.
 trait Erased: Send {
     fn advance(&mut self) -> Result<&StepStats, SphError>;

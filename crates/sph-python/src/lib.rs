@@ -29,7 +29,7 @@ pub(crate) fn run_error(e: RunError) -> PyErr {
         RunError::Scene(s) => scene_error(s),
         RunError::Log(l) => log_error(l),
         RunError::BlowUp { .. } => PyRuntimeError::new_err(e.to_string()),
-        RunError::NoDuration | RunError::Resume { .. } => PyValueError::new_err(e.to_string()),
+        RunError::NoDuration | RunError::BadDuration(_) | RunError::Resume { .. } => PyValueError::new_err(e.to_string()),
     }
 }
 

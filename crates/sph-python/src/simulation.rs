@@ -8,10 +8,12 @@ use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntyped
 use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use splashdown::{BodyReport, Field, RunError, Scene, SceneSimulation};
+use splashdown::{BodyReport, Field, Scene, SceneSimulation, Span};
 use std::sync::{Mutex, MutexGuard};
 
-/// A scene's simulation (see the package stubs for the Python-facing documentation).
+/// A scene's simulation: Simulation(scene) with a Scene, a dict of scene keys or a scene
+/// file path. Fields are float64 copies, rows in particle-id order; errors are ValueError
+/// (bad scene or value), OSError (files) and RuntimeError (a step that blows up).
 #[pyclass(module = "splashdown")]
 pub struct Simulation {
     inner: Mutex<SceneSimulation>,
@@ -121,6 +123,7 @@ impl Simulation {
 
 #[pymethods]
 impl Simulation {
+    /// Builds the simulation of a Scene, a dict of scene keys or a scene file path.
     #[new]
     fn new(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Self> {
         let scene = scene_of(scene)?;
@@ -128,13 +131,14 @@ impl Simulation {
         Ok(Simulation { inner: Mutex::new(sim) })
     }
 
-    /// The simulation of a log's scene, restored to the log's last checkpoint.
+    /// The scene of an MCAP log, restored to its last checkpoint.
     #[staticmethod]
     fn resume(py: Python<'_>, log: std::path::PathBuf) -> PyResult<Self> {
         let sim = py.detach(|| SceneSimulation::resume(&log)).map_err(run_error)?;
         Ok(Simulation { inner: Mutex::new(sim) })
     }
 
+    /// Takes n steps (GIL released, Ctrl-C honoured between steps); returns the last step's stats.
     #[pyo3(signature = (n = 1))]
     fn step<'py>(&self, py: Python<'py>, n: u64) -> PyResult<Bound<'py, PyAny>> {
         for _ in 0..n {
@@ -143,42 +147,20 @@ impl Simulation {
         self.stats(py)
     }
 
+    /// Steps for `time` simulated seconds or `steps` steps (default: the scene's run table); returns summary().
     #[pyo3(signature = (time = None, steps = None))]
     fn run<'py>(&self, py: Python<'py>, time: Option<f64>, steps: Option<u64>) -> PyResult<Bound<'py, PyAny>> {
-        let (t0, n0, scene_steps, scene_end) = {
+        let (span, start) = {
             let s = self.sim()?;
-            (s.time(), s.steps(), s.scene().run.steps, s.scene().run.end_time)
+            (Span::resolve(steps, time, s.scene()).map_err(run_error)?, (s.steps(), s.time()))
         };
-        let (steps, time) = match (time, steps) {
-            (Some(_), Some(_)) => return Err(PyValueError::new_err("run: give time or steps, not both")),
-            (None, None) => (scene_steps, if scene_steps.is_some() { None } else { scene_end }),
-            (t, n) => (n, t),
-        };
-        if let Some(t) = time {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(PyValueError::new_err(format!("run: time = {t} must be finite and > 0")));
-            }
-        }
-        if steps.is_none() && time.is_none() {
-            return Err(run_error(RunError::NoDuration));
-        }
-        loop {
-            let done = {
-                let s = self.sim()?;
-                match (steps, time) {
-                    (Some(n), _) => s.steps() >= n0 + n,
-                    (None, Some(t)) => s.time() >= t0 + t - 1e-12,
-                    (None, None) => true,
-                }
-            };
-            if done {
-                break;
-            }
+        while !span.reached(&*self.sim()?, start) {
             self.advance(py)?;
         }
         self.summary(py)
     }
 
+    /// Starts an MCAP log at `path` (frame every `every` s, checkpoint every `checkpoint_every` s).
     #[pyo3(signature = (path, every = None, checkpoint_every = None, compression = None, fields = None))]
     fn record(&self, path: std::path::PathBuf, every: Option<f64>, checkpoint_every: Option<f64>, compression: Option<String>, fields: Option<Vec<String>>) -> PyResult<()> {
         let mut s = self.sim()?;
@@ -190,63 +172,75 @@ impl Simulation {
         s.record(&path, Some(o)).map_err(run_error)
     }
 
+    /// Writes a last frame and checkpoint and closes the log.
     fn stop_recording(&self) -> PyResult<()> {
         self.sim()?.stop_recording().map_err(run_error)
     }
 
+    /// True while a log is open.
     #[getter]
     fn recording(&self) -> PyResult<bool> {
         Ok(self.sim()?.is_recording())
     }
 
+    /// 2 or 3.
     #[getter]
     fn dimension(&self) -> PyResult<usize> {
         Ok(self.sim()?.dimension())
     }
 
+    /// Simulated time (s).
     #[getter]
     fn time(&self) -> PyResult<f64> {
         Ok(self.sim()?.time())
     }
 
+    /// Steps taken.
     #[getter]
     fn steps(&self) -> PyResult<u64> {
         Ok(self.sim()?.steps())
     }
 
+    /// Number of fluid particles.
     #[getter]
     fn fluid_count(&self) -> PyResult<usize> {
         Ok(self.sim()?.fluid_len())
     }
 
+    /// Number of boundary particles (walls and bodies).
     #[getter]
     fn boundary_count(&self) -> PyResult<usize> {
         Ok(self.sim()?.boundary_len())
     }
 
+    /// The scene, every default filled in.
     #[getter]
     fn scene<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let text = serde_json::to_string(self.sim()?.scene()).map_err(|e| PyValueError::new_err(e.to_string()))?;
         py.import("splashdown")?.getattr("Scene")?.call_method1("from_json", (text,))
     }
 
+    /// Statistics of the last step (dict).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let v = splashdown::mcap::stats_json(self.sim()?.stats());
         json_to_py(py, &v)
     }
 
+    /// The command line's JSON summary of the steps since the build or resume (dict).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let v = serde_json::to_value(self.sim()?.summary()).map_err(|e| PyValueError::new_err(e.to_string()))?;
         json_to_py(py, &v)
     }
 
+    /// Particle ids, ascending: the row order of every field.
     #[getter]
     fn ids<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let ids: Vec<u32> = self.sim()?.ids();
         Ok(PyArray1::from_vec(py, ids).into_any())
     }
 
+    /// (N, dimension) float64 copy of the positions (m); settable.
     #[getter]
     fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.field(py, Field::Positions)
@@ -257,6 +251,7 @@ impl Simulation {
         self.set_field(Field::Positions, value)
     }
 
+    /// (N, dimension) float64 copy of the velocities (m/s); settable.
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.field(py, Field::Velocities)
@@ -267,27 +262,32 @@ impl Simulation {
         self.set_field(Field::Velocities, value)
     }
 
+    /// (N,) float64 copy of the densities, eq. (15).
     #[getter]
     fn densities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.field(py, Field::Densities)
     }
 
+    /// (N,) float64 copy of the pressures (Pa).
     #[getter]
     fn pressures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.field(py, Field::Pressures)
     }
 
+    /// Every body's state and last fluid load, in scene order (list of dicts).
     #[getter]
     fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.sim()?.bodies().iter().map(|b| body_dict(py, b)).collect()
     }
 
+    /// One body's state and last fluid load (dict); KeyError for an unknown name.
     fn body<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
         let s = self.sim()?;
         let k = self.body_index(&s, name)?;
         body_dict(py, &s.bodies()[k])
     }
 
+    /// Prescribes the linear (and angular) velocity of a kinematic body from the next step on.
     #[pyo3(signature = (name, linear_velocity, angular_velocity = None))]
     fn set_body_motion(&self, name: &str, linear_velocity: &Bound<'_, PyAny>, angular_velocity: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
         let mut s = self.sim()?;
