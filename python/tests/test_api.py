@@ -45,9 +45,9 @@ def test_load_from_dict_and_builder_give_the_same_simulation(scenes):
         np.testing.assert_array_equal(sim.pressures, sims[0].pressures)
 
 
-@pytest.mark.parametrize("name, dim", [("hydrostatic_2d", 2), ("hydrostatic_3d", 3)])
-def test_arrays_have_the_documented_shapes_and_dtypes(scenes, name, dim):
-    sim = sd.Simulation(scenes / f"{name}.toml")
+@pytest.mark.parametrize("name, dim, precision", [("hydrostatic_2d", 2, "f64"), ("hydrostatic_2d", 2, "f32"), ("hydrostatic_3d", 3, "f64")])
+def test_arrays_have_the_documented_shapes_and_dtypes(scenes, name, dim, precision):
+    sim = sd.Simulation(sd.Scene.load(scenes / f"{name}.toml").set(precision=precision))
     sim.step()
     n = sim.fluid_count
     assert sim.dimension == dim
