@@ -61,8 +61,12 @@ def main(path):
                 assert all(struct.pack("<f", c) == struct.pack("<f", w) for c, w in zip(col, want)), name
             else:
                 assert col == want, name
-    for name in ("density", "pressure"):
+    for name in ("density", "pressure", "id"):
         assert name in fields, name
+    off, t = fields["id"]
+    assert t == 5, "id is a UINT32 field"
+    ids = [struct.unpack_from("<I", raw, i * stride + off)[0] for i in range(n)]
+    assert len(set(ids)) == n, "particle ids are unique"
     print(f"ok: {len(frames)} frames, {len(stats)} stats, {len(checkpoints)} checkpoints, {n} particles, "
           f"fields {sorted(fields)}, {'f32' if fields['x'][1] == 7 else 'f64'}")
 

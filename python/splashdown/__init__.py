@@ -153,9 +153,10 @@ class Scene:
 
 @dataclass
 class Frame:
-    """One logged frame of the fluid: rows in the simulation's storage order at that time."""
+    """One logged frame of the fluid, rows in particle-id order (as the live arrays)."""
 
     time: float
+    ids: np.ndarray
     positions: np.ndarray
     velocities: Optional[np.ndarray] = None
     densities: Optional[np.ndarray] = None
@@ -181,17 +182,22 @@ def read_log(path: PathLike) -> Log:
     axes = ["x", "y", "z"][: scene["dimension"]]
     frames = []
     for time, f in raw_frames:
+        order = np.argsort(f["id"], kind="stable") if "id" in f else slice(None)
+        columns = {name: values[order] for name, values in f.items()}
+
         def stack(names: List[str]) -> Optional[np.ndarray]:
-            return np.column_stack([f[n] for n in names]) if all(n in f for n in names) else None
+            return np.column_stack([columns[n] for n in names]) if all(n in columns for n in names) else None
 
         positions = stack(axes)
+        ids = columns["id"].astype(np.uint32) if "id" in columns else np.arange(len(positions) if positions is not None else 0, dtype=np.uint32)
         frames.append(
             Frame(
                 time=time,
+                ids=ids,
                 positions=positions if positions is not None else np.empty((0, len(axes))),
                 velocities=stack(["v" + a for a in axes]),
-                densities=f.get("density"),
-                pressures=f.get("pressure"),
+                densities=columns.get("density"),
+                pressures=columns.get("pressure"),
             )
         )
     return Log(path=path, scene=scene, version=version, frames=frames, stats=stats)

@@ -17,7 +17,7 @@ def check_scene(text: str, origin: str) -> str:
     """Checks a scene given as JSON; the scene as JSON with every default filled in."""
 
 def read_log_raw(path: _Path) -> Tuple[str, str, List[Tuple[float, Dict[str, np.ndarray]]], List[Dict[str, Any]]]:
-    """``(scene_json, version, [(time, {field: values})], [stats])`` of an MCAP log."""
+    """``(scene_json, version, [(time, {field: values})], [stats])`` of an MCAP log; fields x, y, (z), vx, ..., density, pressure, id, in storage order."""
 
 class Simulation:
     """A scene's simulation, in the scene's dimension, precision, solver and boundary

@@ -45,13 +45,19 @@ def test_a_log_from_python_reads_back_with_mcap_and_read_log(scenes, tmp_path):
     n = sim.fluid_count
     assert frame.positions.shape == (n, 2) and frame.velocities.shape == (n, 2)
     assert frame.densities.shape == (n,) and frame.pressures.shape == (n,)
-    # The point cloud decoded by the mcap package holds the same numbers (x, y first, f64).
-    names = [f.name for f in last_cloud.fields]
-    assert names[:2] == ["x", "y"]
-    raw = np.frombuffer(last_cloud.data, dtype="<f8").reshape(n, last_cloud.point_stride // 8)
-    np.testing.assert_array_equal(raw[:, :2], frame.positions)
-    # Frames hold the simulation's particles: the same set of positions as the arrays.
-    np.testing.assert_array_equal(np.sort(frame.positions[:, 0]), np.sort(sim.positions[:, 0]))
+    # The point cloud decoded by the mcap package holds the same numbers: f64 columns and
+    # a u32 particle id (foxglove NumericType 8 and 5), rows in storage order.
+    kinds = {8: "<f8", 5: "<u4"}
+    dtype = np.dtype({"names": [f.name for f in last_cloud.fields], "formats": [kinds[f.type] for f in last_cloud.fields],
+                      "offsets": [f.offset for f in last_cloud.fields], "itemsize": last_cloud.point_stride})
+    raw = np.frombuffer(last_cloud.data, dtype=dtype)
+    order = np.argsort(raw["id"])
+    np.testing.assert_array_equal(raw["id"][order], frame.ids)
+    np.testing.assert_array_equal(np.column_stack([raw["x"], raw["y"]])[order], frame.positions)
+    # read_log's rows follow particle ids, as the live arrays do.
+    np.testing.assert_array_equal(frame.ids, sim.ids)
+    np.testing.assert_array_equal(frame.positions, sim.positions)
+    np.testing.assert_array_equal(frame.pressures, sim.pressures)
     assert [s["step"] for s in log.stats] == list(range(60))
 
 

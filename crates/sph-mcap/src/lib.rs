@@ -6,7 +6,7 @@
 //!
 //! | topic | schema | what |
 //! | --- | --- | --- |
-//! | `/fluid/particles` | `foxglove.PointCloud` | fields `x, y, (z), vx, vy, (vz), density, pressure` in the run's precision |
+//! | `/fluid/particles` | `foxglove.PointCloud` | fields `x, y, (z), vx, vy, (vz), density, pressure` in the run's precision, then the particle `id` (u32) |
 //! | `/bodies` | `foxglove.FrameTransforms` | one transform `world → body name` per body |
 //! | `/bodies/shapes` | `foxglove.SceneUpdate` | each body's boundary samples as spheres, locked to its frame (once) |
 //! | `/stats` | JSON (`jsonschema`) | the per-step statistics, every step |

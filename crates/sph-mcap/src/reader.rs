@@ -179,7 +179,7 @@ impl LogReader {
     }
 }
 
-/// Decodes a `foxglove.PointCloud` with float fields into named columns.
+/// Decodes a `foxglove.PointCloud` with float (and `u32` id) fields into named columns.
 fn decode_cloud(data: &[u8]) -> Result<BTreeMap<String, Vec<f64>>, String> {
     let cloud = PointCloud::decode(data).map_err(|e| e.to_string())?;
     let stride = cloud.point_stride as usize;
@@ -189,11 +189,13 @@ fn decode_cloud(data: &[u8]) -> Result<BTreeMap<String, Vec<f64>>, String> {
     let n = cloud.data.len() / stride;
     let mut out = BTreeMap::new();
     for f in &cloud.fields {
-        let (size, float64) = match f.r#type {
-            7 => (4, false),
-            8 => (8, true),
-            t => return Err(format!("field `{}` has numeric type {t}, not FLOAT32/FLOAT64", f.name)),
+        // foxglove NumericType: 5 UINT32, 7 FLOAT32, 8 FLOAT64.
+        let size = match f.r#type {
+            5 | 7 => 4,
+            8 => 8,
+            t => return Err(format!("field `{}` has numeric type {t}, not UINT32/FLOAT32/FLOAT64", f.name)),
         };
+        let kind = f.r#type;
         let off = f.offset as usize;
         if off + size > stride {
             return Err(format!("field `{}` at offset {off} overruns the stride {stride}", f.name));
@@ -201,7 +203,11 @@ fn decode_cloud(data: &[u8]) -> Result<BTreeMap<String, Vec<f64>>, String> {
         let col = (0..n)
             .map(|i| {
                 let b = &cloud.data[i * stride + off..i * stride + off + size];
-                if float64 { f64::from_le_bytes(b.try_into().expect("8 bytes")) } else { f32::from_le_bytes(b.try_into().expect("4 bytes")) as f64 }
+                match kind {
+                    8 => f64::from_le_bytes(b.try_into().expect("8 bytes")),
+                    7 => f32::from_le_bytes(b.try_into().expect("4 bytes")) as f64,
+                    _ => u32::from_le_bytes(b.try_into().expect("4 bytes")) as f64,
+                }
             })
             .collect();
         out.insert(f.name.clone(), col);

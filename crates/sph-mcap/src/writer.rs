@@ -228,12 +228,17 @@ impl LogWriter {
         if self.options.densities {
             names.extend(["density".to_string(), "pressure".to_string()]);
         }
-        let fields: Vec<PackedElementField> = names
+        let mut fields: Vec<PackedElementField> = names
             .iter()
             .enumerate()
             .map(|(k, n)| PackedElementField { name: n.clone(), offset: (k * T::BYTES) as u32, r#type: numeric as i32 })
             .collect();
-        let mut data = Vec::with_capacity(f.len() * names.len() * T::BYTES);
+        // The particle id last, so readers can follow particles across frames (rows are in
+        // the solver's storage order, which changes as it reorders).
+        let floats = names.len() * T::BYTES;
+        fields.push(PackedElementField { name: "id".into(), offset: floats as u32, r#type: NumericType::Uint32 as i32 });
+        let stride = floats + 4;
+        let mut data = Vec::with_capacity(f.len() * stride);
         let mut put = |v: T| {
             if T::BYTES == 4 {
                 data.extend_from_slice(&(to_f64(v) as f32).to_le_bytes());
@@ -250,12 +255,13 @@ impl LogWriter {
                 put(f.densities[i]);
                 put(f.pressures[i]);
             }
+            data.extend_from_slice(&f.ids[i].to_le_bytes());
         }
         let cloud = PointCloud {
             timestamp: Some(stamp(t)),
             frame_id: "world".into(),
             pose: Some(Pose { position: Some(Vector3::default()), orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }) }),
-            point_stride: (names.len() * T::BYTES) as u32,
+            point_stride: stride as u32,
             fields,
             data: data.into(),
         };

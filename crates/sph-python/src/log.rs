@@ -9,7 +9,7 @@ use splashdown::mcap::LogReader;
 
 /// Reads a log: `(scene_json, version, frames, stats)`, each frame a `(time, fields)` pair
 /// with `fields` a dict of 1-D float64 arrays (`x`, `y`, (`z`), `vx`, ..., `density`,
-/// `pressure`), each stats entry a dict of one step's statistics.
+/// `pressure`, `id`), each stats entry a dict of one step's statistics.
 #[pyfunction]
 pub(crate) fn read_log_raw<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyAny>> {
     let (frames, stats, (version, scene)) = py
