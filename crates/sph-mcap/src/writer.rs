@@ -239,7 +239,7 @@ impl LogWriter {
         fields.push(PackedElementField { name: "id".into(), offset: floats as u32, r#type: NumericType::Uint32 as i32 });
         let stride = floats + 4;
         let mut data = Vec::with_capacity(f.len() * stride);
-        let mut put = |v: T| {
+        let put = |data: &mut Vec<u8>, v: T| {
             if T::BYTES == 4 {
                 data.extend_from_slice(&(to_f64(v) as f32).to_le_bytes());
             } else {
@@ -247,13 +247,13 @@ impl LogWriter {
             }
         };
         for i in 0..f.len() {
-            f.positions[i].iter().for_each(|&c| put(c));
+            f.positions[i].iter().for_each(|&c| put(&mut data, c));
             if self.options.velocities {
-                f.velocities[i].iter().for_each(|&c| put(c));
+                f.velocities[i].iter().for_each(|&c| put(&mut data, c));
             }
             if self.options.densities {
-                put(f.densities[i]);
-                put(f.pressures[i]);
+                put(&mut data, f.densities[i]);
+                put(&mut data, f.pressures[i]);
             }
             data.extend_from_slice(&f.ids[i].to_le_bytes());
         }

@@ -1,5 +1,5 @@
 //! The native part of the Python package `splashdown` (`splashdown._native`): the
-//! [`Simulation`](simulation::Simulation) class, scene checking and log reading. The
+//! `Simulation` class, scene checking and log reading. The
 //! pure-Python part (`python/splashdown`) builds on it; `_native.pyi` documents it.
 //!
 //! Errors become Python exceptions with the library's message: unreadable files `OSError`,
