@@ -223,6 +223,9 @@ pub struct Scene {
     /// 0.3 for WCSPH, 0 for PCISPH.
     #[serde(default)]
     pub neighbor_skin: Option<f64>,
+    /// Blow-up guard: stop when any particle's `ρ/ρ0 − 1` exceeds this (default 1).
+    #[serde(default = "default_f64::<1>")]
+    pub density_error_limit: f64,
     /// Memory limit in MiB (default: the machine's available memory).
     #[serde(default)]
     pub memory_limit_mib: Option<u64>,
@@ -440,6 +443,7 @@ impl Scene {
             p.reorder_interval = self.reorder_interval as u32;
             p.neighbor_skin = self.neighbor_skin.map(r);
             p.memory_limit_bytes = self.memory_limit_mib.map(|m| m << 20).or_else(available_memory);
+            p.density_error_limit = r(self.density_error_limit);
         }
         for f in &self.fluid {
             let vel = f.velocity.as_deref().map(v).unwrap_or_else(Vector::<T, D>::zeros);

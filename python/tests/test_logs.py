@@ -93,3 +93,18 @@ def test_bad_log_input_raises(scenes, tmp_path):
     with pytest.raises(OSError, match="no_such_dir"):
         sim.record(tmp_path / "no_such_dir" / "x.mcap")
     assert not sim.recording
+
+
+def test_a_blow_up_raises_and_keeps_the_log(scenes, tmp_path):
+    # The guard set at 0.5% compression stops the hydrostatic tank as gravity loads it (the
+    # Rust stability test pins the step); the log holds every frame before it.
+    scene = sd.Scene.load(scenes / "hydrostatic_2d.toml").set(density_error_limit=0.005)
+    sim = sd.Simulation(scene)
+    path = tmp_path / "stopped.mcap"
+    sim.record(path, every=0.01)
+    with pytest.raises(RuntimeError, match=r"density error 0\.005\d+ of fluid particle \d+ at step \d+ exceeds the limit 0\.005"):
+        sim.run(time=1.0)
+    assert not sim.recording
+    log = sd.read_log(path)
+    assert len(log.frames) >= 2 and log.frames[-1].time <= sim.time
+    assert len(log.stats) == sim.steps

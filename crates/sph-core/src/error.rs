@@ -43,6 +43,19 @@ pub enum SphError {
         /// Which field (position, velocity, density, ...).
         quantity: &'static str,
     },
+    /// The blow-up guard: a density error beyond
+    /// [`SolverParams::density_error_limit`](crate::SolverParams::density_error_limit).
+    #[error("density error {density_error:.5} of fluid particle {particle} at step {step} exceeds the limit {limit} (density_error_limit)")]
+    DensityLimit {
+        /// Step index at which it was detected.
+        step: u64,
+        /// Particle id (stable across reordering).
+        particle: u32,
+        /// Its `ρ/ρ0 − 1`.
+        density_error: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// Particle counts exceed the index type.
     #[error("{count} particles exceed the supported maximum of {max}")]
     TooManyParticles {

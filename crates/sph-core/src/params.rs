@@ -78,6 +78,12 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub neighbor_skin: Option<T>,
     /// Refuse to build scenes estimated to need more than this many bytes.
     pub memory_limit_bytes: Option<u64>,
+    /// Blow-up guard: a step in which some particle is compressed beyond `(1 + limit) ρ0`
+    /// (the density error `ρ/ρ0 − 1` of the statistics) stops with
+    /// [`crate::SphError::DensityLimit`]. The default 1.0, twice the rest density, is far
+    /// beyond any weakly compressible flow (a few percent) and is reached only when the
+    /// state has broken down.
+    pub density_error_limit: T,
 }
 
 impl<T: Real, const D: usize> SolverParams<T, D> {
@@ -103,6 +109,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             reorder_interval: 10,
             neighbor_skin: None,
             memory_limit_bytes: None,
+            density_error_limit: T::one(),
         }
     }
 
@@ -147,6 +154,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         positive("smoothing_ratio", self.smoothing_ratio)?;
         positive("sound_speed", self.sound_speed)?;
         positive("max_dt", self.max_dt)?;
+        positive("density_error_limit", self.density_error_limit)?;
         let alpha = to_f64(self.viscosity_alpha);
         if !alpha.is_finite() || alpha < 0.0 {
             return Err(SphError::param("viscosity.alpha", alpha, "must be finite and >= 0"));

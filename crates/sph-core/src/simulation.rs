@@ -373,7 +373,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         densities(&self.nb, &self.kernel, self.fluid.mass, &self.boundary.masses, &mut self.fluid.densities);
     }
 
-    /// Advances one step. Stops with [`SphError::NonFinite`] if the state blows up.
+    /// Advances one step. Stops with [`SphError::NonFinite`] or [`SphError::DensityLimit`]
+    /// if the state blows up.
     pub fn step(&mut self) -> Result<&StepStats, SphError> {
         self.refresh();
         let rho0 = self.params.rest_density;
@@ -393,6 +394,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 (e, e, wall as usize, if wall { signed } else { 0.0 })
             })
             .reduce(|| (0.0, 0.0, 0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3));
+        if max_err > to_f64(self.params.density_error_limit) {
+            return Err(self.density_limit_error());
+        }
         let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
         let dt = bounds.dt;
 
@@ -603,6 +607,17 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             }
         }
         Ok(())
+    }
+
+    /// The blow-up guard's error, once the step's density statistics (computed anyway)
+    /// show some particle compressed beyond [`SolverParams::density_error_limit`]: the
+    /// first such particle, named by id.
+    fn density_limit_error(&self) -> SphError {
+        let rho0 = self.params.rest_density;
+        let error = |r: &T| to_f64(*r / rho0 - T::one());
+        let limit = to_f64(self.params.density_error_limit);
+        let i = self.fluid.densities.iter().position(|r| error(r) > limit).unwrap_or(0);
+        SphError::DensityLimit { step: self.steps, particle: self.fluid.ids[i], density_error: error(&self.fluid.densities[i]), limit }
     }
 
     /// Fluid particles outside the domain, and behind a container wall.
