@@ -21,16 +21,19 @@ fn reactions_are_the_negative_of_fluid_forces() {
         let s = (k % 10) as f64 * d;
         match k / 10 { 0 => V::new(0.15 + s, 0.15), 1 => V::new(0.25, 0.15 + s), 2 => V::new(0.25 - s, 0.25), _ => V::new(0.15, 0.25 - s) }
     }).collect();
-    let mut sim = SimulationBuilder::<f64, 2>::new(d, 1000.0)
+    let mut builder = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .solver(SolverKind::Wcsph)
         .sound_speed(20.0)
         .viscosity(0.1)
         .gravity(V::new(0.0, -9.81))
         .fluid_block(V::new(0.0, 0.0), V::new(0.4, 0.14))
         .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false)
-        .moving_boundary("square", square.clone())
-        .build()
-        .unwrap();
+        .moving_boundary("square", square.clone());
+    // The square is pushed into the block below to load every kind of pair at once, which
+    // compresses the fluid next to it past twice the rest density: beyond the blow-up
+    // guard's default, which this synthetic state is not a case for.
+    builder.params_mut().density_error_limit = 10.0;
+    let mut sim = builder.build().unwrap();
     // Move the square down into the fluid with a velocity, so viscosity acts too.
     let moved: Vec<V> = square.iter().map(|x| x - V::new(0.0, 0.04)).collect();
     let vel = vec![V::new(0.1, -0.3); moved.len()];
