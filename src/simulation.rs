@@ -167,7 +167,7 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
     fn field(&self, field: Field) -> Vec<f64> {
         let f = self.0.simulation().fluid();
         let order = id_order(&f.ids);
-        let vectors = |v: &[Vector<T, D>]| order.iter().flat_map(|&i| v[i].iter().map(|&c| to_f64(c)).collect::<Vec<_>>()).collect();
+        let vectors = |v: &[Vector<T, D>]| order.iter().flat_map(|&i| v[i].iter().map(|&c| to_f64(c))).collect();
         let scalars = |s: &[T]| order.iter().map(|&i| to_f64(s[i])).collect();
         match field {
             Field::Positions => vectors(&f.positions),

@@ -112,8 +112,8 @@ impl Simulation {
         py.check_signals()
     }
 
-    fn body_index(&self, s: &SceneSimulation, name: &str) -> PyResult<usize> {
-        let bodies = s.bodies();
+    /// The index of body `name` in `bodies` (scene order).
+    fn body_index(bodies: &[BodyReport], name: &str) -> PyResult<usize> {
         bodies.iter().position(|b| b.name == name).ok_or_else(|| {
             let names: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
             PyKeyError::new_err(format!("no body named `{name}` (bodies: {names:?})"))
@@ -282,16 +282,15 @@ impl Simulation {
 
     /// One body's state and last fluid load (dict); KeyError for an unknown name.
     fn body<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.sim()?;
-        let k = self.body_index(&s, name)?;
-        body_dict(py, &s.bodies()[k])
+        let bodies = self.sim()?.bodies();
+        body_dict(py, &bodies[Self::body_index(&bodies, name)?])
     }
 
     /// Prescribes the linear (and angular) velocity of a kinematic body from the next step on.
     #[pyo3(signature = (name, linear_velocity, angular_velocity = None))]
     fn set_body_motion(&self, name: &str, linear_velocity: &Bound<'_, PyAny>, angular_velocity: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
         let mut s = self.sim()?;
-        let k = self.body_index(&s, name)?;
+        let k = Self::body_index(&s.bodies(), name)?;
         let d = s.dimension();
         let spin = if d == 2 { 1 } else { 3 };
         let v = float_vector("linear_velocity", linear_velocity, d)?;
