@@ -129,13 +129,8 @@ impl<'a> BodyCheck<'a> {
     }
 
     pub(crate) fn kind(&self) -> Result<sph_coupling::BodyKind, SceneError> {
-        use sph_coupling::BodyKind;
-        match self.body.kind.as_deref().unwrap_or("dynamic") {
-            "dynamic" => Ok(BodyKind::Dynamic),
-            "fixed" => Ok(BodyKind::Fixed),
-            "kinematic" => Ok(BodyKind::Kinematic),
-            s => Err(self.err("kind", format!("`{s}` is not one of \"dynamic\", \"fixed\", \"kinematic\""))),
-        }
+        let s = self.body.kind.as_deref().unwrap_or("dynamic");
+        sph_coupling::BodyKind::from_name(s).ok_or_else(|| self.err("kind", format!("`{s}` is not one of \"dynamic\", \"fixed\", \"kinematic\"")))
     }
 
     /// The prescribed motion of a kinematic body (velocities, or a path).

@@ -256,11 +256,7 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
                 };
                 crate::simulation::BodyReport {
                     name: b.name.clone(),
-                    kind: match b.kind {
-                        sph_coupling::BodyKind::Dynamic => "dynamic",
-                        sph_coupling::BodyKind::Fixed => "fixed",
-                        sph_coupling::BodyKind::Kinematic => "kinematic",
-                    },
+                    kind: b.kind.name(),
                     position: s.translation.iter().copied().collect(),
                     rotation,
                     linear_velocity: s.linear_velocity.iter().copied().collect(),

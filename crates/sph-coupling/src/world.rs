@@ -48,6 +48,25 @@ pub enum BodyKind {
     Kinematic,
 }
 
+impl BodyKind {
+    /// Every kind, in the order of [`Self::name`]'s documentation.
+    pub const ALL: [BodyKind; 3] = [BodyKind::Dynamic, BodyKind::Fixed, BodyKind::Kinematic];
+
+    /// The kind as scenes spell it: `"dynamic"`, `"fixed"` or `"kinematic"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyKind::Dynamic => "dynamic",
+            BodyKind::Fixed => "fixed",
+            BodyKind::Kinematic => "kinematic",
+        }
+    }
+
+    /// The kind called `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
 /// A rigid-body world the coupling can drive: rapier2d's (`D = 2`) or rapier3d's (`D = 3`).
 pub trait RigidWorld<const D: usize> {
     /// Body handle.
