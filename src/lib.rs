@@ -27,6 +27,7 @@ pub mod bodies;
 pub mod run;
 pub mod scene;
 pub mod simulation;
+pub mod study;
 
 pub use run::{run, RunError, RunOptions, Summary};
 pub use scene::{Scene, SceneError};

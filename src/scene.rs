@@ -113,6 +113,10 @@ pub struct FluidBlock {
     /// Initial velocity (m/s); zero if absent.
     #[serde(default)]
     pub velocity: Option<Vec<f64>>,
+    /// Adds the Taylor-Green vortex of this speed `U` (m/s) with the block's size as period
+    /// (2D): `u = −U cos(2πx/Lx) sin(2πy/Ly)`, `v = U sin(2πx/Lx) cos(2πy/Ly)`.
+    #[serde(default)]
+    pub taylor_green_speed: Option<f64>,
 }
 
 /// A static box container: `[min, max]` is the region the fluid may fill.
@@ -126,6 +130,34 @@ pub struct Container {
     /// Leave the top face (last axis) open.
     #[serde(default)]
     pub open_top: bool,
+    /// Velocity (m/s) with which the lid (top face) slides in its own plane.
+    #[serde(default)]
+    pub lid_velocity: Option<Vec<f64>>,
+}
+
+/// Periodic axes: `x = [min, max]` makes the first axis wrap over that period.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicConfig {
+    /// Period of the first axis (m).
+    #[serde(default)]
+    pub x: Option<Vec<f64>>,
+    /// Period of the second axis (m).
+    #[serde(default)]
+    pub y: Option<Vec<f64>>,
+    /// Period of the third axis (m).
+    #[serde(default)]
+    pub z: Option<Vec<f64>>,
+}
+
+impl PeriodicConfig {
+    /// `(axis, key, [min, max])` of each periodic axis.
+    fn axes(&self) -> impl Iterator<Item = (usize, &'static str, &Vec<f64>)> {
+        [("periodic.x", &self.x), ("periodic.y", &self.y), ("periodic.z", &self.z)]
+            .into_iter()
+            .enumerate()
+            .filter_map(|(a, (k, v))| v.as_ref().map(|v| (a, k, v)))
+    }
 }
 
 fn default_f64<const N: u32>() -> f64 {
@@ -201,6 +233,19 @@ pub struct Scene {
     /// Artificial viscosity α.
     #[serde(default = "default_alpha")]
     pub viscosity: f64,
+    /// Laminar kinematic viscosity ν (m²/s).
+    #[serde(default)]
+    pub kinematic_viscosity: f64,
+    /// Background pressure (Pa): lets the pressure fall below zero in flows without a free
+    /// surface.
+    #[serde(default)]
+    pub background_pressure: f64,
+    /// Particle shifting coefficient A (0: off).
+    #[serde(default)]
+    pub particle_shifting: f64,
+    /// Periodic axes.
+    #[serde(default)]
+    pub periodic: PeriodicConfig,
     /// Gravity vector (m/s²); default −9.81 along the last axis.
     #[serde(default)]
     pub gravity: Option<Vec<f64>>,
@@ -359,10 +404,29 @@ impl Scene {
             if let Some(v) = &b.velocity {
                 check_vec(format!("fluid[{k}].velocity"), v)?;
             }
+            if let Some(u) = b.taylor_green_speed {
+                if d != 2 || !u.is_finite() {
+                    return Err(self.invalid(format!("fluid[{k}].taylor_green_speed"), format!("{u}: the vortex is 2D and its speed must be finite")));
+                }
+            }
         }
         for (k, c) in self.container.iter().enumerate() {
             check_vec(format!("container[{k}].min"), &c.min)?;
             check_vec(format!("container[{k}].max"), &c.max)?;
+            if let Some(v) = &c.lid_velocity {
+                check_vec(format!("container[{k}].lid_velocity"), v)?;
+                if c.open_top {
+                    return Err(self.invalid(format!("container[{k}].lid_velocity"), "an open-topped container has no lid"));
+                }
+            }
+        }
+        for (axis, key, range) in self.periodic.axes() {
+            if axis >= d {
+                return Err(self.invalid(key, format!("the scene is {d}D")));
+            }
+            if range.len() != 2 || !(range[0] < range[1]) {
+                return Err(self.invalid(key, format!("{range:?} is not [min, max] with min < max")));
+            }
         }
         if let Some(t) = self.run.end_time {
             if !(t.is_finite() && t > 0.0) {
@@ -445,15 +509,45 @@ impl Scene {
             p.memory_limit_bytes = self.memory_limit_mib.map(|m| m << 20).or_else(available_memory);
             p.density_error_limit = r(self.density_error_limit);
         }
+        {
+            let p = b.params_mut();
+            p.kinematic_viscosity = r(self.kinematic_viscosity);
+            p.background_pressure = r(self.background_pressure);
+            p.particle_shifting = r(self.particle_shifting);
+        }
         for f in &self.fluid {
             let vel = f.velocity.as_deref().map(v).unwrap_or_else(Vector::<T, D>::zeros);
-            b = b.fluid_block_with_velocity(v(&f.min), v(&f.max), vel);
+            match f.taylor_green_speed {
+                None => b = b.fluid_block_with_velocity(v(&f.min), v(&f.max), vel),
+                Some(u) => {
+                    let (lo, hi) = (v(&f.min), v(&f.max));
+                    let points = sph_core::sampling::lattice_block(&lo, &hi, r(self.spacing));
+                    b = b.fluid_particles(points.into_iter().map(|x| (x, vel + taylor_green(&x, &lo, &hi, u))));
+                }
+            }
         }
         for c in &self.container {
-            b = b.container(v(&c.min), v(&c.max), c.open_top);
+            b = match &c.lid_velocity {
+                Some(lid) => b.container_with_lid(v(&c.min), v(&c.max), v(lid)),
+                None => b.container(v(&c.min), v(&c.max), c.open_top),
+            };
+        }
+        for (axis, _, range) in self.periodic.axes() {
+            b = b.periodic(axis, r(range[0]), r(range[1]));
         }
         Ok(b)
     }
+}
+
+/// Velocity of the Taylor-Green vortex of speed `u` with period `[lo, hi]` at `x` (2D; the
+/// caller has checked the dimension): `(−U cos kx sin ky, U sin kx cos ky)`.
+fn taylor_green<T: Real, const D: usize>(x: &Vector<T, D>, lo: &Vector<T, D>, hi: &Vector<T, D>, u: f64) -> Vector<T, D> {
+    let phase = |a: usize| 2.0 * std::f64::consts::PI * sph_core::to_f64((x[a] - lo[a]) / (hi[a] - lo[a]));
+    let (kx, ky) = (phase(0), phase(1));
+    let mut out = Vector::<T, D>::zeros();
+    out[0] = sph_core::real(-u * kx.cos() * ky.sin());
+    out[1] = sph_core::real(u * kx.sin() * ky.cos());
+    out
 }
 
 /// Memory the machine has available, from `/proc/meminfo` (None where unknown).

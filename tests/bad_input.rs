@@ -43,7 +43,7 @@ fn invalid_numbers_are_named() {
         ("spacing = 0.02", "spacing = nan", "spacing"),
         ("sound_speed = 20.0", "sound_speed = -1.0", "sound_speed"),
         ("sound_speed = 20.0", "sound_speed = 20.0\nrest_density = 0.0", "rest_density"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nviscosity = -0.1", "viscosity.alpha"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nviscosity = -0.1", "`viscosity`"),
         ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"sph\"", "solver"),
         ("sound_speed = 20.0", "sound_speed = 20.0\nboundary = \"double\"", "boundary"),
         ("sound_speed = 20.0", "sound_speed = 20.0\n[time_step]\ncfl = 1.5", "time_step.cfl"),

@@ -20,7 +20,7 @@ def base(**keys):
         ({"spacing": 0.0}, r"`spacing` = 0: must be finite and > 0"),
         ({"rest_density": -1000.0}, r"`rest_density` = -1000"),
         ({"sound_speed": float("nan")}, r"key `sound_speed`: nan is not finite"),
-        ({"viscosity": -0.1}, r"`viscosity.alpha` = -0.1"),
+        ({"viscosity": -0.1}, r"`viscosity` = -0.1"),
         ({"time_step": {"cfl": 1.0}}, r"`time_step.cfl` = 1: must lie in \(0, 1\)"),
         ({"solver": "pcisph", "pcisph": {"eta": 0.0}}, r"`pcisph.eta` = 0"),
         ({"solver": "sph"}, r"key `solver`: `sph` is not one of"),

@@ -3,6 +3,7 @@
 
 use crate::grid::CellGrid;
 use crate::kernel::CubicSpline;
+use crate::periodic::Periodic;
 use crate::{Real, Vector};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -132,12 +133,15 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
     /// `m̂_b = ρ0 V_b` (eq. 4). Neighbours are taken across all sets, so two bodies in contact
     /// share the wall volume. For the other models `V_b = d^D` and `m̂_b = ρ0 d^D`.
     /// `grid` must index the boundary positions as [`crate::neighbors::NeighborSearch::boundary_grid`]
-    /// does: current to within the slack of its cells beyond the support.
+    /// does: current to within the slack of its cells beyond the support. Across the seams of
+    /// `periodic` the nearest images count, so a wall wrapping around a period is uniform.
+    #[allow(clippy::too_many_arguments)]
     pub fn compute_volumes(
         &mut self,
         which: &[u32],
         model: BoundaryModel,
         grid: &CellGrid<D>,
+        periodic: &Periodic<T, D>,
         kernel: &CubicSpline<T, D>,
         rest_density: T,
         spacing: T,
@@ -145,6 +149,7 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
         let x = &self.positions;
         let r2max = kernel.support_sq();
         let inv_cell = 1.0 / grid.cell_size();
+        let reach = crate::real::<T>(grid.cell_size());
         let vols: Vec<T> = which
             .par_iter()
             .map(|&b| match model {
@@ -159,6 +164,16 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
                                 delta += kernel.w_of_distance(r2.sqrt());
                             }
                         }
+                    });
+                    periodic.for_each_shift(&xb, &xb, reach, |s| {
+                        let q = xb - s;
+                        let wide = Vector::<T, D>::repeat(reach);
+                        grid.for_each_point_near_box(&(q - wide), &(q + wide), |k| {
+                            let r2 = (q - x[k as usize]).norm_squared();
+                            if r2 < r2max {
+                                delta += kernel.w_of_distance(r2.sqrt());
+                            }
+                        });
                     });
                     T::one() / delta
                 }
@@ -186,11 +201,13 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
     /// bounding box need it, plus those that were in such contact last time (to restore
     /// their own-set value). Cost is proportional to those particles, and nothing happens
     /// for models whose volumes are constant.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn update_contact_volumes(
         &mut self,
         moved: &[usize],
         model: BoundaryModel,
         grid: &CellGrid<D>,
+        periodic: &Periodic<T, D>,
         kernel: &CubicSpline<T, D>,
         rest_density: T,
         spacing: T,
@@ -226,7 +243,7 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
         candidates.extend_from_slice(&fresh);
         candidates.sort_unstable();
         candidates.dedup();
-        self.compute_volumes(&candidates, model, grid, kernel, rest_density, spacing);
+        self.compute_volumes(&candidates, model, grid, periodic, kernel, rest_density, spacing);
         self.contacts = fresh;
     }
 

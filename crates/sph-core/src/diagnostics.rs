@@ -21,12 +21,12 @@ pub fn consistency<T: Real, const D: usize>(sim: &Simulation<T, D>) -> (Vec<T>, 
         for (j, w, _) in n.fluid.iter() {
             let v = f.mass / f.densities[j];
             s0 += v * w;
-            s1 += (f.positions[j] - xi) * (v * w);
+            s1 -= n.separation(&xi, &f.positions[j]) * (v * w);
         }
         for (k, w, _) in n.boundary.iter() {
             let v = b.masses[k] / rho0;
             s0 += v * w;
-            s1 += (b.positions[k] - xi) * (v * w);
+            s1 -= n.separation(&xi, &b.positions[k]) * (v * w);
         }
         ((T::one() - s0).abs(), s1.norm())
     });

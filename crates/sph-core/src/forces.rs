@@ -53,37 +53,60 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     a
 }
 
-/// Artificial viscosity constants: `ν = 2αhc/(ρ_i + ρ_j)` (eq. 9) and `εh²` with `ε = 10⁻²`.
+/// Viscosity: the artificial viscosity of eqs. (9) and (17), acting between approaching
+/// particles, `Π_ij = −ν_ij v_ij·x_ij/(|x_ij|² + εh²)` with `ν_ij = 2αhc/(ρ_i + ρ_j)`, plus an
+/// optional laminar (physical) viscosity `ν` in the form of Morris, Fox & Zhu (1997),
+/// `a_i = Σ_j m_j ν (ρ_i + ρ_j)/(ρ_i ρ_j) (x_ij·∇W_ij)/(|x_ij|² + εh²) v_ij`, a Laplacian
+/// that stays accurate with the few neighbours of `h = d`; `ε = 10⁻²`. Both are
+/// antisymmetric in `i, j`, so fluid-fluid forces cancel and walls get the exact reaction.
 #[derive(Clone, Copy, Debug)]
 pub struct Viscosity<T: Real> {
     two_alpha_h_c: T,
+    laminar: T,
+    /// `2(D+2)ν`: the laminar viscosity as the artificial one's `αhc` (step bound only).
+    laminar_as_alpha_h_c: T,
     eps_h2: T,
     rest_density: T,
 }
 
 impl<T: Real> Viscosity<T> {
-    /// Viscosity for `α`, smoothing length `h`, sound speed `c` and rest density `ρ0`.
-    pub fn new(alpha: T, h: T, c: T, rest_density: T) -> Self {
-        Viscosity { two_alpha_h_c: real::<T>(2.0) * alpha * h * c, eps_h2: real::<T>(0.01) * h * h, rest_density }
-    }
-
-    /// True when `α = 0` (no viscous pass at all).
-    pub fn is_off(&self) -> bool {
-        self.two_alpha_h_c == T::zero()
-    }
-
-    /// `Π` of eq. (9) (`rho_j` = ρ_j) or eq. (17) (`rho_j` = ρ0).
-    #[inline(always)]
-    pub fn pi<const D: usize>(&self, v_ij: &Vector<T, D>, x_ij: &Vector<T, D>, rho_i: T, rho_j: T) -> T {
-        let vx = v_ij.dot(x_ij);
-        if vx >= T::zero() {
-            return T::zero();
+    /// The viscosity of `params`: `α`, the laminar `ν`, `h`, `c` and `ρ0`.
+    pub fn new<const D: usize>(params: &crate::SolverParams<T, D>) -> Self {
+        let h = params.h();
+        let nu = params.kinematic_viscosity;
+        Viscosity {
+            two_alpha_h_c: real::<T>(2.0) * params.viscosity_alpha * h * params.sound_speed,
+            laminar: nu,
+            laminar_as_alpha_h_c: real::<T>(2.0 * (D as f64 + 2.0)) * nu,
+            eps_h2: real::<T>(0.01) * h * h,
+            rest_density: params.rest_density,
         }
-        let nu = self.two_alpha_h_c / (rho_i + rho_j);
-        -nu * vx / (x_ij.norm_squared() + self.eps_h2)
     }
 
-    /// Viscous acceleration of particle `i`, eqs. (10) + (18).
+    /// True when `α = 0` and `ν = 0` (no viscous pass at all).
+    pub fn is_off(&self) -> bool {
+        self.two_alpha_h_c == T::zero() && self.laminar == T::zero()
+    }
+
+    /// Acceleration of `i` per unit mass of partner `j`, eqs. (10) and (18) plus the
+    /// laminar term: `−Π_ij ∇W_ij + ν (ρ_i + ρ_j)/(ρ_i ρ_j) (x_ij·∇W_ij)/(|x_ij|² + εh²) v_ij`,
+    /// with `rho_j = ρ0` for a boundary partner (eq. 17).
+    #[inline(always)]
+    pub fn pair<const D: usize>(&self, v_ij: &Vector<T, D>, x_ij: &Vector<T, D>, grad: &Vector<T, D>, rho_i: T, rho_j: T) -> Vector<T, D> {
+        let vx = v_ij.dot(x_ij);
+        let r2 = x_ij.norm_squared() + self.eps_h2;
+        let mut a = Vector::<T, D>::zeros();
+        if vx < T::zero() && self.two_alpha_h_c > T::zero() {
+            let pi = -self.two_alpha_h_c / (rho_i + rho_j) * vx / r2;
+            a -= grad * pi;
+        }
+        if self.laminar > T::zero() {
+            a += v_ij * (self.laminar * (rho_i + rho_j) / (rho_i * rho_j) * x_ij.dot(grad) / r2);
+        }
+        a
+    }
+
+    /// Viscous acceleration of particle `i`, eqs. (10) + (18) and the laminar term.
     #[inline]
     pub fn acceleration<const D: usize>(
         &self,
@@ -95,25 +118,28 @@ impl<T: Real> Viscosity<T> {
         let (xi, vi, ri) = (fluid.positions[i], fluid.velocities[i], fluid.densities[i]);
         let mut a = Vector::<T, D>::zeros();
         for (j, _, g) in n.fluid.iter() {
-            let p = self.pi(&(vi - fluid.velocities[j]), &(xi - fluid.positions[j]), ri, fluid.densities[j]);
-            a -= g * (fluid.mass * p);
+            let x_ij = n.separation(&xi, &fluid.positions[j]);
+            a += self.pair(&(vi - fluid.velocities[j]), &x_ij, g, ri, fluid.densities[j]) * fluid.mass;
         }
         for (b, _, g) in n.boundary.iter() {
-            let p = self.pi(&(vi - boundary.velocities[b]), &(xi - boundary.positions[b]), ri, self.rest_density);
-            a -= g * (boundary.masses[b] * p);
+            let x_ib = n.separation(&xi, &boundary.positions[b]);
+            a += self.pair(&(vi - boundary.velocities[b]), &x_ib, g, ri, self.rest_density) * boundary.masses[b];
         }
         a
     }
 
-    /// Largest kinematic viscosity for the viscous step bound (31): `ρ ν = αhc` for
-    /// `ρ_i = ρ_j`, i.e. eq. (9) made kinematic by the density it divides by.
+    /// Kinematic viscosity for the viscous step bound (31): the coefficient `αhc` of
+    /// eq. (9) for `ρ_i = ρ_j`, plus the laminar `ν` expressed the same way, `2(D+2)ν` (the
+    /// `αhc` whose artificial viscosity dissipates like `ν`, Monaghan 2005). `C_ν = 0.4`
+    /// then bounds `Δt` by `0.05 h²/ν` in 2D, within Morris et al.'s `0.125 h²/ν`.
     pub fn max_kinematic(&self) -> T {
-        self.two_alpha_h_c * real::<T>(0.5)
+        self.two_alpha_h_c * real::<T>(0.5) + self.laminar_as_alpha_h_c
     }
 }
 
 /// Reactions on boundary particles, eqs. (19)-(22) summed by (24):
-/// `f_b = Σ_i m_i m̂_b (P_i + Π_ib) ∇W_ib`, the exact negative of what each fluid particle
+/// `f_b = Σ_i m_i m̂_b (P_i ∇W_ib − a^visc_ib)` (`a^visc` of [`Viscosity::pair`]: `−Π_ib ∇W_ib`
+/// plus the laminar term), the exact negative of what each fluid particle
 /// received from `b`. Forces are written only for active boundary particles.
 pub fn boundary_reactions<T: Real, const D: usize>(
     nb: &NeighborSearch<T, D>,
@@ -124,14 +150,11 @@ pub fn boundary_reactions<T: Real, const D: usize>(
 ) {
     let m = fluid.mass;
     let rho0 = visc.rest_density;
+    let periodic = nb.periodic();
     nb.for_each_boundary_pair(|i, b, _, g| {
-        let pi_visc = visc.pi(
-            &(fluid.velocities[i] - boundary.velocities[b]),
-            &(fluid.positions[i] - boundary.positions[b]),
-            fluid.densities[i],
-            rho0,
-        );
-        let f = g * (m * boundary.masses[b] * (p_over_rho2[i] + pi_visc));
-        boundary.forces[b] += f;
+        let x_ib = periodic.image(fluid.positions[i] - boundary.positions[b]);
+        let v_ib = fluid.velocities[i] - boundary.velocities[b];
+        let viscous = visc.pair(&v_ib, &x_ib, g, fluid.densities[i], rho0);
+        boundary.forces[b] += (g * p_over_rho2[i] - viscous) * (m * boundary.masses[b]);
     });
 }

@@ -9,6 +9,7 @@
 
 use crate::grid::CellGrid;
 use crate::kernel::CubicSpline;
+use crate::periodic::Periodic;
 use crate::{Real, Vector};
 use rayon::prelude::*;
 
@@ -99,6 +100,16 @@ pub struct Neighbors<'a, T: Real, const D: usize> {
     pub fluid: PairSlice<'a, T, D>,
     /// Boundary neighbours `B(i)`.
     pub boundary: PairSlice<'a, T, D>,
+    /// The domain's periodic axes, for pair separations.
+    pub periodic: &'a Periodic<T, D>,
+}
+
+impl<T: Real, const D: usize> Neighbors<'_, T, D> {
+    /// Separation `x_ij = x_i − x_j` of a pair, the nearest image across periodic seams.
+    #[inline(always)]
+    pub fn separation(&self, xi: &Vector<T, D>, xj: &Vector<T, D>) -> Vector<T, D> {
+        self.periodic.image(xi - xj)
+    }
 }
 
 /// Candidate lists (Verlet lists) of a block: indices within `support + skin`.
@@ -151,6 +162,7 @@ pub struct NeighborSearch<T: Real, const D: usize> {
     lists_stale: bool,
     /// Some boundary set moved since the boundary grid was built.
     boundary_moving: bool,
+    periodic: Periodic<T, D>,
 }
 
 impl<T: Real, const D: usize> NeighborSearch<T, D> {
@@ -164,6 +176,18 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         self.boundary_built_at.extend_from_slice(boundary);
         self.lists_stale = true;
         self.boundary_moving = false;
+    }
+
+    /// Makes the search wrap around the periodic axes of `periodic` (the default wraps
+    /// none); the next [`Self::update`] rebuilds its lists.
+    pub fn set_periodic(&mut self, periodic: Periodic<T, D>) {
+        self.periodic = periodic;
+        self.lists_stale = true;
+    }
+
+    /// The periodic axes the search wraps around.
+    pub fn periodic(&self) -> &Periodic<T, D> {
+        &self.periodic
     }
 
     /// Forces the next [`Self::update`] to rebuild the candidate lists.
@@ -185,8 +209,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             return true;
         }
         let limit = skin * skin * crate::real::<T>(0.25);
+        let p = &self.periodic;
         let moved = |now: &[Vector<T, D>], then: &[Vector<T, D>]| {
-            now.par_iter().zip(then.par_iter()).any(|(a, b)| (a - b).norm_squared() > limit)
+            now.par_iter().zip(then.par_iter()).any(|(a, b)| p.image(a - b).norm_squared() > limit)
         };
         moved(x, &self.built_at) || (self.boundary_moving && moved(xb, &self.boundary_built_at))
     }
@@ -214,11 +239,12 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             self.lists_stale = false;
         }
         let r2max = kernel.support_sq();
+        let periodic = &self.periodic;
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
         // appends its pairs with their kernel values as one row of `out`.
         let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], out: &mut PairBlock<T, D>| {
             for &j in js {
-                let r = xi - xs[j as usize];
+                let r = periodic.image(xi - xs[j as usize]);
                 let r2 = r.norm_squared();
                 if r2 < r2max {
                     let (w, g) = kernel.w_and_grad(&r, r2);
@@ -271,6 +297,15 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         self.chunks.resize_with(n_chunks, Default::default);
         let (fcn, bcn) = (&self.fluid_cell_nbrs, &self.boundary_cell_nbrs);
         let r2max = radius * radius;
+        let periodic = &self.periodic;
+        // Points of `grid` at `xs` that may lie within `radius` of the box `[lo, hi]` across
+        // a periodic seam, at their image positions `x_j + s`.
+        let images = |grid: &CellGrid<D>, xs: &[Vector<T, D>], lo: &Vector<T, D>, hi: &Vector<T, D>, f: &mut dyn FnMut(Vector<T, D>, u32)| {
+            periodic.for_each_shift(lo, hi, radius, |s| {
+                let (qlo, qhi) = (lo - s - Vector::repeat(radius), hi - s + Vector::repeat(radius));
+                grid.for_each_point_near_box(&qlo, &qhi, |j| f(xs[j as usize] + s, j));
+            });
+        };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid_candidates.clear();
             ch.boundary_candidates.clear();
@@ -292,6 +327,15 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                             cand_j.push(j);
                         }
                     }
+                    if periodic.is_periodic() {
+                        let coord = fg.cells[c].coord;
+                        let lo = Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell));
+                        let hi = lo.add_scalar(radius);
+                        images(fg, x, &lo, &hi, &mut |xj, j| {
+                            cand_x.push(xj);
+                            cand_j.push(j);
+                        });
+                    }
                 }
                 for (xj, &j) in cand_x.iter().zip(&cand_j) {
                     if (xi - xj).norm_squared() < r2max && j as usize != i {
@@ -307,6 +351,11 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                         }
                     }
                 }
+                images(bg, xb, &xi, &xi, &mut |xj, b| {
+                    if (xi - xj).norm_squared() < r2max {
+                        ch.boundary_candidates.index.push(b);
+                    }
+                });
                 ch.boundary_candidates.close_row();
             }
         });
@@ -317,14 +366,14 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     pub fn of(&self, i: usize) -> Neighbors<'_, T, D> {
         let ch = &self.chunks[i / CHUNK];
         let li = i % CHUNK;
-        Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li) }
+        Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li), periodic: &self.periodic }
     }
 
     /// Fills `out[i] = f(i, neighbours of i)` for every fluid particle, in parallel.
     pub fn par_map<R: Send>(&self, out: &mut [R], f: impl Fn(usize, Neighbors<'_, T, D>) -> R + Sync) {
         out.par_chunks_mut(CHUNK).zip(self.chunks.par_iter()).enumerate().for_each(|(ci, (o, ch))| {
             for (li, oi) in o.iter_mut().enumerate() {
-                *oi = f(ci * CHUNK + li, Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li) });
+                *oi = f(ci * CHUNK + li, Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li), periodic: &self.periodic });
             }
         });
     }

@@ -52,6 +52,22 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub sound_speed: T,
     /// Artificial viscosity `α` of eqs. (9) and (17).
     pub viscosity_alpha: T,
+    /// Laminar kinematic viscosity `ν` (m²/s), acting between all pairs (see
+    /// [`crate::forces::Viscosity`]); 0 by default, leaving only the artificial viscosity.
+    pub kinematic_viscosity: T,
+    /// Background pressure `p_b` (Pa): the pressure may fall to `−p_b` instead of being
+    /// clamped at zero (see [`crate::wcsph::EquationOfState`]); 0 by default, for free
+    /// surfaces. Flows without a free surface use a few percent of `ρ0 c²`.
+    pub background_pressure: T,
+    /// Particle shifting coefficient `A` (0: off, the default): after each step particles
+    /// move by `δx_i = −A h U Δt Σ_j V_j ∇W_ij` down their concentration gradient, `U` the
+    /// largest speed (after Xu et al. 2009 and Skillen et al. 2013, who scale by the local
+    /// speed; the global one also reaches stagnation points, where lattices tear first).
+    /// It keeps the distribution uniform where plain SPH lets particles cluster along
+    /// streamlines (the Taylor-Green vortex: `A = 10` there). Meant for flows without a free
+    /// surface, where the gradient of an incomplete support would push surface particles
+    /// outwards.
+    pub particle_shifting: T,
     /// Gravity (m/s²).
     pub gravity: Vector<T, D>,
     /// Time (s) over which gravity ramps up from zero as `½(1 − cos(π t/T))`; 0 applies it
@@ -98,6 +114,9 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             smoothing_ratio: T::one(),
             sound_speed: crate::real(20.0),
             viscosity_alpha: crate::real(0.02),
+            kinematic_viscosity: T::zero(),
+            background_pressure: T::zero(),
+            particle_shifting: T::zero(),
             gravity,
             gravity_ramp: T::zero(),
             solver: SolverKind::Wcsph,
@@ -155,9 +174,11 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         positive("sound_speed", self.sound_speed)?;
         positive("max_dt", self.max_dt)?;
         positive("density_error_limit", self.density_error_limit)?;
-        let alpha = to_f64(self.viscosity_alpha);
-        if !alpha.is_finite() || alpha < 0.0 {
-            return Err(SphError::param("viscosity.alpha", alpha, "must be finite and >= 0"));
+        for (name, v) in [("viscosity", self.viscosity_alpha), ("kinematic_viscosity", self.kinematic_viscosity), ("background_pressure", self.background_pressure), ("particle_shifting", self.particle_shifting)] {
+            let v = to_f64(v);
+            if !v.is_finite() || v < 0.0 {
+                return Err(SphError::param(name, v, "must be finite and >= 0"));
+            }
         }
         for (name, v) in [("time_step.cfl", self.cfl), ("time_step.viscous", self.viscous_cfl), ("time_step.force", self.force_cfl)] {
             let v = to_f64(v);

@@ -2,8 +2,9 @@
 //! terms of eq. (15) in its predicted density.
 //!
 //! Each iteration predicts `v*_i = v_i + Δt (a_i^np + a_i^p)` and the density at
-//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ0)` (clamped at zero for free surfaces), and
-//! recomputes the pressure accelerations (28) + (16) with `P_i = p_i/ρ0²`.
+//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ0)` (clamped at `−p_b`, zero without a
+//! background pressure, for free surfaces; see [`crate::wcsph::EquationOfState`]), and
+//! recomputes the pressure accelerations (28) + (16) with `P_i = (p_i + p_b)/ρ0²`.
 //!
 //! The predicted density is linearised about the current positions,
 //! `ρ*_i = ρ_i + Δt [Σ_j m (v*_i − v*_j)·∇W_ij + Σ_b m̂_b (v*_i − v_b)·∇W_ib]`,
@@ -84,6 +85,8 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub delta: T,
     /// Target `η`.
     pub eta: T,
+    /// Background pressure `p_b` (Pa): pressures may fall to `−p_b`.
+    pub background_pressure: T,
     /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
     pub warm_start: T,
     /// Minimum iterations.
@@ -116,7 +119,7 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
         let gamma = pb.warm_start;
         pressures.par_iter_mut().zip(p_over_rho2.par_iter_mut()).for_each(|(p, q)| {
             *p *= gamma;
-            *q = *p * inv_rho0_sq;
+            *q = (*p + pb.background_pressure) * inv_rho0_sq;
         });
         {
             let q: &[T] = p_over_rho2;
@@ -150,8 +153,8 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
                 .zip(p_over_rho2.par_iter_mut())
                 .zip(self.density_error.par_iter())
                 .for_each(|((p, q), &e)| {
-                    *p = (*p + pb.delta * e).max(T::zero());
-                    *q = *p * inv_rho0_sq;
+                    *p = (*p + pb.delta * e).max(-pb.background_pressure);
+                    *q = (*p + pb.background_pressure) * inv_rho0_sq;
                 });
             iterations += 1;
             let q: &[T] = p_over_rho2;

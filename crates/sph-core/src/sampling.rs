@@ -3,6 +3,7 @@
 
 use crate::boundary::BoundaryModel;
 use crate::kernel::CubicSpline;
+use crate::periodic::Periodic;
 use crate::{real, to_f64, Real, Vector};
 
 /// Points of the cubic lattice at spacing `d` filling the box `[min, max]`: one particle at
@@ -163,7 +164,9 @@ fn norm(p: &[i64]) -> f64 {
 ///
 /// Its first boundary layer sits `gap − d/2` outside each face, `gap` being [`rest_gap`]:
 /// a fluid block filling the box (particles at `d/2` from its faces) then starts at rest
-/// against the walls. `Multi` adds layers every `d` further out.
+/// against the walls. `Multi` adds layers every `d` further out. Along an axis of
+/// `periodic` the box must span the period: its faces normal to that axis are left out and
+/// the other walls wrap around (a channel).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoxContainer<T: Real, const D: usize> {
     /// Lower corner of the fluid region.
@@ -172,13 +175,31 @@ pub struct BoxContainer<T: Real, const D: usize> {
     pub max: Vector<T, D>,
     /// No lid: the face at the top of the last axis is left out.
     pub open_top: bool,
+    /// Velocity of the lid (the face at the top of the last axis), a wall that slides in
+    /// its own plane without moving: a lid-driven cavity, or the moving plate of Couette
+    /// flow. It enters the viscous terms (18); zero for a wall at rest.
+    pub lid_velocity: Vector<T, D>,
+    /// Periodic axes of the domain.
+    pub periodic: Periodic<T, D>,
 }
 
 impl<T: Real, const D: usize> BoxContainer<T, D> {
-    /// The box grown by `off` on every side (an open top stays at `top`).
+    /// A closed (or open-topped) box at rest in an open domain.
+    pub fn new(min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
+        BoxContainer { min, max, open_top, lid_velocity: Vector::zeros(), periodic: Periodic::default() }
+    }
+
+    /// The box grown by `off` on every side but the periodic ones (an open top stays at
+    /// `top`).
     fn grown(&self, off: T, top: T) -> (Vector<T, D>, Vector<T, D>) {
-        let lo = self.min.map(|v| v - off);
-        let mut hi = self.max.map(|v| v + off);
+        let mut lo = self.min;
+        let mut hi = self.max;
+        for a in 0..D {
+            if !self.periodic.wraps(a) {
+                lo[a] -= off;
+                hi[a] += off;
+            }
+        }
         if self.open_top {
             hi[D - 1] = top;
         }
@@ -190,21 +211,39 @@ impl<T: Real, const D: usize> BoxContainer<T, D> {
         rest_gap(model, kernel, d, wall_spacing) - d * real::<T>(0.5)
     }
 
-    /// Boundary samples of the walls for `model`.
-    pub fn samples(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> Vec<Vector<T, D>> {
+    /// Boundary samples of the walls for `model`, with their velocities (the lid's on the
+    /// top face, zero elsewhere).
+    pub fn samples(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> Vec<(Vector<T, D>, Vector<T, D>)> {
         let first = Self::first_offset(model, kernel, d, wall_spacing);
         let spacing = if model == BoundaryModel::Multi { d } else { wall_spacing };
-        (0..model.layers(kernel, d))
-            .flat_map(|l| {
-                let (lo, hi) = self.grown(first + d * real::<T>(l as f64), self.max[D - 1]);
-                box_surface(&lo, &hi, spacing, self.open_top)
-            })
-            .collect()
+        let tol = spacing * real::<T>(1e-3);
+        let mut out = Vec::new();
+        for l in 0..model.layers(kernel, d) {
+            let (lo, hi) = self.grown(first + d * real::<T>(l as f64), self.max[D - 1]);
+            let near = |a: T, b: T| (a - b).abs() < tol;
+            for x in box_surface(&lo, &hi, spacing, self.open_top) {
+                // On a periodic axis, the samples at the upper end are the images of those at
+                // the lower end, and faces normal to that axis do not exist.
+                let on_wall = (0..D).any(|a| !self.periodic.wraps(a) && (near(x[a], lo[a]) || near(x[a], hi[a])));
+                let image = (0..D).any(|a| self.periodic.wraps(a) && near(x[a], hi[a]));
+                if on_wall && !image {
+                    let lid = !self.open_top && near(x[D - 1], hi[D - 1]);
+                    out.push((x, if lid { self.lid_velocity } else { Vector::zeros() }));
+                }
+            }
+        }
+        out
     }
 
     /// The box spanned by the first boundary layer: fluid beyond it is behind a wall.
+    /// Unbounded along periodic axes.
     pub fn wall_box(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> (Vector<T, D>, Vector<T, D>) {
         let top = T::max_value().unwrap_or_else(|| real(1e30));
-        self.grown(Self::first_offset(model, kernel, d, wall_spacing), top)
+        let (mut lo, mut hi) = self.grown(Self::first_offset(model, kernel, d, wall_spacing), top);
+        for a in (0..D).filter(|&a| self.periodic.wraps(a)) {
+            lo[a] = -top;
+            hi[a] = top;
+        }
+        (lo, hi)
     }
 }

@@ -9,6 +9,7 @@ use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscos
 use crate::kernel::CubicSpline;
 use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
+use crate::periodic::Periodic;
 use crate::pcisph::{self, PcisphState, Problem};
 use crate::sampling;
 use crate::stats::StepStats;
@@ -23,8 +24,9 @@ pub struct SimulationBuilder<T: Real, const D: usize> {
     wall_spacing_ratio: T,
     blocks: Vec<(Vector<T, D>, Vector<T, D>, Vector<T, D>)>,
     particles: Vec<(Vector<T, D>, Vector<T, D>)>,
-    containers: Vec<(Vector<T, D>, Vector<T, D>, bool)>,
+    containers: Vec<sampling::BoxContainer<T, D>>,
     sets: Vec<(String, Vec<Vector<T, D>>, bool)>,
+    periodic_axes: Vec<(usize, T, T)>,
 }
 
 impl<T: Real, const D: usize> SimulationBuilder<T, D> {
@@ -38,6 +40,7 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             particles: Vec::new(),
             containers: Vec::new(),
             sets: Vec::new(),
+            periodic_axes: Vec::new(),
         }
     }
 
@@ -114,7 +117,24 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
     /// A static box container whose fluid region is `[min, max]` (walls all around, or no
     /// lid with `open_top`); see [`sampling::BoxContainer`] for where the walls sit.
     pub fn container(mut self, min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
-        self.containers.push((min, max, open_top));
+        self.containers.push(sampling::BoxContainer::new(min, max, open_top));
+        self
+    }
+
+    /// A closed box container whose lid (the face at the top of the last axis) slides with
+    /// `lid_velocity` in its own plane: a lid-driven cavity, or Couette flow between plates.
+    pub fn container_with_lid(mut self, min: Vector<T, D>, max: Vector<T, D>, lid_velocity: Vector<T, D>) -> Self {
+        self.containers.push(sampling::BoxContainer { lid_velocity, ..sampling::BoxContainer::new(min, max, false) });
+        self
+    }
+
+    /// Makes `axis` periodic over `[min, max)`: particles leaving at one end re-enter at the
+    /// other and interact across the seam (see [`crate::periodic`]). The period must hold a
+    /// whole number of spacings and span at least twice the neighbour search radius;
+    /// containers must span it exactly along `axis` (they lose their faces normal to it), and
+    /// moving boundary sets are refused.
+    pub fn periodic(mut self, axis: usize, min: T, max: T) -> Self {
+        self.periodic_axes.push((axis, min, max));
         self
     }
 
@@ -145,7 +165,7 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
 
     /// Checks everything and builds the simulation.
     pub fn build(self) -> Result<Simulation<T, D>, SphError> {
-        let p = self.params;
+        let p = self.params.clone();
         p.validate()?;
         let ratio = to_f64(self.wall_spacing_ratio);
         if !(ratio.is_finite() && ratio > 0.0) {
@@ -160,16 +180,21 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
                 return Err(SphError::param("fluid.min/max", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite with min < max on every axis"));
             }
             if !self.containers.is_empty()
-                && !self.containers.iter().any(|(cl, ch, _)| (0..D).all(|a| lo[a] >= cl[a] && hi[a] <= ch[a]))
+                && !self.containers.iter().any(|c| (0..D).all(|a| lo[a] >= c.min[a] && hi[a] <= c.max[a]))
             {
                 return Err(SphError::param("fluid", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "lies outside every container"));
             }
         }
-        for (k, (lo, hi, _)) in self.containers.iter().enumerate() {
+        for (k, c) in self.containers.iter().enumerate() {
+            let (lo, hi) = (&c.min, &c.max);
             if !finite(lo) || !finite(hi) || (0..D).any(|a| hi[a] - lo[a] < d) {
                 return Err(SphError::param("container.min/max", format!("container {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite and at least one spacing wide on every axis"));
             }
+            if !finite(&c.lid_velocity) || (c.open_top && c.lid_velocity != Vector::<T, D>::zeros()) {
+                return Err(SphError::param("container.lid_velocity", format!("container {k}: {:?}", c.lid_velocity.as_slice()), "must be finite, on a closed container"));
+            }
         }
+        let periodic = self.checked_periodic(&p, &kernel)?;
         // Estimate before sampling anything, so a huge scene fails fast without allocating.
         let lattice_count = |lo: &Vector<T, D>, hi: &Vector<T, D>| -> f64 {
             (0..D).map(|a| (to_f64((hi[a] - lo[a]) / d) + 1e-6).floor().max(0.0)).product()
@@ -179,7 +204,8 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let n_boundary: f64 = self
             .containers
             .iter()
-            .map(|(lo, hi, _)| {
+            .map(|c| {
+                let (lo, hi) = (&c.min, &c.max);
                 let area: f64 = (0..D)
                     .map(|a| (0..D).filter(|&b| b != a).map(|b| to_f64((hi[b] - lo[b]) / wall_spacing) + 3.0).product::<f64>())
                     .sum();
@@ -221,6 +247,9 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             x.push(*xi);
             v.push(*vi);
         }
+        for xi in x.iter_mut() {
+            periodic.wrap(xi);
+        }
         if x.is_empty() {
             return Err(SphError::EmptyFluid);
         }
@@ -228,11 +257,17 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let mut boundary = BoundaryParticles::default();
         let mut walls = Vec::new();
         let mut containers = Vec::new();
-        for (k, (lo, hi, open)) in self.containers.iter().enumerate() {
-            let container = sampling::BoxContainer { min: *lo, max: *hi, open_top: *open };
-            boundary.add_set(format!("container {k}"), container.samples(model, &kernel, d, wall_spacing), true);
+        for (k, c) in self.containers.iter().enumerate() {
+            let container = sampling::BoxContainer { periodic, ..*c };
+            let (points, velocities): (Vec<_>, Vec<_>) = container.samples(model, &kernel, d, wall_spacing).into_iter().unzip();
+            let set = boundary.add_set(format!("container {k}"), points, true);
+            let range = boundary.sets[set].range.clone();
+            boundary.velocities[range].copy_from_slice(&velocities);
             walls.push(container.wall_box(model, &kernel, d, wall_spacing));
             containers.push(container);
+        }
+        if periodic.is_periodic() && self.sets.iter().any(|s| !s.2) {
+            return Err(SphError::param("periodic", "moving boundary set", "rigid bodies and other moving boundaries are not supported in periodic domains"));
         }
         for (name, pts, is_static) in self.sets {
             if let Some(k) = pts.iter().position(|x| !finite(x)) {
@@ -243,9 +278,42 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             }
             boundary.add_set(name, pts, is_static);
         }
-        let mut sim = Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls)?;
+        let mut sim = Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls, periodic)?;
         sim.containers = containers;
         Ok(sim)
+    }
+
+    /// The periodic axes, checked: each axis once, a period of whole spacings at least twice
+    /// the search radius, fluid blocks inside it and containers spanning it.
+    fn checked_periodic(&self, p: &SolverParams<T, D>, kernel: &CubicSpline<T, D>) -> Result<Periodic<T, D>, SphError> {
+        let mut periodic = Periodic::default();
+        let reach = to_f64(kernel.support() + p.skin());
+        let d = to_f64(p.spacing);
+        for &(axis, lo, hi) in &self.periodic_axes {
+            let (lo64, hi64) = (to_f64(lo), to_f64(hi));
+            let key = format!("axis {axis}: [{lo64}, {hi64})");
+            if axis >= D || periodic.wraps(axis) {
+                return Err(SphError::param("periodic", key, format!("axis must be one of 0..{D}, each at most once")));
+            }
+            let length = hi64 - lo64;
+            if !(lo64.is_finite() && hi64.is_finite() && length >= 2.0 * reach) {
+                return Err(SphError::param("periodic", key, format!("the period must be finite and at least twice the search radius ({:.4} m)", 2.0 * reach)));
+            }
+            let cells = length / d;
+            if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
+                return Err(SphError::param("periodic", key, format!("the period must hold a whole number of spacings (holds {cells:.4})")));
+            }
+            let outside = |a: T, b: T| to_f64(a) < lo64 - 1e-9 * length || to_f64(b) > hi64 + 1e-9 * length;
+            if let Some(k) = self.blocks.iter().position(|(a, b, _)| outside(a[axis], b[axis])) {
+                return Err(SphError::param("fluid", format!("block {k}"), format!("reaches outside the period of {key}")));
+            }
+            let spans = |c: &sampling::BoxContainer<T, D>| (to_f64(c.min[axis]) - lo64).abs() < 1e-9 * length && (to_f64(c.max[axis]) - hi64).abs() < 1e-9 * length;
+            if let Some(k) = self.containers.iter().position(|c| !spans(c)) {
+                return Err(SphError::param("container", format!("container {k}"), format!("must span the period of {key} exactly")));
+            }
+            periodic = periodic.with_axis(axis, lo, hi);
+        }
+        Ok(periodic)
     }
 }
 
@@ -292,12 +360,14 @@ pub struct Simulation<T: Real, const D: usize> {
 impl<T: Real, const D: usize> Simulation<T, D> {
     /// Assembles a simulation from fluid particles (their mass is set to `ρ0 d^D`), boundary
     /// particles (volumes and masses are computed here, once, for static sets) and the wall
-    /// boxes used to count penetrating and escaped particles.
+    /// boxes used to count penetrating and escaped particles, in a domain with the periodic
+    /// axes of `periodic` (fluid positions already inside the period).
     pub fn from_parts(
         params: SolverParams<T, D>,
         mut fluid: FluidParticles<T, D>,
         mut boundary: BoundaryParticles<T, D>,
         walls: Vec<(Vector<T, D>, Vector<T, D>)>,
+        periodic: Periodic<T, D>,
     ) -> Result<Self, SphError> {
         params.validate()?;
         if fluid.is_empty() {
@@ -305,12 +375,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         fluid.mass = params.particle_mass();
         let kernel = CubicSpline::new(params.h());
-        let viscosity = Viscosity::new(params.viscosity_alpha, params.h(), params.sound_speed, params.rest_density);
+        let viscosity = Viscosity::new(&params);
         let mut nb = NeighborSearch::default();
+        nb.set_periodic(periodic);
         let skin = params.skin();
         nb.index_boundary(&boundary.positions, &kernel, skin);
         let all: Vec<u32> = (0..boundary.len() as u32).collect();
-        boundary.compute_volumes(&all, params.boundary_model, nb.boundary_grid(), &kernel, params.rest_density, params.spacing);
+        boundary.compute_volumes(&all, params.boundary_model, nb.boundary_grid(), &periodic, &kernel, params.rest_density, params.spacing);
         let margin = kernel.support() + kernel.support();
         let domain = walls.iter().copied().reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d))).map(|(lo, hi)| {
             (lo.map(|v| v - margin), hi.map(|v| v + margin))
@@ -364,7 +435,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel, skin);
         let p = &self.params;
         let moved = std::mem::take(&mut self.moved_sets);
-        self.boundary.update_contact_volumes(&moved, p.boundary_model, self.nb.boundary_grid(), &self.kernel, p.rest_density, p.spacing);
+        self.boundary.update_contact_volumes(&moved, p.boundary_model, self.nb.boundary_grid(), self.nb.periodic(), &self.kernel, p.rest_density, p.spacing);
         let mut active = Vec::new();
         self.nb.for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
         active.sort_unstable();
@@ -403,7 +474,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
         if self.params.solver == SolverKind::Wcsph {
-            wcsph::pressures(&self.fluid.densities, rho0, self.params.sound_speed, &mut self.fluid.pressures, &mut self.p_over_rho2);
+            wcsph::EquationOfState::new(&self.params).pressures(&self.fluid.densities, &mut self.fluid.pressures, &mut self.p_over_rho2);
         }
         let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
         let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
@@ -430,6 +501,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     dt,
                     delta: pcisph::delta(self.pcisph_prototype, self.fluid.mass, rho0, dt),
                     eta: real(eta),
+                    background_pressure: self.params.background_pressure,
                     warm_start: real(warm_start),
                     min_iterations,
                     max_iterations,
@@ -440,15 +512,29 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         };
         boundary_reactions(&self.nb, &self.fluid, &self.p_over_rho2, &self.viscosity, &mut self.boundary);
 
-        // Symplectic Euler, eq. (33).
+        let shifting = self.params.particle_shifting > T::zero();
+        if shifting {
+            // The scratch buffer is free once the accelerations are assembled.
+            let vmax = self.fluid.velocities.par_iter().map(|v| v.norm()).reduce(T::zero, T::max);
+            let scale = self.params.particle_shifting * self.params.h() * dt * vmax;
+            let (f, b) = (&self.fluid, &self.boundary);
+            self.nb.par_map(&mut self.non_pressure, |_, n| shift(&n, f, b, rho0) * scale);
+        }
+        // Symplectic Euler, eq. (33), then the shift, positions kept inside periodic domains.
+        let periodic = *self.nb.periodic();
+        let shifts = &self.non_pressure;
         self.fluid
             .velocities
             .par_iter_mut()
             .zip(self.fluid.positions.par_iter_mut())
-            .zip(self.fluid.accelerations.par_iter())
-            .for_each(|((v, x), a)| {
+            .zip(self.fluid.accelerations.par_iter().zip(shifts.par_iter()))
+            .for_each(|((v, x), (a, s))| {
                 *v += a * dt;
                 *x += *v * dt;
+                if shifting {
+                    *x += s;
+                }
+                periodic.wrap(x);
             });
         self.check_finite()?;
         self.time += to_f64(dt);
@@ -508,11 +594,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     }
 
     /// Replaces the fluid positions (one per particle, in storage order: see
-    /// [`FluidParticles::ids`]); neighbours, activation and densities are re-evaluated at
-    /// once, so [`Self::fluid`] reads consistent densities before the next step.
+    /// [`FluidParticles::ids`]; wrapped into periodic domains); neighbours, activation and
+    /// densities are re-evaluated at once, so [`Self::fluid`] reads consistent densities
+    /// before the next step.
     pub fn set_fluid_positions(&mut self, positions: &[Vector<T, D>]) -> Result<(), SphError> {
         self.check_fluid_field("fluid positions", positions)?;
         self.fluid.positions.copy_from_slice(positions);
+        let periodic = *self.nb.periodic();
+        self.fluid.positions.iter_mut().for_each(|x| periodic.wrap(x));
         self.nb.invalidate();
         self.refresh();
         Ok(())
@@ -713,18 +802,30 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// without boundary or gravity terms: their sum vanishes by the symmetry of (28), (10).
     pub fn fluid_fluid_forces(&self) -> Vec<Vector<T, D>> {
         let f = &self.fluid;
-        let rho0 = self.params.rest_density;
-        let c = self.params.sound_speed;
-        let q: Vec<T> = f.densities.iter().map(|&r| wcsph::pressure(r, rho0, c) / (r * r)).collect();
+        let eos = wcsph::EquationOfState::new(&self.params);
+        let q: Vec<T> = f.densities.iter().map(|&r| eos.p_over_rho2(eos.pressure(r), r)).collect();
         let visc = &self.viscosity;
         let mut out = vec![Vector::<T, D>::zeros(); f.len()];
         self.nb.par_map(&mut out, |i, n| {
-            let fluid_only = crate::neighbors::Neighbors { fluid: n.fluid, boundary: crate::neighbors::PairSlice { index: &[], w: &[], grad: &[] } };
+            let fluid_only = crate::neighbors::Neighbors { boundary: crate::neighbors::PairSlice { index: &[], w: &[], grad: &[] }, ..n };
             let no_boundary = BoundaryParticles::default();
             (pressure_acceleration(i, &fluid_only, f.mass, &q, &[]) + visc.acceleration(i, &fluid_only, f, &no_boundary)) * f.mass
         });
         out
     }
+}
+
+/// The direction of particle shifting, `−Σ_j (m/ρ_j) ∇W_ij − Σ_b V_b ∇W_ib`: down the gradient
+/// of the particle concentration (see [`SolverParams::particle_shifting`]).
+fn shift<T: Real, const D: usize>(n: &crate::neighbors::Neighbors<'_, T, D>, f: &FluidParticles<T, D>, b: &BoundaryParticles<T, D>, rho0: T) -> Vector<T, D> {
+    let mut s = Vector::<T, D>::zeros();
+    for (j, _, g) in n.fluid.iter() {
+        s -= g * (f.mass / f.densities[j]);
+    }
+    for (k, _, g) in n.boundary.iter() {
+        s -= g * (b.masses[k] / rho0);
+    }
+    s
 }
 
 /// Points of the lattice of spacing `d` within the support of the origin, the origin excluded.

@@ -44,14 +44,15 @@ fn reactions_are_the_negative_of_fluid_forces() {
 
     let p = before.params();
     let (f, b) = (before.fluid(), before.boundary());
-    let visc = Viscosity::new(p.viscosity_alpha, p.h(), p.sound_speed, p.rest_density);
-    let q: Vec<f64> = f.densities.iter().map(|&r| wcsph::pressure(r, p.rest_density, p.sound_speed) / (r * r)).collect();
+    let visc = Viscosity::new(p);
+    let eos = wcsph::EquationOfState::new(p);
+    let q: Vec<f64> = f.densities.iter().map(|&r| eos.p_over_rho2(eos.pressure(r), r)).collect();
     let mut from_fluid = vec![V::zeros(); b.len()];
     let empty = PairSlice { index: &[], w: &[], grad: &[] };
     for i in 0..f.len() {
         let nbr = before.neighbors().of(i);
         for k in 0..nbr.boundary.len() {
-            let one = Neighbors { fluid: empty, boundary: PairSlice { index: &nbr.boundary.index[k..=k], w: &nbr.boundary.w[k..=k], grad: &nbr.boundary.grad[k..=k] } };
+            let one = Neighbors { fluid: empty, boundary: PairSlice { index: &nbr.boundary.index[k..=k], w: &nbr.boundary.w[k..=k], grad: &nbr.boundary.grad[k..=k] }, ..nbr };
             let a = pressure_acceleration(i, &one, f.mass, &q, &b.masses) + visc.acceleration(i, &one, f, b);
             from_fluid[nbr.boundary.index[k] as usize] += a * f.mass;
         }

@@ -1,0 +1,401 @@
+//! The runtime-vs-error study: each validation scene at several resolutions, across
+//! solvers, boundary models and precisions, timed and scored against its reference
+//! (an exact solution or an experiment). `cargo bench --bench runtime_vs_error` runs the full
+//! study and writes `benches/results/`; the test suite runs the quick mode.
+//!
+//! Every run is one [`Row`]; [`write_csv`] documents the columns. [`pareto`] marks the runs
+//! no other run of the same scene beats in both wall time and error, and
+//! [`convergence_orders`] fits the observed order `p` of `error ∝ d^p` per configuration.
+
+use crate::simulation::{Field, SceneSimulation};
+use crate::{RunError, Scene, SceneError};
+use std::f64::consts::PI;
+use std::path::Path;
+use std::time::Instant;
+
+/// How much of the study to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Tiny resolutions and short runs: seconds, for the test suite.
+    Quick,
+    /// The study of `benches/results/`: three or more resolutions per scene.
+    Full,
+}
+
+/// A pressure solver setting of the study.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSetting {
+    /// Label in the CSV: `wcsph-c1`, `wcsph-c2` (twice the scene's sound speed),
+    /// `pcisph-1%`, `pcisph-0.1%`.
+    pub label: &'static str,
+    /// `wcsph` or `pcisph`.
+    pub solver: &'static str,
+    /// Factor on the scene's sound speed.
+    pub sound_speed_factor: f64,
+    /// PCISPH η.
+    pub eta: f64,
+}
+
+/// The solver settings every scene runs with.
+pub const SOLVERS: [SolverSetting; 4] = [
+    SolverSetting { label: "wcsph-c1", solver: "wcsph", sound_speed_factor: 1.0, eta: 0.01 },
+    SolverSetting { label: "wcsph-c2", solver: "wcsph", sound_speed_factor: 2.0, eta: 0.01 },
+    SolverSetting { label: "pcisph-1%", solver: "pcisph", sound_speed_factor: 1.0, eta: 0.01 },
+    SolverSetting { label: "pcisph-0.1%", solver: "pcisph", sound_speed_factor: 1.0, eta: 0.001 },
+];
+
+/// Boundary models (scenes without walls run only the first).
+pub const BOUNDARIES: [&str; 3] = ["single", "single-uncorrected", "multi"];
+
+/// Precisions (f32 is run with the `single` model only, see [`configurations`]).
+pub const PRECISIONS: [&str; 2] = ["f64", "f32"];
+
+
+/// One run of the study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// Resolution: particles across the scene's reference length.
+    pub resolution: u32,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// Solver label ([`SolverSetting::label`]).
+    pub solver: String,
+    /// Boundary model.
+    pub boundary: String,
+    /// `f64` or `f32`.
+    pub precision: String,
+    /// Fluid particles.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall time of the stepping (s), set-up excluded.
+    pub wall_time_s: f64,
+    /// Name of the error metric.
+    pub metric: &'static str,
+    /// The error (a fraction: 0.01 is 1%), or NaN if the run failed.
+    pub error: f64,
+    /// Why the run failed (empty if it did not).
+    pub failure: String,
+    /// On the scene's Pareto front of wall time against error.
+    pub pareto: bool,
+}
+
+/// A validation scene of the study: how to vary it and how to score it.
+struct Case {
+    scene: &'static str,
+    /// Resolutions (particles across `reference_length`), quick and full.
+    quick: &'static [u32],
+    full: &'static [u32],
+    reference_length: f64,
+    /// End times, quick and full.
+    quick_time: f64,
+    full_time: f64,
+    walls: bool,
+    metric: &'static str,
+    /// Times at which `probe` records a value while stepping (the dam break's front).
+    probe_times: fn(&Scene) -> Vec<f64>,
+    probe: fn(&SceneSimulation, &Scene) -> f64,
+    /// The error from the final state and the probes.
+    score: fn(&SceneSimulation, &Scene, &[f64]) -> Result<f64, String>,
+}
+
+fn no_probes(_: &Scene) -> Vec<f64> {
+    Vec::new()
+}
+
+fn no_probe(_: &SceneSimulation, _: &Scene) -> f64 {
+    f64::NAN
+}
+
+const CASES: [Case; 6] = [
+    Case { scene: "hydrostatic_2d", quick: &[6, 12], full: &[10, 20, 40], reference_length: 0.5, quick_time: 0.5, full_time: 1.0, walls: true, metric: "pressure profile MAE / (rho0 g H)", probe_times: no_probes, probe: no_probe, score: hydrostatic_error },
+    Case { scene: "poiseuille_2d", quick: &[10, 20], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / u_max", probe_times: no_probes, probe: no_probe, score: channel_error },
+    Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
+    Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at t = 1", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
+    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
+    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 1.0, walls: true, metric: "draft error vs Archimedes", probe_times: no_probes, probe: no_probe, score: draft_error },
+];
+
+/// The configurations of one resolution: every solver setting and boundary model in f64,
+/// and each solver setting with the paper's `single` model in f32 too.
+pub fn configurations(walls: bool) -> Vec<(SolverSetting, &'static str, &'static str)> {
+    let boundaries: &[&str] = if walls { &BOUNDARIES } else { &BOUNDARIES[..1] };
+    let mut out = Vec::new();
+    for setting in SOLVERS {
+        for &boundary in boundaries {
+            for &precision in &PRECISIONS {
+                if precision == "f64" || boundary == "single" {
+                    out.push((setting, boundary, precision));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Runs the study in `mode` on the scenes in `scenes_dir`, calling `progress` after each run.
+pub fn run(mode: Mode, scenes_dir: &Path, mut progress: impl FnMut(&Row)) -> Result<Vec<Row>, SceneError> {
+    let mut rows = Vec::new();
+    for case in &CASES {
+        let base = Scene::load(scenes_dir.join(format!("{}.toml", case.scene)))?;
+        let resolutions = if mode == Mode::Quick { case.quick } else { case.full };
+        for &n in resolutions {
+            for (setting, boundary, precision) in configurations(case.walls) {
+                let mut scene = base.clone();
+                scene.spacing = case.reference_length / n as f64;
+                scene.solver = setting.solver.into();
+                scene.sound_speed *= setting.sound_speed_factor;
+                scene.pcisph.eta = setting.eta;
+                scene.boundary = boundary.into();
+                scene.precision = precision.into();
+                scene.run.end_time = Some(if mode == Mode::Quick { case.quick_time } else { case.full_time });
+                let row = run_one(case, &scene, n, setting.label);
+                progress(&row);
+                rows.push(row);
+            }
+        }
+    }
+    pareto(&mut rows);
+    Ok(rows)
+}
+
+fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
+    let mut row = Row {
+        scene: case.scene.into(),
+        resolution,
+        spacing: scene.spacing,
+        solver: solver.into(),
+        boundary: scene.boundary.clone(),
+        precision: scene.precision.clone(),
+        particles: 0,
+        steps: 0,
+        sim_time: 0.0,
+        wall_time_s: 0.0,
+        metric: case.metric,
+        error: f64::NAN,
+        failure: String::new(),
+        pareto: false,
+    };
+    let end = scene.run.end_time.unwrap_or(1.0);
+    let mut sim = match SceneSimulation::new(scene) {
+        Ok(sim) => sim,
+        Err(e) => {
+            row.failure = e.to_string();
+            return row;
+        }
+    };
+    row.particles = sim.fluid_len();
+    let started = Instant::now();
+    let mut probes = Vec::new();
+    let result: Result<(), RunError> = (|| {
+        for t in (case.probe_times)(scene).into_iter().filter(|&t| t <= end) {
+            while sim.time() < t {
+                sim.step()?;
+            }
+            probes.push((case.probe)(&sim, scene));
+        }
+        while sim.time() < end {
+            sim.step()?;
+        }
+        Ok(())
+    })();
+    row.wall_time_s = started.elapsed().as_secs_f64();
+    row.steps = sim.steps();
+    row.sim_time = sim.time();
+    match result.map_err(|e| e.to_string()).and_then(|_| (case.score)(&sim, scene, &probes)) {
+        Ok(e) if e.is_finite() => row.error = e,
+        Ok(e) => row.failure = format!("error metric is {e}"),
+        Err(message) => row.failure = message,
+    }
+    row
+}
+
+/// Marks, per scene, the runs on the Pareto front: no other successful run of the scene has
+/// both a smaller wall time and a smaller error.
+pub fn pareto(rows: &mut [Row]) {
+    let snapshot: Vec<(String, f64, f64)> = rows.iter().map(|r| (r.scene.clone(), r.wall_time_s, r.error)).collect();
+    for r in rows.iter_mut() {
+        r.pareto = r.error.is_finite()
+            && !snapshot.iter().any(|(s, t, e)| *s == r.scene && e.is_finite() && *t <= r.wall_time_s && *e <= r.error && (*t < r.wall_time_s || *e < r.error));
+    }
+}
+
+/// Observed order of convergence per configuration (scene, solver, boundary, precision):
+/// the least-squares slope of `ln error` against `ln spacing` over its successful runs, when
+/// it has at least two resolutions.
+pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, f64)> {
+    let mut keys: Vec<(String, String, String, String)> =
+        rows.iter().map(|r| (r.scene.clone(), r.solver.clone(), r.boundary.clone(), r.precision.clone())).collect();
+    keys.dedup();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter_map(|k| {
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| (&r.scene, &r.solver, &r.boundary, &r.precision) == (&k.0, &k.1, &k.2, &k.3) && r.error > 0.0)
+                .map(|r| (r.spacing.ln(), r.error.ln()))
+                .collect();
+            if pts.len() < 2 {
+                return None;
+            }
+            let n = pts.len() as f64;
+            let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+            Some((k.0, k.1, k.2, k.3, sxy / sxx))
+        })
+        .collect()
+}
+
+/// Writes the rows as CSV. Columns: `scene, resolution` (particles across the reference
+/// length), `spacing_m, solver, boundary, precision, particles, steps, sim_time_s,
+/// wall_time_s, metric, error` (fraction; empty if the run failed), `pareto` (0/1),
+/// `failure` (the error message of a failed run).
+pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
+    let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure\n");
+    for r in rows {
+        let error = if r.error.is_finite() { format!("{:.6e}", r.error) } else { String::new() };
+        out += &format!(
+            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},{},{},{},\"{}\"\n",
+            r.scene, r.resolution, r.spacing, r.solver, r.boundary, r.precision, r.particles, r.steps, r.sim_time, r.wall_time_s, r.metric, error, r.pareto as u8, r.failure.replace('"', "'")
+        );
+    }
+    std::fs::write(path, out)
+}
+
+fn field(sim: &SceneSimulation, f: Field) -> Vec<[f64; 2]> {
+    sim.field(f).chunks(2).map(|c| [c[0], c[1]]).collect()
+}
+
+/// Hydrostatic tank: mean |p − ρ0 g (H − y)| over particles more than two spacings below
+/// the surface, over `ρ0 g H`. The surface `H` is the top particle row plus `d/2`.
+fn hydrostatic_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    let x = field(sim, Field::Positions);
+    let p = sim.field(Field::Pressures);
+    let d = scene.spacing;
+    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
+    let rho0 = scene.rest_density;
+    let h = x.iter().map(|x| x[1]).fold(f64::MIN, f64::max) + 0.5 * d;
+    let bottom = scene.fluid[0].min[1];
+    let depth = h - bottom;
+    let deep: Vec<f64> = x.iter().zip(&p).filter(|(x, _)| x[1] < h - 2.0 * d).map(|(x, p)| (p - rho0 * g * (h - x[1])).abs()).collect();
+    if deep.is_empty() {
+        return Err("no particle below the surface layer".into());
+    }
+    Ok(deep.iter().sum::<f64>() / deep.len() as f64 / (rho0 * g * depth))
+}
+
+/// The no-slip wall convention of the channel scenes: walls half a spacing beyond the
+/// faces of the fluid region, one spacing from the first fluid rows (where the next row
+/// would be). Returns the exact transient velocity of Morris et al. (1997) at height `y`
+/// (fluid-region coordinates) and time `t`, and the velocity scale.
+pub fn channel_exact(couette: bool, height: f64, spacing: f64, y: f64, t: f64, nu: f64, force: f64, lid: f64) -> (f64, f64) {
+    let l = height + spacing;
+    let y = y + 0.5 * spacing;
+    let decay = |k: f64| (-k * k * PI * PI * nu * t / (l * l)).exp();
+    if couette {
+        let u = lid * y / l + (1..400).map(|n| 2.0 * lid / (n as f64 * PI) * (-1f64).powi(n) * (n as f64 * PI * y / l).sin() * decay(n as f64)).sum::<f64>();
+        (u, lid)
+    } else {
+        let series: f64 = (0..200)
+            .map(|n| {
+                let k = (2 * n + 1) as f64;
+                4.0 * force * l * l / (nu * PI.powi(3) * k.powi(3)) * (k * PI * y / l).sin() * decay(k)
+            })
+            .sum();
+        (force / (2.0 * nu) * y * (l - y) - series, force * height * height / (8.0 * nu))
+    }
+}
+
+/// Channel flows: RMS of `u − u_exact` over the particles, over the velocity scale.
+fn channel_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    let x = field(sim, Field::Positions);
+    let v = field(sim, Field::Velocities);
+    let c = &scene.container[0];
+    let (bottom, height) = (c.min[1], c.max[1] - c.min[1]);
+    let lid = c.lid_velocity.as_ref().map_or(0.0, |v| v[0]);
+    let force = scene.gravity.as_ref().map_or(0.0, |g| g[0]);
+    let couette = lid != 0.0;
+    let mut sum = 0.0;
+    let mut scale = 1.0;
+    for (x, v) in x.iter().zip(&v) {
+        let (u, s) = channel_exact(couette, height, scene.spacing, x[1] - bottom, sim.time(), scene.kinematic_viscosity, force, lid);
+        sum += (v[0] - u).powi(2);
+        scale = s;
+    }
+    Ok((sum / x.len() as f64).sqrt() / scale)
+}
+
+/// Taylor-Green vortex: `|E/E_exact − 1|` for the kinetic energy, `E_exact = E0 e^{−4νk²t}`.
+fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    let k = 2.0 * PI / (scene.fluid[0].max[0] - scene.fluid[0].min[0]);
+    let u = scene.fluid[0].taylor_green_speed.ok_or("the scene has no Taylor-Green vortex")?;
+    let area: f64 = (0..2).map(|a| scene.fluid[0].max[a] - scene.fluid[0].min[a]).product();
+    let e0 = 0.25 * scene.rest_density * u * u * area;
+    let exact = e0 * (-4.0 * scene.kinematic_viscosity * k * k * sim.time()).exp();
+    Ok((sim.stats().kinetic_energy / exact - 1.0).abs())
+}
+
+/// The Martin & Moyce (1952) experiment, n² = 2: `(T, Z)` with `T = t √(2g/a)`, `Z = x/a`.
+fn martin_moyce() -> Vec<(f64, f64)> {
+    include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .filter_map(|l| {
+            let mut it = l.split(',').map(|v| v.trim().parse::<f64>());
+            Some((it.next()?.ok()?, it.next()?.ok()?))
+        })
+        .collect()
+}
+
+/// Column width `a` and the time scale `√(2g/a)` of the dam break.
+fn dam_break_scale(scene: &Scene) -> (f64, f64) {
+    let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
+    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
+    (a, (2.0 * g / a).sqrt())
+}
+
+fn dam_break_times(scene: &Scene) -> Vec<f64> {
+    let (_, scale) = dam_break_scale(scene);
+    martin_moyce().into_iter().map(|(t, _)| t / scale).collect()
+}
+
+/// `Z`: the leading particle's outer edge (half a spacing past its centre) over `a`.
+fn dam_break_front(sim: &SceneSimulation, scene: &Scene) -> f64 {
+    let (a, _) = dam_break_scale(scene);
+    let front = field(sim, Field::Positions).iter().map(|x| x[0]).fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
+    (front - scene.fluid[0].min[0]) / a
+}
+
+/// Relative RMS of the front `Z` against the experiment for `T ≥ 1.4`: its gate lifted in
+/// finite time, so up to `T ≈ 0.8` its front lags any instantaneous release; from `T = 1.4`
+/// the front has run one column width.
+fn dam_break_error(_: &SceneSimulation, _: &Scene, probes: &[f64]) -> Result<f64, String> {
+    let late: Vec<f64> = martin_moyce().iter().zip(probes).filter(|((t, _), _)| *t >= 1.4).map(|((_, z), zs)| zs / z - 1.0).collect();
+    if late.is_empty() {
+        return Err("the run ended before T = 1.4".into());
+    }
+    Ok((late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
+}
+
+/// Floating box: `|draft/draft_Archimedes − 1|` at the end, the draft measured from the free
+/// surface away from the box (top particle row in the outer fifths, plus `d/2`) to the box's
+/// bottom. Archimedes: draft = height × body density / fluid density.
+fn draft_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    let body = sim.bodies().into_iter().next().ok_or("the scene has no body")?;
+    let spec = &scene.body[0];
+    let half_height = spec.half_extents.as_ref().ok_or("the body is not a cuboid")?[1];
+    let c = &scene.container[0];
+    let width = c.max[0] - c.min[0];
+    let x = field(sim, Field::Positions);
+    let top = x.iter().filter(|p| p[0] < c.min[0] + 0.2 * width || p[0] > c.max[0] - 0.2 * width).map(|p| p[1]).fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
+    let draft = top - (body.position[1] - half_height);
+    let archimedes = 2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density;
+    Ok((draft / archimedes - 1.0).abs())
+}
