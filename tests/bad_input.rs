@@ -52,6 +52,14 @@ fn invalid_numbers_are_named() {
         ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
         ("max = [0.2, 0.2]", "max = [0.9, 0.2]", "outside every container"),
         ("dimension = 2", "dimension = 4", "dimension"),
+        // Periodic axes: a period shorter than twice the search radius, one that holds no
+        // whole number of spacings, a container that does not span it, an axis the scene
+        // does not have, and a lid on an open container.
+        ("[run]", "[periodic]\nx = [0.0, 0.05]\n[run]", "twice the search radius"),
+        ("[run]", "[periodic]\nx = [0.0, 0.41]\n[run]", "whole number of spacings"),
+        ("[run]", "[periodic]\nx = [0.0, 0.2]\n[run]", "must span the period"),
+        ("[run]", "[periodic]\nz = [0.0, 0.2]\n[run]", "periodic.z"),
+        ("max = [0.4, 0.4]", "max = [0.4, 0.4]\nopen_top = true\nlid_velocity = [1.0, 0.0]", "container[0].lid_velocity"),
     ] {
         let text = GOOD.replacen(key, bad, 1);
         let err = build_err(&text);
