@@ -424,7 +424,7 @@ impl Scene {
             if axis >= d {
                 return Err(self.invalid(key, format!("the scene is {d}D")));
             }
-            if range.len() != 2 || !(range[0] < range[1]) {
+            if range.len() != 2 || range[0].partial_cmp(&range[1]) != Some(std::cmp::Ordering::Less) {
                 return Err(self.invalid(key, format!("{range:?} is not [min, max] with min < max")));
             }
         }

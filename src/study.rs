@@ -290,41 +290,69 @@ fn hydrostatic_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<
     Ok(deep.iter().sum::<f64>() / deep.len() as f64 / (rho0 * g * depth))
 }
 
-/// The no-slip wall convention of the channel scenes: walls half a spacing beyond the
-/// faces of the fluid region, one spacing from the first fluid rows (where the next row
-/// would be). Returns the exact transient velocity of Morris et al. (1997) at height `y`
-/// (fluid-region coordinates) and time `t`, and the velocity scale.
-pub fn channel_exact(couette: bool, height: f64, spacing: f64, y: f64, t: f64, nu: f64, force: f64, lid: f64) -> (f64, f64) {
-    let l = height + spacing;
-    let y = y + 0.5 * spacing;
-    let decay = |k: f64| (-k * k * PI * PI * nu * t / (l * l)).exp();
-    if couette {
-        let u = lid * y / l + (1..400).map(|n| 2.0 * lid / (n as f64 * PI) * (-1f64).powi(n) * (n as f64 * PI * y / l).sin() * decay(n as f64)).sum::<f64>();
-        (u, lid)
-    } else {
-        let series: f64 = (0..200)
-            .map(|n| {
-                let k = (2 * n + 1) as f64;
-                4.0 * force * l * l / (nu * PI.powi(3) * k.powi(3)) * (k * PI * y / l).sin() * decay(k)
-            })
-            .sum();
-        (force / (2.0 * nu) * y * (l - y) - series, force * height * height / (8.0 * nu))
+/// A channel flow of Morris et al. (1997) between walls `height` apart: Poiseuille under a
+/// body force `force` (m/s²), or Couette under a lid sliding at `lid` (m/s).
+///
+/// The no-slip wall convention of the channel scenes: walls half a spacing beyond the faces
+/// of the fluid region, one spacing from the first fluid rows (where the next row would
+/// be); `spacing = 0` puts them on the faces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Channel {
+    /// Couette (lid-driven) rather than Poiseuille (force-driven).
+    pub couette: bool,
+    /// Distance between the fluid region's faces (m).
+    pub height: f64,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// Kinematic viscosity (m²/s).
+    pub nu: f64,
+    /// Body force along the channel (m/s²).
+    pub force: f64,
+    /// Lid speed (m/s).
+    pub lid: f64,
+}
+
+impl Channel {
+    /// The exact transient velocity at height `y` above the lower face at time `t`, and the
+    /// velocity scale (steady peak speed, or the lid's).
+    pub fn velocity(&self, y: f64, t: f64) -> (f64, f64) {
+        let l = self.height + self.spacing;
+        let y = y + 0.5 * self.spacing;
+        let (nu, force, lid) = (self.nu, self.force, self.lid);
+        let decay = |k: f64| (-k * k * PI * PI * nu * t / (l * l)).exp();
+        if self.couette {
+            let u = lid * y / l + (1..400).map(|n| 2.0 * lid / (n as f64 * PI) * (-1f64).powi(n) * (n as f64 * PI * y / l).sin() * decay(n as f64)).sum::<f64>();
+            (u, lid)
+        } else {
+            let series: f64 = (0..200)
+                .map(|n| {
+                    let k = (2 * n + 1) as f64;
+                    4.0 * force * l * l / (nu * PI.powi(3) * k.powi(3)) * (k * PI * y / l).sin() * decay(k)
+                })
+                .sum();
+            (force / (2.0 * nu) * y * (l - y) - series, force * self.height * self.height / (8.0 * nu))
+        }
+    }
+
+    /// The channel of a scene: its first container's height, its body force and lid.
+    pub fn of(scene: &Scene) -> Result<Channel, String> {
+        let c = scene.container.first().ok_or("the scene has no container")?;
+        let lid = c.lid_velocity.as_ref().map_or(0.0, |v| v[0]);
+        let force = scene.gravity.as_ref().map_or(0.0, |g| g[0]);
+        Ok(Channel { couette: lid != 0.0, height: c.max[1] - c.min[1], spacing: scene.spacing, nu: scene.kinematic_viscosity, force, lid })
     }
 }
 
 /// Channel flows: RMS of `u − u_exact` over the particles, over the velocity scale.
 fn channel_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    let channel = Channel::of(scene)?;
+    let bottom = scene.container[0].min[1];
     let x = field(sim, Field::Positions);
     let v = field(sim, Field::Velocities);
-    let c = &scene.container[0];
-    let (bottom, height) = (c.min[1], c.max[1] - c.min[1]);
-    let lid = c.lid_velocity.as_ref().map_or(0.0, |v| v[0]);
-    let force = scene.gravity.as_ref().map_or(0.0, |g| g[0]);
-    let couette = lid != 0.0;
     let mut sum = 0.0;
     let mut scale = 1.0;
     for (x, v) in x.iter().zip(&v) {
-        let (u, s) = channel_exact(couette, height, scene.spacing, x[1] - bottom, sim.time(), scene.kinematic_viscosity, force, lid);
+        let (u, s) = channel.velocity(x[1] - bottom, sim.time());
         sum += (v[0] - u).powi(2);
         scale = s;
     }

@@ -3,7 +3,7 @@
 
 mod common;
 use splashdown::core::{SimulationBuilder, Vector};
-use splashdown::study::{self, channel_exact, Mode};
+use splashdown::study::{self, Channel, Mode};
 use splashdown::{Field, SceneSimulation};
 use std::f64::consts::PI;
 
@@ -100,7 +100,8 @@ fn channel_series_matches_the_tabulated_solution() {
         let y: f64 = cells[1].parse::<f64>().unwrap() * 1e-3;
         for (t, cell) in times.iter().zip(&cells[2..]) {
             let t = if t.is_finite() { *t } else { 1e3 };
-            let (u, _) = channel_exact(couette, 1e-3, 0.0, y, t, 1e-6, 1e-4, 1.25e-5);
+            let channel = Channel { couette, height: 1e-3, spacing: 0.0, nu: 1e-6, force: 1e-4, lid: 1.25e-5 };
+            let (u, _) = channel.velocity(y, t);
             let table: f64 = cell.parse().unwrap();
             assert!((u / 1e-5 - table).abs() < 1e-4, "{} y/L = {} t = {t}: {} vs {table}", cells[0], cells[1], u / 1e-5);
             checked += 1;
@@ -111,16 +112,14 @@ fn channel_series_matches_the_tabulated_solution() {
 
 /// Poiseuille and Couette channels against the exact transients at the tabulated times,
 /// walls half a spacing beyond the fluid region's faces (the convention of
-/// `study::channel_exact`). The study's target is a 2% RMS error of the profile (relative
+/// `study::Channel`). The study's target is a 2% RMS error of the profile (relative
 /// to the peak speed); at 20 particles across the channel it is near 0.5% here.
 #[test]
 fn channels_follow_the_exact_transients() {
     for name in ["poiseuille_2d", "couette_2d"] {
         let scene = common::scene(name);
         let mut sim = SceneSimulation::new(&scene).unwrap();
-        let c = &scene.container[0];
-        let lid = c.lid_velocity.as_ref().map_or(0.0, |v| v[0]);
-        let force = scene.gravity.as_ref().unwrap()[0];
+        let channel = Channel::of(&scene).unwrap();
         for t in [0.0225, 0.045, 0.1125, 0.225] {
             while sim.time() < t {
                 sim.step().unwrap();
@@ -129,7 +128,7 @@ fn channels_follow_the_exact_transients() {
             let mut sum = 0.0;
             let mut scale = 1.0;
             for (p, u) in x.chunks(2).zip(v.chunks(2)) {
-                let (exact, s) = channel_exact(lid != 0.0, 1e-3, scene.spacing, p[1], sim.time(), scene.kinematic_viscosity, force, lid);
+                let (exact, s) = channel.velocity(p[1], sim.time());
                 sum += (u[0] - exact).powi(2);
                 scale = s;
             }
@@ -161,9 +160,10 @@ fn quick_study() {
     std::fs::remove_file(&path).ok();
     for scene in ["hydrostatic_2d", "poiseuille_2d"] {
         for (setting, boundary, precision) in study::configurations(true) {
-            // Known defect: PCISPH with the volume-corrected single layer under-resolves the
-            // wall shear in the channel (its mean velocity runs 30% ahead of the exact one by
-            // t = 0.24 s at 20 particles across), so its error does not fall yet.
+            // Known defect (README, known gaps): PCISPH in the channel corrects the lattice's
+            // own rest-density offset as compression, and its pressure forces, 40 times the
+            // driving force, overtake the wall shear from 20 particles across (with the
+            // single layer first: its mean velocity is 30% ahead by t = 0.24 s).
             if scene == "poiseuille_2d" && setting.solver == "pcisph" && boundary == "single" {
                 continue;
             }

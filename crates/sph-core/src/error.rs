@@ -56,6 +56,33 @@ pub enum SphError {
         /// The limit.
         limit: f64,
     },
+    /// The blow-up guard: a fluid particle left the domain (the containers' walls plus two
+    /// support radii; open tops and periodic axes are unbounded), i.e. it leaked through a
+    /// wall or was flung out by a blown-up state.
+    #[error("fluid particle {particle} left the domain at step {step}: position {position:?}")]
+    Escaped {
+        /// Step index at which it was detected.
+        step: u64,
+        /// Particle id (stable across reordering).
+        particle: u32,
+        /// Its position.
+        position: Vec<f64>,
+    },
+    /// The step size came out zero, negative or non-finite (a non-finite or huge speed or
+    /// acceleration): the run stops instead of integrating with it.
+    #[error("step size {dt} at step {step} is not finite and positive (CFL bound {cfl}, viscous bound {viscous}, force bound {force})")]
+    TimeStep {
+        /// Step index.
+        step: u64,
+        /// The step size.
+        dt: f64,
+        /// The CFL bound (30).
+        cfl: f64,
+        /// The viscous bound (31).
+        viscous: f64,
+        /// The PCISPH force bound.
+        force: f64,
+    },
     /// Particle counts exceed the index type.
     #[error("{count} particles exceed the supported maximum of {max}")]
     TooManyParticles {

@@ -444,8 +444,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         densities(&self.nb, &self.kernel, self.fluid.mass, &self.boundary.masses, &mut self.fluid.densities);
     }
 
-    /// Advances one step. Stops with [`SphError::NonFinite`] or [`SphError::DensityLimit`]
-    /// if the state blows up.
+    /// Advances one step. Stops with [`SphError::NonFinite`], [`SphError::DensityLimit`],
+    /// [`SphError::Escaped`] or [`SphError::TimeStep`] if the state blows up.
     pub fn step(&mut self) -> Result<&StepStats, SphError> {
         self.refresh();
         let rho0 = self.params.rest_density;
@@ -470,6 +470,10 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
         let dt = bounds.dt;
+        if !(to_f64(dt).is_finite() && dt > T::zero()) {
+            let (cfl, viscous, force) = (to_f64(bounds.cfl), to_f64(bounds.viscous), to_f64(bounds.force));
+            return Err(SphError::TimeStep { step: self.steps, dt: to_f64(dt), cfl, viscous, force });
+        }
 
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
@@ -539,6 +543,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.check_finite()?;
         self.time += to_f64(dt);
         let (escaped, penetrating) = self.count_outside();
+        if escaped > 0 {
+            return Err(self.escape_error());
+        }
         let (ke, p, l) = self.momenta();
         self.stats = StepStats {
             step: self.steps,
@@ -707,6 +714,15 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let limit = to_f64(self.params.density_error_limit);
         let i = self.fluid.densities.iter().position(|r| error(r) > limit).unwrap_or(0);
         SphError::DensityLimit { step: self.steps, particle: self.fluid.ids[i], density_error: error(&self.fluid.densities[i]), limit }
+    }
+
+    /// The blow-up guard's error for the first fluid particle outside the domain.
+    fn escape_error(&self) -> SphError {
+        let domain = self.domain.expect("escapes imply a domain");
+        let outside = |x: &Vector<T, D>| (0..D).any(|a| x[a] < domain.0[a] || x[a] > domain.1[a]);
+        let i = self.fluid.positions.iter().position(outside).unwrap_or(0);
+        let position = self.fluid.positions[i].iter().map(|c| to_f64(*c)).collect();
+        SphError::Escaped { step: self.steps, particle: self.fluid.ids[i], position }
     }
 
     /// Fluid particles outside the domain, and behind a container wall.
