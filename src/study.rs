@@ -343,8 +343,13 @@ impl Channel {
     }
 }
 
-/// Channel flows: RMS of `u − u_exact` over the particles, over the velocity scale.
 fn channel_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+    channel_profile_error(sim, scene)
+}
+
+/// Channel flows: RMS of `u − u_exact` over the particles at the current time, over the
+/// velocity scale ([`Channel::velocity`], walls by the scene's convention).
+pub fn channel_profile_error(sim: &SceneSimulation, scene: &Scene) -> Result<f64, String> {
     let channel = Channel::of(scene)?;
     let bottom = scene.container[0].min[1];
     let x = field(sim, Field::Positions);

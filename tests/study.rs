@@ -119,20 +119,11 @@ fn channels_follow_the_exact_transients() {
     for name in ["poiseuille_2d", "couette_2d"] {
         let scene = common::scene(name);
         let mut sim = SceneSimulation::new(&scene).unwrap();
-        let channel = Channel::of(&scene).unwrap();
         for t in [0.0225, 0.045, 0.1125, 0.225] {
             while sim.time() < t {
                 sim.step().unwrap();
             }
-            let (x, v) = (sim.field(Field::Positions), sim.field(Field::Velocities));
-            let mut sum = 0.0;
-            let mut scale = 1.0;
-            for (p, u) in x.chunks(2).zip(v.chunks(2)) {
-                let (exact, s) = channel.velocity(p[1], sim.time());
-                sum += (u[0] - exact).powi(2);
-                scale = s;
-            }
-            let l2 = (sum / (x.len() / 2) as f64).sqrt() / scale;
+            let l2 = study::channel_profile_error(&sim, &scene).unwrap();
             println!("{name} t = {t}: L2 {:.3}%", 100.0 * l2);
             assert!(l2 < 0.02, "{name} at t = {t}: L2 error {l2}");
         }

@@ -719,8 +719,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// The blow-up guard's error for the first fluid particle outside the domain.
     fn escape_error(&self) -> SphError {
         let domain = self.domain.expect("escapes imply a domain");
-        let outside = |x: &Vector<T, D>| (0..D).any(|a| x[a] < domain.0[a] || x[a] > domain.1[a]);
-        let i = self.fluid.positions.iter().position(outside).unwrap_or(0);
+        let i = self.fluid.positions.iter().position(|x| !in_box(x, &domain)).unwrap_or(0);
         let position = self.fluid.positions[i].iter().map(|c| to_f64(*c)).collect();
         SphError::Escaped { step: self.steps, particle: self.fluid.ids[i], position }
     }
@@ -730,14 +729,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         if self.walls.is_empty() {
             return (0, 0);
         }
-        let inside = |x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)| (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a]);
         let domain = self.domain.expect("walls imply a domain");
         self.fluid
             .positions
             .par_iter()
             .map(|x| {
-                let escaped = !inside(x, &domain);
-                let behind = !self.walls.iter().any(|w| inside(x, w));
+                let escaped = !in_box(x, &domain);
+                let behind = !self.walls.iter().any(|w| in_box(x, w));
                 (escaped as usize, (behind && !escaped) as usize)
             })
             .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
@@ -829,6 +827,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         });
         out
     }
+}
+
+/// True if `x` lies in the box `[lo, hi]` (faces included).
+fn in_box<T: Real, const D: usize>(x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)) -> bool {
+    (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a])
 }
 
 /// The direction of particle shifting, `−Σ_j (m/ρ_j) ∇W_ij − Σ_b V_b ∇W_ib`: down the gradient
