@@ -78,6 +78,14 @@ fn unknown_keys_and_wrong_types_are_rejected() {
     assert!(err.contains("fps"), "{err}");
     let err = build_err("dimension = 2\nspacing = [");
     assert!(err.contains("test.toml"), "{err}");
+    // JSON scenes: malformed (the position is named), an unknown key, a wrong type.
+    let json = |text: &str| Scene::from_json_str(text, "scene.json").unwrap_err().to_string();
+    let err = json("{\"dimension\": 2,\n \"spacing\": }");
+    assert!(err.contains("scene.json") && err.contains("line 2"), "{err}");
+    let err = json(r#"{"dimension": 2, "spacing": 0.02, "sound_sped": 20}"#);
+    assert!(err.contains("sound_sped"), "{err}");
+    let err = json(r#"{"dimension": "two", "spacing": 0.02}"#);
+    assert!(err.contains("dimension") || err.contains("invalid type"), "{err}");
 }
 
 #[test]
@@ -124,6 +132,10 @@ fn cli_reports_errors_in_one_line() {
     assert_ne!(code, 0);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.starts_with("error:") && err.contains("spacing") && err.contains("bad.toml"), "{err}");
+    // A refused scene leaves no log behind: the file is created only once the scene built.
+    let log = dir.join("bad.mcap");
+    let (code, _, _) = cli(&["run", bad.to_str().unwrap(), "--out", log.to_str().unwrap()]);
+    assert!(code != 0 && !log.exists(), "a refused run wrote {}", log.display());
 
     let (code, _, err) = cli(&["run", dir.join("missing.toml").to_str().unwrap()]);
     assert_ne!(code, 0);
@@ -198,6 +210,18 @@ fn bad_bodies_are_named() {
     let carved = overlap + "carve = true\n";
     let c = Scene::from_toml_str(&carved, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap();
     assert!(c.fluid().fluid().len() < 100);
+    // A body outside the domain (the tank's wall box plus two support radii, 0.08 m here):
+    // beside the tank, above its lid, and a plate reaching through its floor.
+    for body in [
+        "shape = \"ball\"\nradius = 0.05\nposition = [1.0, 0.2]",
+        "shape = \"ball\"\nradius = 0.05\nposition = [0.3, 0.7]",
+        "shape = \"cuboid\"\nhalf_extents = [0.02, 0.3]\nposition = [0.3, 0.1]",
+    ] {
+        let text = format!("{GOOD}\n[[body]]\nname = \"stray\"\n{body}\n");
+        let err = Scene::from_toml_str(&text, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap_err().to_string();
+        println!("{body:?} -> {err}");
+        assert!(err.contains("body `stray`") && err.contains("outside the domain"), "{err}");
+    }
     // The plain builder refuses scenes with bodies instead of silently dropping them.
     let err = Scene::from_toml_str(&carved, "t.toml").unwrap().build::<f64, 2>().unwrap_err().to_string();
     assert!(err.contains("body"), "{err}");

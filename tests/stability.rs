@@ -52,20 +52,29 @@ fn default_guard_catches_a_head_on_collision() {
 }
 
 // ---------------------------------------------------------------------------------------
-// The stress suite (WCSPH). Every case: no NaN or Inf (the guard would stop the run), no
-// particle leaving the domain (the escape guard stops it), no fluid particle more than half
-// a spacing inside a body, the step size within the CFL and viscous bounds (30), (31) at
-// every step, the density error within the water-hammer bound, speeds below the sound
-// speed, and, where no body puts energy in, the fluid's energy (kinetic + potential) never
-// above its start. `SPLASHDOWN_STRESS=long` runs each case ten times longer (the README's
-// stress table).
+// The stress suite, WCSPH and PCISPH. Every case: no NaN or Inf (the guard would stop the
+// run), no particle leaving the domain (the escape guard stops it), no fluid particle behind
+// a container wall or more than half a spacing inside a body, the step size within the CFL
+// and viscous bounds (30), (31) at every step, the density error within the solver's bound,
+// speeds below the sound speed, and, where no body puts energy in, the fluid's energy
+// (kinetic + potential) never above its start. `SPLASHDOWN_STRESS=long` runs each case ten
+// times longer (the README's stress table).
 //
-// Density bound: an impact at speed v raises the pressure by ρ0 c v (water hammer), i.e.
-// the density by v/c, and a rigid wall reflecting the pulse doubles it: 2 v_max / c; the
-// weight of a column H compresses it by g H / c², doubled when gravity is applied at once
-// (a suddenly applied load overshoots to twice its static deflection); and a lattice
+// WCSPH density bound: an impact at speed v raises the pressure by ρ0 c v (water hammer),
+// i.e. the density by v/c, and a rigid wall reflecting the pulse doubles it: 2 v_max / c;
+// the weight of a column H compresses it by g H / c², doubled when gravity is applied at
+// once (a suddenly applied load overshoots to twice its static deflection); and a lattice
 // starts up to 0.35% dense at the container's corners (the rest gap is computed for flat
 // walls). Bound: 2 v_max / c + 2 g H / c² + 0.5%.
+//
+// PCISPH density bound: the iteration drives the *linearised* predicted density below η
+// (`PcisphState::solve`); the density measured at the next step differs from it by the
+// second-order terms of a step's relative displacements, which the CFL bound (30) keeps
+// below C_cfl h. At rest that is nothing: bound 1.05 η (the 5% are the stop criterion's
+// tolerance against the measured value: 1.02 η is seen at η = 1%). Under an impact a
+// particle next to a wall or body moves up to 0.4 h towards it in a step, which the
+// linearisation misses by up to ½ W''(r) δ² per pair: 10-16% measured over the impact
+// cases; bound 20%, an empirical bound, not a derived one.
 
 /// What a stress run reached.
 #[derive(Debug, Default)]
@@ -75,17 +84,35 @@ struct Extremes {
     max_speed: f64,
     penetrating: usize,
     energy_rise: f64,
+    /// PCISPH steps whose iteration stopped at `max_iterations`.
+    capped_steps: u64,
 }
+
+/// Both solvers of the stress suite.
+const SOLVERS: [&str; 2] = ["wcsph", "pcisph"];
 
 fn long_mode() -> bool {
     std::env::var("SPLASHDOWN_STRESS").is_ok_and(|v| v == "long")
 }
 
-/// Runs `scene` for `time` (ten times longer in long mode), checking the time step against
-/// eqs. (30)-(31) before every step, and returns the extremes. `closed`: no body puts
-/// energy in, so the fluid's energy may not rise.
-fn stress(name: &str, text: &str, time: f64, closed: bool) -> Extremes {
-    let scene = splashdown::Scene::from_toml_str(text, name).unwrap();
+/// What a stress case does to the fluid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Load {
+    /// A column settling under gravity: no body puts energy in, no impact.
+    Rest,
+    /// Something falls or is thrown into fluid; no body puts energy in (fixed bodies only),
+    /// so the fluid's energy may not rise.
+    ClosedImpact,
+    /// Moving bodies exchange energy with the fluid.
+    Bodies,
+}
+
+/// Runs `text` with `solver` for `time` (ten times longer in long mode), checking the time
+/// step against eqs. (30)-(31) before every step, and returns the extremes.
+fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extremes {
+    let mut scene = splashdown::Scene::from_toml_str(text, name).unwrap();
+    scene.solver = solver.into();
+    let closed = load != Load::Bodies;
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     let end = if long_mode() { 10.0 * time } else { time };
     let dim = scene.dimension;
@@ -93,9 +120,18 @@ fn stress(name: &str, text: &str, time: f64, closed: bool) -> Extremes {
     let g = 9.81;
     let m = scene.rest_density * scene.spacing.powi(dim as i32);
     let nu_max = scene.viscosity * h * scene.sound_speed + 2.0 * (dim as f64 + 2.0) * scene.kinematic_viscosity;
+    let pcisph = scene.solver == "pcisph";
+    // Kinetic + potential + (WCSPH) internal energy: the equation of state p = c² (ρ − ρ0),
+    // zero below ρ0, stores e(ρ) = ∫ p/ρ² dρ = c² (ln(ρ/ρ0) + ρ0/ρ − 1) per unit mass, which
+    // the symmetric pressure force (28) exchanges with the kinetic energy. Without it, a
+    // lattice released from a slightly compressed start (corners, a column loaded at once)
+    // shows its elastic energy as a "rise" of up to 6e-4 of the start.
+    let (rho0, c2) = (scene.rest_density, scene.sound_speed * scene.sound_speed);
+    let internal = |r: f64| if r > rho0 { c2 * ((r / rho0).ln() + rho0 / r - 1.0) } else { 0.0 };
     let energy = |sim: &splashdown::SceneSimulation| {
         let x = sim.field(splashdown::Field::Positions);
-        sim.stats().kinetic_energy + m * g * x.chunks(dim).map(|p| p[dim - 1]).sum::<f64>()
+        let elastic = if pcisph { 0.0 } else { sim.field(splashdown::Field::Densities).iter().map(|&r| m * internal(r)).sum::<f64>() };
+        sim.stats().kinetic_energy + m * g * x.chunks(dim).map(|p| p[dim - 1]).sum::<f64>() + elastic
     };
     let e0 = energy(&sim);
     let mut out = Extremes::default();
@@ -107,15 +143,17 @@ fn stress(name: &str, text: &str, time: f64, closed: bool) -> Extremes {
             Ok(s) => s.clone(),
             Err(e) => panic!("{name}: {e}"),
         };
-        let cfl = scene.time_step.cfl * h / (scene.sound_speed + vmax);
+        // (30): the sound speed bounds WCSPH's step; PCISPH's only the flow's speed.
+        let cfl = if pcisph { scene.time_step.cfl * h / vmax.max(1e-300) } else { scene.time_step.cfl * h / (scene.sound_speed + vmax) };
         assert!(stats.dt > 0.0 && stats.dt.is_finite() && stats.dt <= cfl * (1.0 + 1e-9), "{name}: dt {} above the CFL bound {cfl}", stats.dt);
         if nu_max > 0.0 {
             let viscous = scene.time_step.viscous * h * h / nu_max;
             assert!(stats.dt <= viscous * (1.0 + 1e-9), "{name}: dt {} above the viscous bound {viscous}", stats.dt);
         }
         out.max_density_error = out.max_density_error.max(stats.max_density_error);
+        out.capped_steps += (pcisph && stats.iterations >= scene.pcisph.max_iterations) as u64;
         out.penetrating = out.penetrating.max(sim.bodies().iter().map(|b| b.penetrating).sum());
-        assert_eq!(stats.penetrating_particles, 0, "{name}: fluid behind a container wall");
+        assert_eq!(stats.penetrating_particles, 0, "{name}: fluid behind a container wall or more than d/2 inside a body");
         if closed && sim.steps().is_multiple_of(20) {
             out.energy_rise = out.energy_rise.max(energy(&sim) - e0);
         }
@@ -123,17 +161,23 @@ fn stress(name: &str, text: &str, time: f64, closed: bool) -> Extremes {
     out.steps = sim.steps();
     let rise = out.energy_rise / e0.abs().max(1e-300);
     println!(
-        "| {name} | {:.2}% | {:.2} m/s | 0 | {} | no | {} | {} |",
+        "| {name} | {} | {:.2}% | {:.2} m/s | 0 | {} | no | {} | {} | {} |",
+        scene.solver,
         100.0 * out.max_density_error,
         out.max_speed,
         out.penetrating,
         out.steps,
-        if closed { format!("{:+.2e}", rise) } else { "input".into() }
+        if closed { format!("{:+.2e}", rise) } else { "(body input)".into() },
+        out.capped_steps
     );
     assert_eq!(out.penetrating, 0, "{name}: fluid inside a body by more than d/2");
     let depth = scene.fluid.iter().map(|b| b.max[dim - 1]).fold(f64::MIN, f64::max) - scene.fluid.iter().map(|b| b.min[dim - 1]).fold(f64::MAX, f64::min);
     let c2 = scene.sound_speed * scene.sound_speed;
-    let bound = 2.0 * out.max_speed / scene.sound_speed + 2.0 * g * depth / c2 + 0.005;
+    let bound = match (pcisph, load) {
+        (false, _) => 2.0 * out.max_speed / scene.sound_speed + 2.0 * g * depth / c2 + 0.005,
+        (true, Load::Rest) => 1.05 * scene.pcisph.eta,
+        (true, _) => 0.20,
+    };
     assert!(out.max_density_error < bound, "{name}: density error {} above the water-hammer bound {bound}", out.max_density_error);
     assert!(out.max_speed < scene.sound_speed, "{name}: speed {} beyond the sound speed", out.max_speed);
     // Energy: the viscosities only dissipate; 1e-4 of the start allows the integrator's
@@ -157,23 +201,34 @@ fn tank(c: f64, extra: &str) -> String {
 fn stress_ball_dropped_from_ten_tank_heights() {
     let v = (2.0f64 * 9.81 * 3.6).sqrt();
     let ball = format!("[[body]]\nname = \"ball\"\nshape = \"ball\"\nradius = 0.04\nposition = [0.3, 0.3]\ndensity = 1000.0\nlinear_velocity = [0.0, -{v}]\n");
-    stress("ball from 10 H", &tank(10.0 * v, &ball), 0.1, false);
+    for solver in SOLVERS {
+        stress("ball from 10 H", &tank(10.0 * v, &ball), solver, 0.1, Load::Bodies);
+    }
 }
 
 /// Very heavy (density ratio 10) and very light (0.1) boxes: the heavy one sinks to the
 /// floor, the light one, held under at first, shoots up.
+///
+/// PCISPH runs the heavy box only. A light body is unstable under PCISPH's explicit
+/// coupling (the added-mass instability of staggered fluid-structure coupling: the fluid's
+/// incompressible response to the body's acceleration, fed back a step late, exceeds the
+/// body's own inertia; here the force changes sign and grows 8x per step from the 10th).
+/// WCSPH's compressible response at Δt ~ h/c stays stable. The README lists it as a gap.
 #[test]
 fn stress_heavy_and_light_bodies() {
-    let bodies = "[[body]]\nname = \"heavy\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.15, 0.2]\ndensity = 10000.0\n\
-                  [[body]]\nname = \"light\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.45, 0.07]\ndensity = 100.0\ncarve = true\n";
-    stress("heavy (10) and light (0.1) boxes", &tank(30.0, bodies), 0.4, false);
+    let heavy = "[[body]]\nname = \"heavy\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.15, 0.2]\ndensity = 10000.0\n";
+    let light = "[[body]]\nname = \"light\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.45, 0.07]\ndensity = 100.0\ncarve = true\n";
+    stress("heavy (10) and light (0.1) boxes", &tank(30.0, &format!("{heavy}{light}")), "wcsph", 0.4, Load::Bodies);
+    stress("heavy box (10)", &tank(30.0, heavy), "pcisph", 0.4, Load::Bodies);
 }
 
 /// A kinematic paddle spinning at 20 rad/s (tip speed 1.4 m/s) in the water.
 #[test]
 fn stress_fast_kinematic_stirrer() {
     let paddle = "[[body]]\nname = \"paddle\"\nkind = \"kinematic\"\nshape = \"cuboid\"\nhalf_extents = [0.07, 0.01]\nposition = [0.3, 0.08]\nangular_velocity = [20.0]\ncarve = true\n";
-    stress("stirrer at 20 rad/s", &tank(30.0, paddle), 0.3, false);
+    for solver in SOLVERS {
+        stress("stirrer at 20 rad/s", &tank(30.0, paddle), solver, 0.3, Load::Bodies);
+    }
 }
 
 /// Two boxes stacked on the floor under the water column: rapier's contact holds them while
@@ -182,7 +237,9 @@ fn stress_fast_kinematic_stirrer() {
 fn stress_stacked_bodies_under_water() {
     let stack = "[[body]]\nname = \"lower\"\nshape = \"cuboid\"\nhalf_extents = [0.05, 0.02]\nposition = [0.3, 0.025]\ndensity = 2500.0\ncarve = true\n\
                  [[body]]\nname = \"upper\"\nshape = \"cuboid\"\nhalf_extents = [0.05, 0.02]\nposition = [0.3, 0.075]\ndensity = 2500.0\ncarve = true\n";
-    stress("stacked boxes under water", &tank(20.0, stack), 0.4, false);
+    for solver in SOLVERS {
+        stress("stacked boxes under water", &tank(20.0, stack), solver, 0.4, Load::Bodies);
+    }
 }
 
 /// A water column falling on a one-particle-thick fixed plate (the shipped scene): a fixed
@@ -190,7 +247,9 @@ fn stress_stacked_bodies_under_water() {
 #[test]
 fn stress_thin_plate_under_a_column() {
     let text = std::fs::read_to_string(common::scene_path("thin_plate_2d")).unwrap();
-    stress("thin plate under a column", &text, 0.3, true);
+    for solver in SOLVERS {
+        stress("thin plate under a column", &text, solver, 0.3, Load::ClosedImpact);
+    }
 }
 
 /// Tank sizes and resolutions: the hydrostatic column at half and twice the size, at two
@@ -205,7 +264,9 @@ fn stress_tank_sizes_and_resolutions() {
              [[container]]\nmin = [0.0, 0.0]\nmax = [{size}, {}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [{size}, {size}]\n",
             1.6 * size
         );
-        stress(&format!("hydrostatic {size} m at d = {d}"), &text, 0.4, true);
+        for solver in SOLVERS {
+            stress(&format!("hydrostatic {size} m at d = {d}"), &text, solver, 0.4, Load::Rest);
+        }
     }
 }
 /// A long rest: the hydrostatic tank for 5,000 steps (50,000 in long mode): the kinetic
@@ -254,4 +315,128 @@ fn escape_guard_names_the_particle() {
         }
     }
     panic!("the particle never left the domain");
+}
+
+// Random scenes (proptest): a tank of random size and resolution, a random fluid block in
+// its corner (a dam break or a layer), random sound speed, viscosity, boundary model and
+// solver, and optionally one dynamic body (ball or rotated box) of random size, place and
+// density, carved out of the fluid where it overlaps. Ranges are the documented ones
+// (scenes/README.md) restricted to what a stress run can afford: 0.2-0.6 m tanks at 15-30
+// spacings across, c = 10-20 √(2 g H), α = 0.02-0.2, bodies 0.1-10 times the fluid's density
+// under WCSPH and 0.8-1.25 under PCISPH. PCISPH's explicit coupling has two known defects
+// outside that band: light bodies go unstable (see `stress_heavy_and_light_bodies`), and a
+// heavy body settling onto a wall pinches the fluid particles left in the gap: the
+// iteration hits its cap, and one such particle left at 83 m/s and launched an 8x heavy
+// ball upwards at 11 m/s (a random scene of this test, 0.2 m tank, d = 8 mm).
+// Every scene runs 0.3 s through `stress`, with all of its checks. CI runs a fixed seed (the
+// same scenes every time); `SPLASHDOWN_STRESS=long` draws new scenes, 64 of them.
+
+/// One random body: shape, size as a fraction of the tank width, place as fractions of the
+/// free space, density ratio and rotation.
+#[derive(Clone, Debug)]
+struct RandomBody {
+    ball: bool,
+    size: f64,
+    aspect: f64,
+    at: (f64, f64),
+    density_ratio: f64,
+    angle: f64,
+}
+
+fn random_scene_text(
+    width: f64,
+    across: usize,
+    block: (f64, f64),
+    c_factor: f64,
+    alpha: f64,
+    boundary: &str,
+    solver: &str,
+    body: &Option<RandomBody>,
+) -> String {
+    let height = 0.8 * width;
+    let d = width / across as f64;
+    let (bw, bh) = (block.0 * width, block.1 * height);
+    let c = c_factor * (2.0 * 9.81 * bh).sqrt();
+    let mut text = format!(
+        "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = {alpha}\nsolver = \"{solver}\"\nboundary = \"{boundary}\"\n\
+         [[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {height}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [{bw}, {bh}]\n"
+    );
+    if let Some(b) = body {
+        let r = b.size * width;
+        let reach = if b.ball { r } else { r * (1.0 + b.aspect * b.aspect).sqrt() };
+        // Keep the body's bounding circle two spacings off the walls.
+        let margin = reach + 2.0 * d;
+        let x = margin + b.at.0 * (width - 2.0 * margin);
+        let y = margin + b.at.1 * (height - 2.0 * margin);
+        let shape = if b.ball {
+            format!("shape = \"ball\"\nradius = {r}")
+        } else {
+            format!("shape = \"cuboid\"\nhalf_extents = [{r}, {}]\nrotation = [{}]", b.aspect * r, b.angle)
+        };
+        text += &format!(
+            "[[body]]\nname = \"random\"\n{shape}\nposition = [{x}, {y}]\ndensity = {}\ncarve = true\n",
+            1000.0 * b.density_ratio
+        );
+    }
+    text
+}
+
+fn random_body(min_ratio: f64, max_ratio: f64) -> impl proptest::strategy::Strategy<Value = Option<RandomBody>> {
+    use proptest::prelude::*;
+    proptest::option::of(
+        (any::<bool>(), 0.05f64..0.12, 0.3f64..1.0, (0.0f64..1.0, 0.0f64..1.0), min_ratio.ln()..max_ratio.ln(), 0.0f64..3.14)
+            .prop_map(|(ball, size, aspect, at, ln_ratio, angle)| RandomBody { ball, size, aspect, at, density_ratio: ln_ratio.exp(), angle }),
+    )
+}
+
+fn random_config() -> proptest::test_runner::Config {
+    let long = long_mode();
+    proptest::test_runner::Config {
+        cases: if long { 64 } else if std::env::var("HUNT").is_ok() { 40 } else { 8 },
+        rng_seed: if long || std::env::var("HUNT").is_ok() { proptest::test_runner::RngSeed::Random } else { proptest::test_runner::RngSeed::Fixed(20261215) },
+        failure_persistence: None,
+        // A failing scene is reported as drawn, with a few shrinking steps at most: each
+        // costs a stress run.
+        max_shrink_iters: 8,
+        ..Default::default()
+    }
+}
+
+fn random_case(width: f64, across: usize, block: (f64, f64), c_factor: f64, alpha: f64, boundary: &str, solver: &str, body: &Option<RandomBody>) {
+    let text = random_scene_text(width, across, block, c_factor, alpha, boundary, solver, body);
+    let load = if body.is_some() { Load::Bodies } else if block.0 < 0.999 { Load::ClosedImpact } else { Load::Rest };
+    let result = std::panic::catch_unwind(|| stress("random scene", &text, solver, 0.3, load));
+    if let Err(e) = result {
+        let why = e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+        panic!("random scene failed: {why}\n{text}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(random_config())]
+    #[test]
+    fn stress_random_scenes_wcsph(
+        width in 0.2f64..0.6,
+        across in 15usize..30,
+        block in (0.3f64..1.0, 0.2f64..0.6),
+        c_factor in 10.0f64..20.0,
+        alpha in 0.02f64..0.2,
+        boundary in proptest::sample::select(vec!["single", "single-uncorrected", "multi"]),
+        body in random_body(0.1, 10.0),
+    ) {
+        random_case(width, across, block, c_factor, alpha, boundary, "wcsph", &body);
+    }
+
+    #[test]
+    fn stress_random_scenes_pcisph(
+        width in 0.2f64..0.6,
+        across in 15usize..30,
+        block in (0.3f64..1.0, 0.2f64..0.6),
+        c_factor in 10.0f64..20.0,
+        alpha in 0.02f64..0.2,
+        boundary in proptest::sample::select(vec!["single", "single-uncorrected", "multi"]),
+        body in random_body(0.8, 1.25),
+    ) {
+        random_case(width, across, block, c_factor, alpha, boundary, "pcisph", &body);
+    }
 }

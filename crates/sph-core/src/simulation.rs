@@ -468,7 +468,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         if max_err > to_f64(self.params.density_error_limit) {
             return Err(self.density_limit_error());
         }
-        let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, &self.fluid.accelerations);
+        let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, self.boundary_speed(), &self.fluid.accelerations);
         let dt = bounds.dt;
         if !(to_f64(dt).is_finite() && dt > T::zero()) {
             let (cfl, viscous, force) = (to_f64(bounds.cfl), to_f64(bounds.viscous), to_f64(bounds.force));
@@ -716,6 +716,16 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         SphError::DensityLimit { step: self.steps, particle: self.fluid.ids[i], density_error: error(&self.fluid.densities[i]), limit }
     }
 
+    /// The largest boundary particle speed: moving sets' samples (only those sets are
+    /// visited) and sliding lids.
+    fn boundary_speed(&self) -> T {
+        let b = &self.boundary;
+        let lids = self.containers.iter().map(|c| c.lid_velocity.norm()).fold(T::zero(), T::max);
+        b.sets.iter().filter(|s| !s.is_static).fold(lids, |m, s| {
+            m.max(b.velocities[s.range.clone()].par_iter().map(|v| v.norm()).reduce(T::zero, T::max))
+        })
+    }
+
     /// The blow-up guard's error for the first fluid particle outside the domain.
     fn escape_error(&self) -> SphError {
         let domain = self.domain.expect("escapes imply a domain");
@@ -810,6 +820,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Container wall boxes (spanned by each container's first boundary layer).
     pub fn walls(&self) -> &[(Vector<T, D>, Vector<T, D>)] {
         &self.walls
+    }
+
+    /// The domain a fluid particle may not leave (the escape guard's box): the wall boxes'
+    /// hull grown by two support radii, unbounded above open tops and along periodic axes;
+    /// `None` without containers.
+    pub fn domain(&self) -> Option<&(Vector<T, D>, Vector<T, D>)> {
+        self.domain.as_ref()
     }
 
     /// Per-particle fluid-fluid pressure and viscous forces `m a_i` of the current state,

@@ -20,16 +20,23 @@ pub struct StepBounds<T: Real> {
 
 /// `Δt = min(Δt_cfl, Δt_ν, ...)` (eq. 32) from the current velocities and, for PCISPH, the
 /// accelerations of the previous step.
+///
+/// `max|v|` in (30) is the largest speed of a fluid particle or of a boundary particle
+/// (`boundary_speed`: moving bodies, sliding lids): a body moving into fluid at rest must
+/// not cross more than `C_cfl h` per step either. Without it, PCISPH, whose step is not
+/// bounded by the sound speed, let a body rising at 2.6 m/s move 0.6 d into the fluid in one
+/// step (61% density error and fluid inside the body in the stress suite).
 pub fn step_bounds<T: Real, const D: usize>(
     params: &SolverParams<T, D>,
     visc: &Viscosity<T>,
     velocities: &[Vector<T, D>],
+    boundary_speed: T,
     accelerations: &[Vector<T, D>],
 ) -> StepBounds<T> {
     use rayon::prelude::*;
     let h = params.h();
     let inf = T::max_value().unwrap_or_else(|| crate::real(1e30));
-    let vmax = velocities.par_iter().map(|v| v.norm()).reduce(T::zero, T::max);
+    let vmax = velocities.par_iter().map(|v| v.norm()).reduce(T::zero, T::max).max(boundary_speed);
     let nu = visc.max_kinematic();
     let viscous = if nu > T::zero() { params.viscous_cfl * h * h / nu } else { inf };
     let (cfl, force) = match params.solver {

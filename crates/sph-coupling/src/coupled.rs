@@ -166,6 +166,24 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             owner[sim.boundary().sets[b.set].range.clone()].fill(k as u32);
         }
         let mut sim = sim;
+        if let Some((lo, hi)) = sim.domain() {
+            for b in &bodies {
+                let range = sim.boundary().sets[b.set].range.clone();
+                let outside = |x: &&Vector<T, D>| (0..D).any(|a| x[a] < lo[a] || x[a] > hi[a]);
+                if let Some(x) = sim.boundary().positions[range].iter().find(outside) {
+                    let fmt = |v: &Vector<T, D>| format!("[{}]", v.iter().map(|c| format!("{:.4}", to_f64(*c))).collect::<Vec<_>>().join(", "));
+                    return Err(CouplingError::Body {
+                        body: b.name.clone(),
+                        reason: format!(
+                            "reaches outside the domain {}..{} (the containers' walls plus two support radii) at {}",
+                            fmt(lo),
+                            fmt(hi),
+                            fmt(x)
+                        ),
+                    });
+                }
+            }
+        }
         for b in &bodies {
             let sd = |x: &Vector<T, D>| world.signed_distance(b.handle, &x.map(to_f64));
             if b.carve {
