@@ -343,49 +343,58 @@ struct RandomBody {
     angle: f64,
 }
 
-fn random_scene_text(
+/// One random scene: tank width (m), spacings across it, fluid block as fractions of the
+/// tank, sound speed as a multiple of √(2 g H), α, boundary model and body.
+#[derive(Clone, Debug)]
+struct RandomScene {
     width: f64,
     across: usize,
     block: (f64, f64),
     c_factor: f64,
     alpha: f64,
-    boundary: &str,
-    solver: &str,
-    body: &Option<RandomBody>,
-) -> String {
-    let height = 0.8 * width;
-    let d = width / across as f64;
-    let (bw, bh) = (block.0 * width, block.1 * height);
-    let c = c_factor * (2.0 * 9.81 * bh).sqrt();
-    let mut text = format!(
-        "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = {alpha}\nsolver = \"{solver}\"\nboundary = \"{boundary}\"\n\
-         [[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {height}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [{bw}, {bh}]\n"
-    );
-    if let Some(b) = body {
-        let r = b.size * width;
-        let reach = if b.ball { r } else { r * (1.0 + b.aspect * b.aspect).sqrt() };
-        // Keep the body's bounding circle two spacings off the walls.
-        let margin = reach + 2.0 * d;
-        let x = margin + b.at.0 * (width - 2.0 * margin);
-        let y = margin + b.at.1 * (height - 2.0 * margin);
-        let shape = if b.ball {
-            format!("shape = \"ball\"\nradius = {r}")
-        } else {
-            format!("shape = \"cuboid\"\nhalf_extents = [{r}, {}]\nrotation = [{}]", b.aspect * r, b.angle)
-        };
-        text += &format!(
-            "[[body]]\nname = \"random\"\n{shape}\nposition = [{x}, {y}]\ndensity = {}\ncarve = true\n",
-            1000.0 * b.density_ratio
-        );
-    }
-    text
+    boundary: &'static str,
+    body: Option<RandomBody>,
 }
 
-fn random_body(min_ratio: f64, max_ratio: f64) -> impl proptest::strategy::Strategy<Value = Option<RandomBody>> {
+impl RandomScene {
+    fn text(&self, solver: &str) -> String {
+        let RandomScene { width, across, block, c_factor, alpha, boundary, ref body } = *self;
+        let height = 0.8 * width;
+        let d = width / across as f64;
+        let (bw, bh) = (block.0 * width, block.1 * height);
+        let c = c_factor * (2.0 * 9.81 * bh).sqrt();
+        let mut text = format!(
+            "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = {alpha}\nsolver = \"{solver}\"\nboundary = \"{boundary}\"\n\
+             [[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {height}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [{bw}, {bh}]\n"
+        );
+        if let Some(b) = body {
+            let r = b.size * width;
+            let reach = if b.ball { r } else { r * (1.0 + b.aspect * b.aspect).sqrt() };
+            // Keep the body's bounding circle two spacings off the walls.
+            let margin = reach + 2.0 * d;
+            let x = margin + b.at.0 * (width - 2.0 * margin);
+            let y = margin + b.at.1 * (height - 2.0 * margin);
+            let shape = if b.ball {
+                format!("shape = \"ball\"\nradius = {r}")
+            } else {
+                format!("shape = \"cuboid\"\nhalf_extents = [{r}, {}]\nrotation = [{}]", b.aspect * r, b.angle)
+            };
+            text += &format!("[[body]]\nname = \"random\"\n{shape}\nposition = [{x}, {y}]\ndensity = {}\ncarve = true\n", 1000.0 * b.density_ratio);
+        }
+        text
+    }
+}
+
+/// Random scenes with bodies `min_ratio..max_ratio` times the fluid's density.
+fn random_scene(min_ratio: f64, max_ratio: f64) -> impl proptest::strategy::Strategy<Value = RandomScene> {
     use proptest::prelude::*;
-    proptest::option::of(
-        (any::<bool>(), 0.05f64..0.12, 0.3f64..1.0, (0.0f64..1.0, 0.0f64..1.0), min_ratio.ln()..max_ratio.ln(), 0.0f64..3.14)
+    let body = proptest::option::of(
+        (any::<bool>(), 0.05f64..0.12, 0.3f64..1.0, (0.0f64..1.0, 0.0f64..1.0), min_ratio.ln()..max_ratio.ln(), 0.0f64..std::f64::consts::PI)
             .prop_map(|(ball, size, aspect, at, ln_ratio, angle)| RandomBody { ball, size, aspect, at, density_ratio: ln_ratio.exp(), angle }),
+    );
+    let boundary = proptest::sample::select(vec!["single", "single-uncorrected", "multi"]);
+    (0.2f64..0.6, 15usize..30, (0.3f64..1.0, 0.2f64..0.6), 10.0f64..20.0, 0.02f64..0.2, boundary, body).prop_map(
+        |(width, across, block, c_factor, alpha, boundary, body)| RandomScene { width, across, block, c_factor, alpha, boundary, body },
     )
 }
 
@@ -402,9 +411,9 @@ fn random_config() -> proptest::test_runner::Config {
     }
 }
 
-fn random_case(width: f64, across: usize, block: (f64, f64), c_factor: f64, alpha: f64, boundary: &str, solver: &str, body: &Option<RandomBody>) {
-    let text = random_scene_text(width, across, block, c_factor, alpha, boundary, solver, body);
-    let load = if body.is_some() { Load::Bodies } else if block.0 < 0.999 { Load::ClosedImpact } else { Load::Rest };
+fn random_case(scene: &RandomScene, solver: &str) {
+    let text = scene.text(solver);
+    let load = if scene.body.is_some() { Load::Bodies } else if scene.block.0 < 0.999 { Load::ClosedImpact } else { Load::Rest };
     let result = std::panic::catch_unwind(|| stress("random scene", &text, solver, 0.3, load));
     if let Err(e) = result {
         let why = e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
@@ -415,28 +424,12 @@ fn random_case(width: f64, across: usize, block: (f64, f64), c_factor: f64, alph
 proptest::proptest! {
     #![proptest_config(random_config())]
     #[test]
-    fn stress_random_scenes_wcsph(
-        width in 0.2f64..0.6,
-        across in 15usize..30,
-        block in (0.3f64..1.0, 0.2f64..0.6),
-        c_factor in 10.0f64..20.0,
-        alpha in 0.02f64..0.2,
-        boundary in proptest::sample::select(vec!["single", "single-uncorrected", "multi"]),
-        body in random_body(0.1, 10.0),
-    ) {
-        random_case(width, across, block, c_factor, alpha, boundary, "wcsph", &body);
+    fn stress_random_scenes_wcsph(scene in random_scene(0.1, 10.0)) {
+        random_case(&scene, "wcsph");
     }
 
     #[test]
-    fn stress_random_scenes_pcisph(
-        width in 0.2f64..0.6,
-        across in 15usize..30,
-        block in (0.3f64..1.0, 0.2f64..0.6),
-        c_factor in 10.0f64..20.0,
-        alpha in 0.02f64..0.2,
-        boundary in proptest::sample::select(vec!["single", "single-uncorrected", "multi"]),
-        body in random_body(0.8, 1.25),
-    ) {
-        random_case(width, across, block, c_factor, alpha, boundary, "pcisph", &body);
+    fn stress_random_scenes_pcisph(scene in random_scene(0.8, 1.25)) {
+        random_case(&scene, "pcisph");
     }
 }
