@@ -119,6 +119,7 @@ trait Erased: Send {
     fn names(&self) -> (&'static str, &'static str);
     fn ids(&self) -> Vec<u32>;
     fn field(&self, field: Field) -> Vec<f64>;
+    fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>);
     fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError>;
     fn bodies(&self) -> Vec<BodyReport>;
     fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String>;
@@ -175,6 +176,11 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
             Field::Densities => scalars(&f.densities),
             Field::Pressures => scalars(&f.pressures),
         }
+    }
+    fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>) {
+        let b = self.0.simulation().boundary();
+        let flat = |v: &[Vector<T, D>]| v.iter().flat_map(|x| x.iter().map(|&c| to_f64(c))).collect();
+        (flat(&b.positions), flat(&b.forces))
     }
     fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
         let sim = self.0.simulation_mut();
@@ -407,6 +413,14 @@ impl SceneSimulation {
     /// A fluid field, flattened: `fluid_len` rows (of `dimension` values for vectors).
     pub fn field(&self, field: Field) -> Vec<f64> {
         self.inner.field(field)
+    }
+
+    /// Boundary particles' positions and the fluid's reaction forces on them (eq. 24; zero
+    /// on inactive particles), flattened in rows of `dimension`, in boundary storage order
+    /// (containers first, then bodies; fixed for the run). Summed over a wall they give the
+    /// load the fluid puts on it.
+    pub fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>) {
+        self.inner.boundary_loads()
     }
 
     /// Replaces positions or velocities (rows in id order); refused unless every value is

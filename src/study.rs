@@ -112,7 +112,7 @@ fn no_probe(_: &SceneSimulation, _: &Scene) -> f64 {
 }
 
 const CASES: [Case; 6] = [
-    Case { scene: "hydrostatic_2d", quick: &[6, 12], full: &[10, 20, 40], reference_length: 0.5, quick_time: 0.5, full_time: 1.0, walls: true, metric: "pressure profile MAE / (rho0 g H)", probe_times: no_probes, probe: no_probe, score: hydrostatic_error },
+    Case { scene: "hydrostatic_2d", quick: &[6, 12], full: &[10, 20, 40], reference_length: 0.5, quick_time: 0.5, full_time: 1.0, walls: true, metric: "mean floor pressure error / (rho0 g H)", probe_times: floor_pressure_times, probe: floor_pressure, score: hydrostatic_error },
     Case { scene: "poiseuille_2d", quick: &[10, 20], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / u_max", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
@@ -272,22 +272,43 @@ fn field(sim: &SceneSimulation, f: Field) -> Vec<[f64; 2]> {
     sim.field(f).chunks(2).map(|c| [c[0], c[1]]).collect()
 }
 
-/// Hydrostatic tank: mean |p − ρ0 g (H − y)| over particles more than two spacings below
-/// the surface, over `ρ0 g H`. The surface `H` is the top particle row plus `d/2`.
-fn hydrostatic_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
-    let x = field(sim, Field::Positions);
-    let p = sim.field(Field::Pressures);
-    let d = scene.spacing;
-    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
-    let rho0 = scene.rest_density;
-    let h = x.iter().map(|x| x[1]).fold(f64::MIN, f64::max) + 0.5 * d;
-    let bottom = scene.fluid[0].min[1];
-    let depth = h - bottom;
-    let deep: Vec<f64> = x.iter().zip(&p).filter(|(x, _)| x[1] < h - 2.0 * d).map(|(x, p)| (p - rho0 * g * (h - x[1])).abs()).collect();
-    if deep.is_empty() {
-        return Err("no particle below the surface layer".into());
+/// Hydrostatic tank: the pressure on the floor's central half (the reactions (24) of the
+/// floor's boundary particles there over the strip's width; all layers below the fluid
+/// count, for multi-layer floors), sampled 40 times over the last 40% of the run.
+fn floor_pressure_times(scene: &Scene) -> Vec<f64> {
+    let end = scene.run.end_time.unwrap_or(1.0);
+    (1..=40).map(|k| end * (0.6 + 0.01 * k as f64)).collect()
+}
+
+fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
+    let (x, f) = sim.boundary_loads();
+    let block = &scene.fluid[0];
+    let (lo, hi) = (block.min[0], block.max[0]);
+    let (a, b) = (lo + 0.25 * (hi - lo), hi - 0.25 * (hi - lo));
+    let (mut load, mut top_row, mut top_y) = (0.0, 0usize, f64::MIN);
+    for (x, f) in x.chunks(2).zip(f.chunks(2)).filter(|(x, _)| x[1] < block.min[1] && x[0] >= a && x[0] < b) {
+        load -= f[1];
+        if x[1] > top_y + 1e-9 {
+            (top_y, top_row) = (x[1], 0);
+        }
+        top_row += (x[1] > top_y - 1e-9) as usize;
     }
-    Ok(deep.iter().sum::<f64>() / deep.len() as f64 / (rho0 * g * depth))
+    load / (top_row as f64 * scene.spacing * scene.wall_spacing)
+}
+
+/// The mean floor pressure over the samples against `ρ0 g H`, `H` the fluid block's height
+/// (the column's weight per width is `ρ0 g H`): time-averaging removes the acoustic
+/// oscillation of the column (period 4 H / c = 64 ms), which the central half keeps the
+/// corners out of.
+fn hydrostatic_error(_: &SceneSimulation, scene: &Scene, samples: &[f64]) -> Result<f64, String> {
+    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
+    let block = &scene.fluid[0];
+    let expected = scene.rest_density * g * (block.max[1] - block.min[1]);
+    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+    if !mean.is_finite() {
+        return Err("no floor particle under the column".into());
+    }
+    Ok((mean - expected).abs() / expected)
 }
 
 /// A channel flow of Morris et al. (1997) between walls `height` apart: Poiseuille under a

@@ -2,7 +2,7 @@
 //! terms of eq. (15) in its predicted density.
 //!
 //! Each iteration predicts `v*_i = v_i + Δt (a_i^np + a_i^p)` and the density at
-//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ0)` (clamped at `−p_b`, zero without a
+//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ_lattice)` (clamped at `−p_b`, zero without a
 //! background pressure, for free surfaces; see [`crate::wcsph::EquationOfState`]), and
 //! recomputes the pressure accelerations (28) + (16) with `P_i = (p_i + p_b)/ρ0²`.
 //!
@@ -23,7 +23,7 @@ use rayon::prelude::*;
 pub struct PcisphState<T: Real, const D: usize> {
     pressure_acc: Vec<Vector<T, D>>,
     predicted_v: Vec<Vector<T, D>>,
-    /// `ρ*_i − ρ0` per particle of the last iteration.
+    /// `ρ*_i − ρ_target` per particle of the last iteration.
     density_error: Vec<T>,
 }
 
@@ -45,6 +45,22 @@ pub fn prototype_sum<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) 
         sum_sq += g.norm_squared();
     }
     sum.norm_squared() + sum_sq
+}
+
+/// `d^D Σ_j W(x_j)` over a full lattice of spacing `d` (the particle itself included): the
+/// density of a filled lattice of particles of mass `ρ0 d^D` is `ρ0` times this, `1.0008`
+/// for the cubic spline at `h = d` in 2D. PCISPH drives densities to that lattice density,
+/// not to `ρ0` itself: an iteration aiming at `ρ0` reads the offset as a compression and,
+/// with `δ ∝ 1/Δt²`, turns it into a pressure (0.1-0.2 Pa in the Morris channels, 40x
+/// their driving force) that no particle motion can relieve in a confined flow.
+pub fn lattice_density_ratio<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) -> T {
+    let reach = (crate::to_f64(kernel.support() / d).ceil()) as i64;
+    let mut sum = T::zero();
+    crate::grid::for_each_coord([-reach; D], [reach; D], |c| {
+        let r = Vector::<T, D>::from_fn(|a, _| d * real::<T>(c[a] as f64));
+        sum += kernel.w(&r);
+    });
+    sum * d.powi(D as i32)
 }
 
 /// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² S)`, `S` from [`prototype_sum`].
@@ -77,8 +93,11 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub boundary_masses: &'a [T],
     /// Fluid particle mass.
     pub mass: T,
-    /// Rest density.
+    /// Rest density `ρ0`: the stop criterion `max (ρ*_i/ρ0 − 1) < η` measures against it.
     pub rest_density: T,
+    /// The density the pressure correction drives to: the full lattice's, `ρ0` times
+    /// [`lattice_density_ratio`].
+    pub target_density: T,
     /// Step.
     pub dt: T,
     /// The factor from [`delta`].
@@ -145,9 +164,10 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
                 for (b, _, g) in nbr.boundary.iter() {
                     div += pb.boundary_masses[b] * (vi - pb.boundary_velocities[b]).dot(g);
                 }
-                pb.densities[i] + pb.dt * div - pb.rest_density
+                pb.densities[i] + pb.dt * div - pb.target_density
             });
-            max_err = self.density_error.par_iter().map(|e| e.max(T::zero())).reduce(T::zero, T::max) / pb.rest_density;
+            let offset = pb.target_density - pb.rest_density;
+            max_err = self.density_error.par_iter().map(|e| (*e + offset).max(T::zero())).reduce(T::zero, T::max) / pb.rest_density;
             pressures
                 .par_iter_mut()
                 .zip(p_over_rho2.par_iter_mut())

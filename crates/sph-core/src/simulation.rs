@@ -347,6 +347,8 @@ pub struct Simulation<T: Real, const D: usize> {
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T, D>,
     pcisph_prototype: T,
+    /// PCISPH's target density, the full lattice's ([`pcisph::lattice_density_ratio`]).
+    pcisph_target: T,
     /// Neighbours of a particle inside a full lattice of spacing `d`.
     full_support: usize,
     /// Boundary sets moved since the last refresh.
@@ -390,6 +392,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let boundary_sets = boundary.sets.len();
         let boundary_static: Vec<bool> = boundary.sets.iter().map(|s| s.is_static).collect();
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
+        let pcisph_target = params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
         let full_support = lattice_neighbours(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
@@ -405,6 +408,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
             pcisph_prototype,
+            pcisph_target,
             full_support,
             // Moving sets start "moved" so the first refresh records their contacts.
             moved_sets: (0..boundary_sets).filter(|&k| !boundary_static[k]).collect(),
@@ -502,6 +506,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     boundary_masses: &self.boundary.masses,
                     mass: self.fluid.mass,
                     rest_density: rho0,
+                    target_density: self.pcisph_target,
                     dt,
                     delta: pcisph::delta(self.pcisph_prototype, self.fluid.mass, rho0, dt),
                     eta: real(eta),

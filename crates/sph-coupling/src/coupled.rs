@@ -207,6 +207,10 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
 /// first boundary layer spans), so rapier sees the tank walls: a body's collider then
 /// rests where its surface meets the wall layer. Slabs are `10 d` thick; an open top has
 /// no lid slab, as it has no lid layer.
+///
+/// (Resting bodies on the fluid region's faces instead, `gap − d/2` off the wall layer,
+/// leaves room for a fluid particle pinched between the two layers: PCISPH then threw one
+/// at 9e4 m/s under a 10x heavy box.)
 fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(world: &mut W, lo: Point<D>, hi: Point<D>, d: f64, open_top: bool) {
     let t = 10.0 * d;
     for a in 0..D {
