@@ -297,9 +297,8 @@ fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
 }
 
 /// The mean floor pressure over the samples against `ρ0 g H`, `H` the fluid block's height
-/// (the column's weight per width is `ρ0 g H`): time-averaging removes the acoustic
-/// oscillation of the column (period 4 H / c = 64 ms), which the central half keeps the
-/// corners out of.
+/// (the column's weight per width is `ρ0 g H`). Time-averaging removes the column's
+/// acoustic oscillation (period 4 H / c = 64 ms); the central half keeps the corners out.
 fn hydrostatic_error(_: &SceneSimulation, scene: &Scene, samples: &[f64]) -> Result<f64, String> {
     let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
     let block = &scene.fluid[0];
