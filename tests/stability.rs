@@ -57,7 +57,7 @@ fn default_guard_catches_a_head_on_collision() {
 // a container wall or more than half a spacing inside a body, the step size within the CFL
 // and viscous bounds (30), (31) at every step, the density error within the solver's bound,
 // speeds below the sound speed, and, where no body puts energy in, the fluid's energy
-// (kinetic + potential) never above its start. `SPLASHDOWN_STRESS=long` runs each case ten
+// (kinetic + potential + WCSPH's internal energy) never above its start. `SPLASHDOWN_STRESS=long` runs each case ten
 // times longer (the README's stress table).
 //
 // WCSPH density bound: an impact at speed v raises the pressure by ρ0 c v (water hammer),
@@ -172,7 +172,6 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
     );
     assert_eq!(out.penetrating, 0, "{name}: fluid inside a body by more than d/2");
     let depth = scene.fluid.iter().map(|b| b.max[dim - 1]).fold(f64::MIN, f64::max) - scene.fluid.iter().map(|b| b.min[dim - 1]).fold(f64::MAX, f64::min);
-    let c2 = scene.sound_speed * scene.sound_speed;
     let bound = match (pcisph, load) {
         (false, _) => 2.0 * out.max_speed / scene.sound_speed + 2.0 * g * depth / c2 + 0.005,
         (true, Load::Rest) => 1.05 * scene.pcisph.eta,
