@@ -2,7 +2,7 @@
 //! `scenes/README.md`; unknown keys are rejected, and every error names the key.
 
 use serde::{Deserialize, Serialize};
-use sph_core::{BoundaryModel, Real, SimulationBuilder, SolverKind, SphError, Vector};
+use sph_core::{BoundaryModel, DensityNorm, Real, SimulationBuilder, SolverKind, SphError, Vector};
 use std::path::Path;
 
 /// Errors from reading or checking a scene.
@@ -56,8 +56,10 @@ pub enum SceneError {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PcisphConfig {
-    /// Target max density error η (fraction, e.g. 0.01).
+    /// Target density error η (fraction, e.g. 0.01).
     pub eta: f64,
+    /// The norm η bounds: `"max"` or `"mean"` (see [`sph_core::DensityNorm`]).
+    pub norm: String,
     /// Minimum iterations per step.
     pub min_iterations: u32,
     /// Maximum iterations per step.
@@ -68,7 +70,7 @@ pub struct PcisphConfig {
 
 impl Default for PcisphConfig {
     fn default() -> Self {
-        PcisphConfig { eta: 0.01, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
+        PcisphConfig { eta: 0.01, norm: "max".into(), min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
     }
 }
 
@@ -357,6 +359,8 @@ impl Scene {
             "wcsph" => Ok(SolverKind::Wcsph),
             "pcisph" => Ok(SolverKind::Pcisph {
                 eta: self.pcisph.eta,
+                norm: DensityNorm::from_name(&self.pcisph.norm)
+                    .ok_or_else(|| self.invalid("pcisph.norm", format!("`{}` is not one of \"max\", \"mean\"", self.pcisph.norm)))?,
                 min_iterations: self.pcisph.min_iterations,
                 max_iterations: self.pcisph.max_iterations,
                 warm_start: self.pcisph.warm_start,

@@ -48,6 +48,7 @@ fn invalid_numbers_are_named() {
         ("sound_speed = 20.0", "sound_speed = 20.0\nboundary = \"double\"", "boundary"),
         ("sound_speed = 20.0", "sound_speed = 20.0\n[time_step]\ncfl = 1.5", "time_step.cfl"),
         ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0", "pcisph.eta"),
+        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"median\"", "pcisph.norm"),
         ("max = [0.2, 0.2]", "max = [0.2]", "fluid[0].max"),
         ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
         ("max = [0.2, 0.2]", "max = [0.9, 0.2]", "outside every container"),

@@ -174,3 +174,42 @@ fn hydrostatic_3d_pcisph() {
     let r = hydrostatic::<f64, 3>("hydrostatic_3d", None);
     check("3D PCISPH", &r, Some(eta));
 }
+
+/// The compression PCISPH predicts is the one the step realises, in either norm of its
+/// stop criterion: on a collapsing dam-break column (3,200 particles, 0.1 s, the front
+/// reaching the far wall), each converged step leaves the next step's measured compression
+/// `max(ρ_i/ρ0 − 1, 0)`, in the same norm, below a bound on `η`. The reported norm is taken
+/// before the iteration's last correction, which lowers it further; what can exceed `η` is
+/// the linearisation of the predicted density (its second-order term in the step's
+/// displacement). Averaged over the fluid it is small: the mean stays below `1.05 η`
+/// (measured 1.002). One particle hit by the front at the far wall misses by more: the max
+/// stays below `1.5 η` (measured 1.29, at t = 0.07 s; the stress suite's impacts show the
+/// same miss).
+#[test]
+fn pcisph_realises_the_predicted_compression() {
+    for (norm, factor) in [("max", 1.5), ("mean", 1.05)] {
+        let mut scene = common::scene("dam_break_2d");
+        scene.solver = "pcisph".into();
+        scene.pcisph.norm = norm.into();
+        scene.pcisph.eta = 0.01;
+        let eta = scene.pcisph.eta;
+        let max_iterations = scene.pcisph.max_iterations;
+        let mut sim: Simulation<f64, 2> = scene.build().unwrap();
+        let (mut promised, mut worst, mut steps) = (false, 0.0f64, 0);
+        common::run_until(&mut sim, 0.1, |s| {
+            let st = s.stats();
+            // The statistics measure the densities this step started from: the previous
+            // step's result.
+            let measured = if norm == "max" { st.max_density_error } else { st.mean_density_error };
+            if promised {
+                assert!(measured < factor * eta, "{norm}: step {} measures {measured:.3e} >= {factor} eta", st.step);
+                worst = worst.max(measured / eta);
+                steps += 1;
+            }
+            promised = st.iterations < max_iterations;
+            assert!(promised || st.solver_density_error >= eta);
+        });
+        println!("{norm}: {steps} steps checked, worst measured / eta = {worst:.3}");
+        assert!(steps > 100, "{norm}: only {steps} steps checked");
+    }
+}

@@ -47,7 +47,7 @@ pub use error::SphError;
 pub use fluid::FluidParticles;
 pub use kernel::CubicSpline;
 pub use nalgebra::SVector;
-pub use params::{SolverKind, SolverParams};
+pub use params::{DensityNorm, SolverKind, SolverParams};
 pub use periodic::Periodic;
 pub use simulation::{Simulation, SimulationBuilder};
 pub use state::SimulationState;

@@ -11,8 +11,10 @@ pub enum SolverKind {
     Wcsph,
     /// Predictive-corrective incompressible SPH (Solenthaler & Pajarola 2009).
     Pcisph {
-        /// Target maximum density error `max_i (ρ*_i/ρ0 − 1)`, e.g. 0.01 for 1%.
+        /// Target density error `η`, e.g. 0.01 for 1%, in the norm `norm`.
         eta: f64,
+        /// Which norm of the predicted compressions `max(ρ*_i/ρ0 − 1, 0)` must fall below `η`.
+        norm: DensityNorm,
         /// Iterations always performed.
         min_iterations: u32,
         /// Iterations never exceeded (the step reports when η was not reached).
@@ -23,10 +25,34 @@ pub enum SolverKind {
     },
 }
 
+/// The norm of the predicted compressions `e_i = max(ρ*_i/ρ0 − 1, 0)` that PCISPH's stop
+/// criterion bounds by `η`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DensityNorm {
+    /// `max_i e_i < η`: no particle compressed by more than `η` (the default).
+    Max,
+    /// `(1/N) Σ_i e_i < η`: the mean compression, the criterion of SPlisHSPlasH's PCISPH
+    /// and DFSPH and of IISPH. Cheaper, but single particles may stay compressed by
+    /// several `η` (impacts, corners).
+    Mean,
+}
+
+impl DensityNorm {
+    /// Parses a norm from its scene name (`"max"` or `"mean"`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "max" => Some(DensityNorm::Max),
+            "mean" => Some(DensityNorm::Mean),
+            _ => None,
+        }
+    }
+}
+
 impl SolverKind {
-    /// PCISPH with target `eta`, the default iteration bounds (2..=100) and a cold start.
+    /// PCISPH with target `eta` on the max norm, the default iteration bounds (2..=100)
+    /// and a cold start.
     pub fn pcisph(eta: f64) -> Self {
-        SolverKind::Pcisph { eta, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
+        SolverKind::Pcisph { eta, norm: DensityNorm::Max, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
     }
 
     /// Name used in scenes and on the command line.
@@ -193,7 +219,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         if self.gravity.iter().any(|g| !to_f64(*g).is_finite()) {
             return Err(SphError::param("gravity", format!("{:?}", self.gravity.as_slice()), "must be finite"));
         }
-        if let SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start } = self.solver {
+        if let SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start, .. } = self.solver {
             if !(0.0..1.0).contains(&warm_start) {
                 return Err(SphError::param("pcisph.warm_start", warm_start, "must lie in [0, 1)"));
             }

@@ -15,14 +15,13 @@
 use crate::forces::pressure_acceleration;
 use crate::kernel::CubicSpline;
 use crate::neighbors::NeighborSearch;
+use crate::params::DensityNorm;
 use crate::{real, Real, Vector};
 use rayon::prelude::*;
 
-/// Scratch arrays of the iteration, kept between steps.
+/// Scratch array of the iteration, kept between steps.
 #[derive(Clone, Debug, Default)]
-pub struct PcisphState<T: Real, const D: usize> {
-    pressure_acc: Vec<Vector<T, D>>,
-    predicted_v: Vec<Vector<T, D>>,
+pub struct PcisphState<T: Real> {
     /// `ρ*_i − ρ_target` per particle of the last iteration.
     density_error: Vec<T>,
 }
@@ -73,7 +72,8 @@ pub fn delta<T: Real>(prototype_sum: T, mass: T, rest_density: T, dt: T) -> T {
 pub struct Solve<T> {
     /// Iterations performed.
     pub iterations: u32,
-    /// `max_i max(ρ*_i/ρ0 − 1, 0)` at the last iteration.
+    /// The predicted compressions `max(ρ*_i/ρ0 − 1, 0)` at the last iteration, in the
+    /// problem's norm.
     pub density_error: T,
 }
 
@@ -104,6 +104,8 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub delta: T,
     /// Target `η`.
     pub eta: T,
+    /// The norm of the compressions that must fall below `η`.
+    pub norm: DensityNorm,
     /// Background pressure `p_b` (Pa): pressures may fall to `−p_b`.
     pub background_pressure: T,
     /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
@@ -114,10 +116,16 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub max_iterations: u32,
 }
 
-impl<T: Real, const D: usize> PcisphState<T, D> {
+impl<T: Real> PcisphState<T> {
     /// Solves for pressures. On return `pressures` holds `p_i`, `p_over_rho2` holds
-    /// `p_i/ρ0²` and `accelerations` the total `a_i^np + a_i^p`.
-    pub fn solve(
+    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`.
+    ///
+    /// An iteration is three parallel passes: the accelerations from the current
+    /// pressures, the predicted density errors (the predicted velocities
+    /// `v*_j = v_j + Δt a_j` formed on the fly), and the pressure correction with the
+    /// stop criterion's reduction. The iteration updates `P_i` alone, clamped at 0
+    /// (`p_i ≥ −p_b`); `p_i` follows once at the end.
+    pub fn solve<const D: usize>(
         &mut self,
         pb: &Problem<'_, T, D>,
         pressures: &mut [T],
@@ -125,10 +133,9 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
         accelerations: &mut [Vector<T, D>],
     ) -> Solve<T> {
         let n = pb.velocities.len();
-        self.pressure_acc.resize(n, Vector::<T, D>::zeros());
-        self.predicted_v.resize(n, Vector::<T, D>::zeros());
         self.density_error.resize(n, T::zero());
-        let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
+        let rho0_sq = pb.rest_density * pb.rest_density;
+        let inv_rho0_sq = T::one() / rho0_sq;
         // Start from `γ p` of the previous step (γ = 0: Solenthaler & Pajarola's cold start).
         // A PCISPH pressure holds, besides the physical pressure, the correction that removed
         // last step's density error within that step; carried over, that part overshoots, so
@@ -136,57 +143,48 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
         // the 20k dam break) but feeds energy into a column at rest. γ = 1 would also
         // integrate the lattice's rest-density offset (+0.08% at h = d in 2D) without bound.
         let gamma = pb.warm_start;
-        pressures.par_iter_mut().zip(p_over_rho2.par_iter_mut()).for_each(|(p, q)| {
-            *p *= gamma;
-            *q = (*p + pb.background_pressure) * inv_rho0_sq;
+        p_over_rho2.par_iter_mut().zip(pressures.par_iter()).for_each(|(q, p)| {
+            *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
         });
-        {
-            let q: &[T] = p_over_rho2;
-            pb.nb.par_map(&mut self.pressure_acc, |i, nbr| pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
-        }
+        let accelerate = |accelerations: &mut [Vector<T, D>], q: &[T]| {
+            pb.nb.par_map(accelerations, |i, nbr| pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
+        };
+        accelerate(accelerations, p_over_rho2);
+        // `δ (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
+        let gain = pb.delta * inv_rho0_sq;
+        let offset = pb.target_density - pb.rest_density;
         let mut iterations = 0;
-        let mut max_err = T::zero();
+        let mut err = T::zero();
         while iterations < pb.max_iterations {
-            // Predict velocities.
-            self.predicted_v
-                .par_iter_mut()
-                .zip(pb.velocities.par_iter())
-                .zip(pb.non_pressure.par_iter().zip(self.pressure_acc.par_iter()))
-                .for_each(|((vs, v), (anp, ap))| *vs = v + (anp + ap) * pb.dt);
-            // Predict densities, correct pressures.
-            let vs = &self.predicted_v;
+            // Predicted density errors from the predicted velocities.
+            let (a, v, dt) = (&*accelerations, pb.velocities, pb.dt);
             pb.nb.par_map(&mut self.density_error, |i, nbr| {
-                let vi = vs[i];
+                let vi = v[i] + a[i] * dt;
                 let mut div = T::zero();
                 for (j, _, g) in nbr.fluid.iter() {
-                    div += pb.mass * (vi - vs[j]).dot(g);
+                    div += pb.mass * (vi - v[j] - a[j] * dt).dot(g);
                 }
                 for (b, _, g) in nbr.boundary.iter() {
                     div += pb.boundary_masses[b] * (vi - pb.boundary_velocities[b]).dot(g);
                 }
-                pb.densities[i] + pb.dt * div - pb.target_density
+                pb.densities[i] + dt * div - pb.target_density
             });
-            let offset = pb.target_density - pb.rest_density;
-            max_err = self.density_error.par_iter().map(|e| (*e + offset).max(T::zero())).reduce(T::zero, T::max) / pb.rest_density;
-            pressures
-                .par_iter_mut()
-                .zip(p_over_rho2.par_iter_mut())
-                .zip(self.density_error.par_iter())
-                .for_each(|((p, q), &e)| {
-                    *p = (*p + pb.delta * e).max(-pb.background_pressure);
-                    *q = (*p + pb.background_pressure) * inv_rho0_sq;
-                });
+            // Pressure correction and the norm of the compressions `max(ρ*_i/ρ0 − 1, 0)`.
+            let compressions = p_over_rho2.par_iter_mut().zip(self.density_error.par_iter()).map(|(q, &e)| {
+                *q = (*q + gain * e).max(T::zero());
+                (e + offset).max(T::zero())
+            });
+            err = match pb.norm {
+                DensityNorm::Max => compressions.reduce(T::zero, T::max),
+                DensityNorm::Mean => compressions.reduce(T::zero, |a, b| a + b) / real::<T>(n.max(1) as f64),
+            } / pb.rest_density;
             iterations += 1;
-            let q: &[T] = p_over_rho2;
-            pb.nb.par_map(&mut self.pressure_acc, |i, nbr| pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
-            if iterations >= pb.min_iterations && max_err < pb.eta {
+            accelerate(accelerations, p_over_rho2);
+            if iterations >= pb.min_iterations && err < pb.eta {
                 break;
             }
         }
-        accelerations
-            .par_iter_mut()
-            .zip(pb.non_pressure.par_iter().zip(self.pressure_acc.par_iter()))
-            .for_each(|(a, (anp, ap))| *a = anp + ap);
-        Solve { iterations, density_error: max_err }
+        pressures.par_iter_mut().zip(p_over_rho2.par_iter()).for_each(|(p, q)| *p = *q * rho0_sq - pb.background_pressure);
+        Solve { iterations, density_error: err }
     }
 }

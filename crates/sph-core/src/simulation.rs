@@ -345,7 +345,7 @@ pub struct Simulation<T: Real, const D: usize> {
     domain: Option<(Vector<T, D>, Vector<T, D>)>,
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
-    pcisph: PcisphState<T, D>,
+    pcisph: PcisphState<T>,
     pcisph_prototype: T,
     /// PCISPH's target density, the full lattice's ([`pcisph::lattice_density_ratio`]).
     pcisph_target: T,
@@ -495,7 +495,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
             }
-            SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start } => {
+            SolverKind::Pcisph { eta, norm, min_iterations, max_iterations, warm_start } => {
                 self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
                     nb: &self.nb,
@@ -510,6 +510,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     dt,
                     delta: pcisph::delta(self.pcisph_prototype, self.fluid.mass, rho0, dt),
                     eta: real(eta),
+                    norm,
                     background_pressure: self.params.background_pressure,
                     warm_start: real(warm_start),
                     min_iterations,
