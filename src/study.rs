@@ -117,7 +117,7 @@ const CASES: [Case; 6] = [
     Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
     Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
-    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 1.0, walls: true, metric: "draft error vs Archimedes", probe_times: no_probes, probe: no_probe, score: draft_error },
+    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 4.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
 ];
 
 /// The configurations of one resolution: every solver setting and boundary model in f64,
@@ -437,18 +437,45 @@ fn dam_break_error(_: &SceneSimulation, _: &Scene, probes: &[f64]) -> Result<f64
     Ok((late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
 }
 
-/// Floating box: `|draft/draft_Archimedes − 1|` at the end, the draft measured from the free
-/// surface away from the box (top particle row in the outer fifths, plus `d/2`) to the box's
-/// bottom. Archimedes: draft = height × body density / fluid density.
-fn draft_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
-    let body = sim.bodies().into_iter().next().ok_or("the scene has no body")?;
-    let spec = &scene.body[0];
+/// Floating box: the draft, sampled 40 times over the last half of the run. The box heaves
+/// about its equilibrium (period about 0.75 s with the added mass; little damping in a
+/// closed tank, and ±15% of the draft at 32 across) and the tank sloshes, so one sample at
+/// the end says little; the study runs it for 4 s and averages two and a half periods.
+fn draft_times(scene: &Scene) -> Vec<f64> {
+    let end = scene.run.end_time.unwrap_or(1.0);
+    (1..=40).map(|k| end * (0.5 + 0.0125 * k as f64)).collect()
+}
+
+/// The draft of the scene's first body, a cuboid: from the free surface away from it (the
+/// mean over columns one spacing wide, farther than four spacings from its sides, of the top
+/// particle plus `d/2`: the level of the fluid's volume) to its bottom. NaN if the scene has
+/// no cuboid body in a container.
+pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
+    let (Some(body), Some(spec), Some(c)) = (sim.bodies().into_iter().next(), scene.body.first(), scene.container.first()) else {
+        return f64::NAN;
+    };
+    let Some(half) = spec.half_extents.as_ref() else { return f64::NAN };
+    let d = scene.spacing;
+    let columns = ((c.max[0] - c.min[0]) / d).round().max(1.0) as usize;
+    let mut top = vec![f64::MIN; columns];
+    for p in field(sim, Field::Positions) {
+        let k = (((p[0] - c.min[0]) / d) as usize).min(columns - 1);
+        top[k] = top[k].max(p[1]);
+    }
+    let clear = |k: usize| (c.min[0] + (k as f64 + 0.5) * d - body.position[0]).abs() > half[0] + 4.0 * d;
+    let level: Vec<f64> = top.iter().enumerate().filter(|&(k, &y)| clear(k) && y > f64::MIN).map(|(_, y)| y + 0.5 * d).collect();
+    level.iter().sum::<f64>() / level.len() as f64 - (body.position[1] - half[1])
+}
+
+/// `|mean draft / draft_Archimedes − 1|`, Archimedes: draft = height × body density / fluid
+/// density.
+fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+    let spec = scene.body.first().ok_or("the scene has no body")?;
     let half_height = spec.half_extents.as_ref().ok_or("the body is not a cuboid")?[1];
-    let c = &scene.container[0];
-    let width = c.max[0] - c.min[0];
-    let x = field(sim, Field::Positions);
-    let top = x.iter().filter(|p| p[0] < c.min[0] + 0.2 * width || p[0] > c.max[0] - 0.2 * width).map(|p| p[1]).fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
-    let draft = top - (body.position[1] - half_height);
     let archimedes = 2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density;
-    Ok((draft / archimedes - 1.0).abs())
+    if probes.is_empty() || probes.iter().any(|p| !p.is_finite()) {
+        return Err("the draft could not be sampled".into());
+    }
+    let mean = probes.iter().sum::<f64>() / probes.len() as f64;
+    Ok((mean / archimedes - 1.0).abs())
 }

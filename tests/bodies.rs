@@ -28,40 +28,35 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 }
 
 /// A box of half the water's density, started at its Archimedes draft (half its height),
-/// floats there: after the gravity ramp and 1 s its draft below the measured free surface
-/// is within 10% of ρ_b/ρ0 · H = 0.05 m. The budget: the fluid rests 1.11 d from the box
-/// samples and 1.11 d from the walls (the wall gap of DESIGN.md), which moves the surface
-/// and the box by a fraction of d (d = 0.2 H here, so 0.1 d is 2% of the draft), plus the
-/// free-surface position taken as the top particle row + d/2 (±0.25 d, 5%).
+/// floats there: its draft below the free surface ([`splashdown::study::draft`]), averaged
+/// over 0.25-1 s (one heave period, 0.75 s with the added mass), is within 8% of
+/// ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset so that the fluid's volume ends
+/// at its surface (sampled on it, the box floated 1.1 d high: −33% at 32 across in the
+/// study). What remains (measured −4.4% PCISPH, −5.0% WCSPH: about 0.25 d) is of the order
+/// of the free surface's own offset: the top row + d/2, the fluid's volume, lies below the
+/// level its pressure extrapolates to zero (0.2-0.4 d in PCISPH runs at 32 and 48 across:
+/// the clamped, under-dense top rows). 8% is 0.4 d.
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {
         let mut s = scene("floating_box_2d");
         s.solver = solver.into();
-        floating_box_draft(&s);
-    }
-}
-
-fn floating_box_draft(s: &splashdown::Scene) {
-    let mut c = s.build_coupled_2d::<f64>().unwrap();
-    let mut lowest: f64 = f64::INFINITY;
-    while c.fluid().time() < 1.0 {
-        c.step().unwrap();
-        let y = c.world().state(c.bodies()[0].handle).translation[1];
-        if c.fluid().time() > 0.4 {
-            lowest = lowest.min(y);
+        let mut sim = splashdown::SceneSimulation::new(&s).unwrap();
+        let (mut sum, mut n, mut penetrating) = (0.0, 0.0, 0);
+        while sim.time() < 1.0 {
+            sim.step().unwrap();
+            penetrating = penetrating.max(sim.stats().penetrating_particles);
+            if sim.time() > 0.25 {
+                sum += splashdown::study::draft(&sim, &s);
+                n += 1.0;
+            }
         }
+        let draft = sum / n;
+        let body = &sim.bodies()[0];
+        println!("{solver}: mean draft {draft:.4} m (Archimedes 0.0500, {:+.1}%), angle {:.3} rad", 100.0 * (draft / 0.05 - 1.0), body.rotation[0]);
+        assert!((draft - 0.05).abs() <= 0.08 * 0.05, "{solver}: mean draft {draft} m");
+        assert_eq!(penetrating, 0);
     }
-    let d = s.spacing;
-    let x = &c.fluid().fluid().positions;
-    // Free surface away from the box: top particle row in the outer fifths of the tank, + d/2.
-    let top = x.iter().filter(|p| p[0] < 0.2 || p[0] > 0.8).map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * d;
-    let state = c.world().state(c.bodies()[0].handle);
-    let bottom = state.translation[1] - 0.05;
-    let draft = top - bottom;
-    println!("{}: surface {top:.4} m, box bottom {bottom:.4} m, draft {draft:.4} m (Archimedes 0.0500), lowest centre {lowest:.4} m, angle {:.3} rad", s.solver, state.rotation[(1, 0)].asin());
-    assert!((draft - 0.05).abs() <= 0.1 * 0.05, "draft {draft} m");
-    assert_eq!(c.stats().fluid.penetrating_particles, 0);
 }
 
 /// A column falls on a fixed, one-particle-thick inclined plate: no fluid particle crosses

@@ -79,8 +79,8 @@ pub struct BodySpec<B, const D: usize> {
     pub handle: B,
     /// Name for diagnostics.
     pub name: String,
-    /// Remove fluid particles inside the body or within the fluid-wall rest gap of it;
-    /// without it, fluid inside the body is an error.
+    /// Remove fluid particles inside the body or within the fluid-wall rest gap of its
+    /// boundary particles; without it, fluid inside the body is an error.
     pub carve: bool,
     /// Prescribed motion; required for kinematic bodies, refused for others.
     pub motion: Option<Motion<D>>,
@@ -130,7 +130,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 (BodyKind::Fixed | BodyKind::Dynamic, Some(_)) => return Err(body_err("only kinematic bodies take a prescribed motion".into())),
                 _ => {}
             }
-            let local = world.samples(spec.handle, d, layers).map_err(body_err)?;
+            let local = world.samples(spec.handle, d, layers, gap - 0.5 * d).map_err(body_err)?;
             let state = world.state(spec.handle);
             let points: Vec<Vector<T, D>> = local.iter().map(|q| state.to_world(q).map(real::<T>)).collect();
             builder = if kind == BodyKind::Fixed {
@@ -187,7 +187,21 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         for b in &bodies {
             let sd = |x: &Vector<T, D>| world.signed_distance(b.handle, &x.map(to_f64));
             if b.carve {
-                sim.retain_fluid(|x| sd(x) >= gap)?;
+                // Keep the fluid outside the body and a rest gap from its boundary particles
+                // (d/2 off the surface of solids, whose particles sit inset; a rest gap off
+                // plates).
+                let samples = sim.boundary().positions[sim.boundary().sets[b.set].range.clone()].to_vec();
+                let mut grid = sph_core::grid::CellGrid::<D>::default();
+                grid.rebuild(&samples, gap);
+                let reach = Vector::<T, D>::repeat(real(gap));
+                let clear = |x: &Vector<T, D>| {
+                    let mut near = false;
+                    grid.for_each_point_near_box(&(x - reach), &(x + reach), |k| {
+                        near |= (x - samples[k as usize]).norm_squared() < real::<T>(gap * gap);
+                    });
+                    !near
+                };
+                sim.retain_fluid(|x| sd(x) >= 0.0 && clear(x))?;
                 continue;
             }
             let inside = sim.fluid().positions.iter().filter(|x| sd(x) < 0.0).count();

@@ -1,7 +1,7 @@
 //! Sampling of 3D parry shapes into boundary particles (body frame).
 
-use crate::sampling::{interior_layers, sample_mesh, Point};
-use rapier3d::parry::shape::{Shape, TypedShape};
+use crate::sampling::{interior_layers, sample_mesh, solid_inset, Point};
+use rapier3d::parry::shape::{Shape, TriMesh, TriMeshFlags, TypedShape};
 use rapier3d::prelude::Vector;
 use std::f64::consts::{PI, TAU};
 
@@ -42,16 +42,65 @@ fn sphere_rings(out: &mut Vec<Point<3>>, centre: Point<3>, r: f64, u: Point<3>, 
     }
 }
 
-/// Samples the surface of `shape` at spacing about `d` and, with `layers > 1`, adds interior
-/// lattice layers (the multi-layer model). Triangle meshes are surfaces: a closed, oriented
-/// mesh gets interior layers like a solid, an open one stays one layer (a shell).
-pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<3>>, String> {
+/// Signed distance to the surface of `shape`, negative inside.
+fn signed_distance(shape: &dyn Shape, q: &Point<3>) -> f64 {
+    let proj = shape.project_local_point(v(q), false);
+    let dist = (p(proj.point) - q).norm();
+    if proj.is_inside {
+        -dist
+    } else {
+        dist
+    }
+}
+
+/// Moves the surface samples `points` of a meshed solid onto the level set `−inset` of its
+/// signed distance (its surface eroded by `inset`), `inset` limited by [`solid_inset`] with
+/// the depth of the shape's local origin as its inner radius. Each sample takes Newton steps
+/// `q ← q − n (s(q) + inset)` along the distance's gradient `n` (central differences
+/// 0.01 d wide): one step on a face; a sample within `inset` of an edge or vertex takes a
+/// second, which moves it off the neighbouring face too, as erosion does. Returns the inset
+/// used.
+fn inset_along_normals(shape: &dyn Shape, points: &mut [Point<3>], inset: f64, d: f64) -> f64 {
+    let inset = solid_inset(inset, (-signed_distance(shape, &Point::<3>::zeros())).max(0.0));
+    if inset <= 0.0 {
+        return 0.0;
+    }
+    let eps = 0.01 * d;
+    for q in points.iter_mut() {
+        for _ in 0..8 {
+            let miss = signed_distance(shape, q) + inset;
+            if miss.abs() < 1e-4 * d {
+                break;
+            }
+            let grad = Point::<3>::from_fn(|a, _| {
+                let e = Point::<3>::from_fn(|b, _| if a == b { eps } else { 0.0 });
+                signed_distance(shape, &(*q + e)) - signed_distance(shape, &(*q - e))
+            });
+            if grad.norm() == 0.0 {
+                break;
+            }
+            *q -= grad.normalize() * miss;
+        }
+    }
+    inset
+}
+
+/// Samples the surface of `shape` moved `inset` inwards (see
+/// [`crate::sampling::solid_inset`]) at spacing about `d` and, with `layers > 1`, adds
+/// interior lattice layers below it (the multi-layer model). Triangle meshes are surfaces: a
+/// closed, oriented mesh is a solid, an open one stays one layer on its surface (a shell).
+pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<3>>, String> {
     let mut out = Vec::new();
     let mut solid = true;
+    let mut inset = inset;
     match shape.as_typed_shape() {
-        TypedShape::Ball(b) => sphere_rings(&mut out, Point::<3>::zeros(), b.radius as f64, Point::<3>::z(), d, |_, _| true),
+        TypedShape::Ball(b) => {
+            inset = solid_inset(inset, b.radius as f64);
+            sphere_rings(&mut out, Point::<3>::zeros(), b.radius as f64 - inset, Point::<3>::z(), d, |_, _| true)
+        }
         TypedShape::Cuboid(c) => {
-            let h = p(c.half_extents);
+            inset = solid_inset(inset, p(c.half_extents).min());
+            let h = p(c.half_extents).add_scalar(-inset);
             let n: [usize; 3] = std::array::from_fn(|a| ((2.0 * h[a] / d).round() as usize).max(1));
             for i in 0..=n[0] {
                 for j in 0..=n[1] {
@@ -65,7 +114,8 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<3>>,
             }
         }
         TypedShape::Capsule(c) => {
-            let (a, b, r) = (p(c.segment.a), p(c.segment.b), c.radius as f64);
+            inset = solid_inset(inset, c.radius as f64);
+            let (a, b, r) = (p(c.segment.a), p(c.segment.b), c.radius as f64 - inset);
             let len = (b - a).norm();
             let u = if len > 0.0 { (b - a) / len } else { Point::<3>::z() };
             let f = frame(u);
@@ -78,7 +128,8 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<3>>,
             sphere_rings(&mut out, a, r, -u, d, |k, m| 2 * k < m);
         }
         TypedShape::Cylinder(c) => {
-            let (hh, r) = (c.half_height as f64, c.radius as f64);
+            inset = solid_inset(inset, (c.half_height as f64).min(c.radius as f64));
+            let (hh, r) = (c.half_height as f64 - inset, c.radius as f64 - inset);
             let u = Point::<3>::y();
             let f = frame(u);
             let steps = ((2.0 * hh / d).round() as usize).max(1);
@@ -94,15 +145,20 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<3>>,
         }
         TypedShape::ConvexPolyhedron(poly) => {
             let (vertices, triangles) = poly.to_trimesh();
-            out = sample_mesh(&vertices.into_iter().map(p).collect::<Vec<_>>(), &triangles, d);
+            out = sample_mesh(&vertices.iter().map(|&q| p(q)).collect::<Vec<_>>(), &triangles, d);
+            // Distances from the polyhedron's triangles: parry projects points near a convex
+            // polyhedron's surface through GJK/EPA, too coarse for the normals below.
+            let mesh = TriMesh::with_flags(vertices, triangles, TriMeshFlags::ORIENTED).map_err(|e| format!("convex polyhedron: {e:?}"))?;
+            inset = inset_along_normals(&mesh, &mut out, inset, d);
         }
         TypedShape::TriMesh(mesh) => {
             out = sample_mesh(&mesh.vertices().iter().map(|&q| p(q)).collect::<Vec<_>>(), mesh.indices(), d);
             solid = mesh.pseudo_normals_if_oriented().is_some();
+            inset = if solid { inset_along_normals(shape, &mut out, inset, d) } else { 0.0 };
         }
         TypedShape::Compound(c) => {
             for (pose, part) in c.shapes() {
-                out.extend(sample(part.as_ref(), d, layers)?.iter().map(|q| p(pose.transform_point(v(q)))));
+                out.extend(sample(part.as_ref(), d, layers, inset)?.iter().map(|q| p(pose.transform_point(v(q)))));
             }
             return Ok(out);
         }
@@ -117,7 +173,7 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize) -> Result<Vec<Point<3>>,
         let aabb = shape.compute_local_aabb();
         let depth = |q: &Point<3>| {
             let proj = shape.project_local_point(v(q), false);
-            proj.is_inside.then(|| (p(proj.point) - q).norm())
+            proj.is_inside.then(|| (p(proj.point) - q).norm() - inset)
         };
         out.extend(interior_layers((p(aabb.mins), p(aabb.maxs)), Point::<3>::zeros(), d, layers, depth));
     }

@@ -89,9 +89,10 @@ pub trait RigidWorld<const D: usize> {
     fn set_state(&mut self, body: Self::Body, state: &BodyState<D>);
     /// Advances the bodies by `dt` under `gravity`, with their contacts.
     fn step(&mut self, dt: f64, gravity: Point<D>);
-    /// Samples of the body's colliders in the body frame at spacing about `d`, with
-    /// `layers` layers for solids (multi-layer model).
-    fn samples(&self, body: Self::Body, d: f64, layers: usize) -> Result<Vec<Point<D>>, String>;
+    /// Samples of the body's colliders in the body frame at spacing about `d`, `inset` below
+    /// the surface of solids (see [`crate::sampling::solid_inset`]), with `layers` layers for
+    /// solids (multi-layer model).
+    fn samples(&self, body: Self::Body, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<D>>, String>;
     /// World bounding box of the body's colliders.
     fn aabb(&self, body: Self::Body) -> (Point<D>, Point<D>);
     /// Signed distance from world point `x` to the body's colliders (negative inside).
@@ -213,13 +214,13 @@ macro_rules! rapier_world {
                 self.physics.step();
             }
 
-            fn samples(&self, body: RigidBodyHandle, d: f64, layers: usize) -> Result<Vec<Point<$D>>, String> {
+            fn samples(&self, body: RigidBodyHandle, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<$D>>, String> {
                 let rb = &self.physics.bodies[body];
                 let mut out = Vec::new();
                 for &c in rb.colliders() {
                     let col = &self.physics.colliders[c];
                     let local = col.position_wrt_parent().copied().unwrap_or_default();
-                    for q in $shapes::sample(col.shape(), d, layers)? {
+                    for q in $shapes::sample(col.shape(), d, layers, inset)? {
                         out.push(na(local.transform_point(glam(&q))));
                     }
                 }
