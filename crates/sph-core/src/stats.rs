@@ -11,7 +11,8 @@ pub struct StepStats {
     pub dt: f64,
     /// Pressure iterations (PCISPH; 1 for WCSPH).
     pub iterations: u32,
-    /// PCISPH: predicted max density error at the last iteration (0 for WCSPH).
+    /// PCISPH: predicted density error at the last iteration, in the stop criterion's norm
+    /// (`pcisph.norm`: max or mean; 0 for WCSPH).
     pub solver_density_error: f64,
     /// Fluid-fluid pairs evaluated (ordered pairs, self excluded).
     pub fluid_fluid_pairs: usize,
