@@ -3,9 +3,15 @@
 //!
 //! Sizes 10k and 100k by default; set `SPLASHDOWN_BENCH_1M=1` to add 1M particles.
 //! A dam-break block fills the left third of a closed tank, so walls, free surface and
-//! moving fluid all take part.
+//! moving fluid all take part. Each benchmark restarts from the warmed-up state every
+//! [`RESTART`] steps (the restart is not timed), so every size and solver is measured over
+//! the same stretch of the collapse, however many iterations criterion asks for; left to
+//! run on, the 3D PCISPH case reaches t ≈ 0.86 s at step 517, where its iteration stops
+//! converging and the density guard ends it (README, known gaps).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
 use splashdown::core::{Simulation, SimulationBuilder, SolverKind, Vector};
 
 fn scene<const D: usize>(n: usize, solver: SolverKind) -> Simulation<f32, D> {
@@ -30,14 +36,31 @@ fn scene<const D: usize>(n: usize, solver: SolverKind) -> Simulation<f32, D> {
     sim
 }
 
+/// Steps after the warm-up before a benchmark starts again from the warmed-up state.
+const RESTART: u64 = 200;
+
 fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     let pcisph = SolverKind::pcisph(0.01);
     for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph)] {
         let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
         for &n in sizes {
-            let mut sim = scene::<D>(n, solver);
+            let warm = scene::<D>(n, solver);
+            let mut sim = warm.clone();
             group.throughput(Throughput::Elements(sim.fluid().len() as u64));
-            group.bench_function(BenchmarkId::from_parameter(sim.fluid().len()), |b| b.iter(|| sim.step().map(|s| s.dt).unwrap()));
+            group.bench_function(BenchmarkId::from_parameter(sim.fluid().len()), |b| {
+                b.iter_custom(|iters| {
+                    let mut elapsed = Duration::ZERO;
+                    for _ in 0..iters {
+                        if sim.steps() >= warm.steps() + RESTART {
+                            sim = warm.clone();
+                        }
+                        let start = Instant::now();
+                        black_box(sim.step().map(|s| s.dt).unwrap());
+                        elapsed += start.elapsed();
+                    }
+                    elapsed
+                })
+            });
         }
         group.finish();
     }
