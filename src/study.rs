@@ -276,8 +276,18 @@ fn field(sim: &SceneSimulation, f: Field) -> Vec<[f64; 2]> {
 /// floor's boundary particles there over the strip's width; all layers below the fluid
 /// count, for multi-layer floors), sampled 40 times over the last 40% of the run.
 fn floor_pressure_times(scene: &Scene) -> Vec<f64> {
+    tail_times(scene, 0.6)
+}
+
+/// 40 evenly spaced sample times over the run's end from the fraction `from` of it on.
+fn tail_times(scene: &Scene, from: f64) -> Vec<f64> {
     let end = scene.run.end_time.unwrap_or(1.0);
-    (1..=40).map(|k| end * (0.6 + 0.01 * k as f64)).collect()
+    (1..=40).map(|k| end * (from + (1.0 - from) * k as f64 / 40.0)).collect()
+}
+
+/// Mean of the probes (NaN without any).
+fn mean(probes: &[f64]) -> f64 {
+    probes.iter().sum::<f64>() / probes.len() as f64
 }
 
 fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
@@ -303,11 +313,11 @@ fn hydrostatic_error(_: &SceneSimulation, scene: &Scene, samples: &[f64]) -> Res
     let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
     let block = &scene.fluid[0];
     let expected = scene.rest_density * g * (block.max[1] - block.min[1]);
-    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
-    if !mean.is_finite() {
+    let pressure = mean(samples);
+    if !pressure.is_finite() {
         return Err("no floor particle under the column".into());
     }
-    Ok((mean - expected).abs() / expected)
+    Ok((pressure - expected).abs() / expected)
 }
 
 /// A channel flow of Morris et al. (1997) between walls `height` apart: Poiseuille under a
@@ -442,8 +452,7 @@ fn dam_break_error(_: &SceneSimulation, _: &Scene, probes: &[f64]) -> Result<f64
 /// closed tank, and ±15% of the draft at 32 across) and the tank sloshes, so one sample at
 /// the end says little; the study runs it for 4 s and averages two and a half periods.
 fn draft_times(scene: &Scene) -> Vec<f64> {
-    let end = scene.run.end_time.unwrap_or(1.0);
-    (1..=40).map(|k| end * (0.5 + 0.0125 * k as f64)).collect()
+    tail_times(scene, 0.5)
 }
 
 /// The draft of the scene's first body, a cuboid: from the free surface away from it (the
@@ -476,6 +485,5 @@ fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64
     if probes.is_empty() || probes.iter().any(|p| !p.is_finite()) {
         return Err("the draft could not be sampled".into());
     }
-    let mean = probes.iter().sum::<f64>() / probes.len() as f64;
-    Ok((mean / archimedes - 1.0).abs())
+    Ok((mean(probes) / archimedes - 1.0).abs())
 }
