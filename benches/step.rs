@@ -5,9 +5,8 @@
 //! A dam-break block fills the left third of a closed tank, so walls, free surface and
 //! moving fluid all take part. Each benchmark restarts from the warmed-up state every
 //! [`RESTART`] steps (the restart is not timed), so every size and solver is measured over
-//! the same stretch of the collapse, however many iterations criterion asks for; left to
-//! run on, the 3D PCISPH case reaches t ≈ 0.86 s at step 517, where its iteration stops
-//! converging and the density guard ends it (README, known gaps).
+//! the same stretch of the collapse, however many iterations criterion asks for (how long
+//! criterion runs depends on the machine's speed).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;

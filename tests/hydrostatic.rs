@@ -3,7 +3,7 @@
 //! to them, no particle crosses a wall, and the motion of the loading transient dies out.
 
 mod common;
-use splashdown::core::{Real, Simulation, SolverKind};
+use splashdown::core::{Real, Simulation, SimulationBuilder, SolverKind, Vector};
 
 const G: f64 = 9.81;
 
@@ -212,4 +212,49 @@ fn pcisph_realises_the_predicted_compression() {
         println!("{norm}: {steps} steps checked, worst measured / eta = {worst:.3}");
         assert!(steps > 100, "{norm}: only {steps} steps checked");
     }
+}
+
+/// PCISPH converges where a particle's neighbourhood is one-sided and compressed: a 3D dam
+/// break (2,000 particles, the closed tank of the step benchmark) spreads into the tank's
+/// width, strikes the side and far walls, and sloshes. The prototype's `δ` over-corrects
+/// such particles (their own response to `P_i` reaches 3x the prototype's): there the
+/// iteration oscillated between two iterates and stopped at its cap from t = 0.80 s on,
+/// the error growing from step to step until the density guard ended the run (the f32
+/// step benchmark's 10k case the same way at t = 0.86 s). With `δ_i` bounded by the particle's own
+/// diagonal every step to 1.5 s must converge (fewer than `max_iterations`) and leave a
+/// mean compression below `η` (the max norm holds every particle's predicted compression
+/// below `η`, so their mean too, up to the linearisation's miss).
+///
+/// The max compression is reported, not bounded: it reaches 16% at t = 0.10 s when the
+/// thin front meets the side wall at 1.6 m/s with `Δt` = 3.2 ms (half a spacing per step).
+/// The linearised prediction does not see a neighbour that enters the kernel support during
+/// the step; that is the price of its kernel-free iterations (README, known gaps).
+#[test]
+fn pcisph_converges_on_one_sided_neighbourhoods_3d() {
+    let (d, eta) = (0.01, 0.01);
+    let side = 2000f64.cbrt() * d;
+    let block = Vector::<f64, 3>::new(side, side, side);
+    let tank = Vector::<f64, 3>::new(3.0 * side, 1.5 * side, 1.5 * side);
+    let mut sim = SimulationBuilder::<f64, 3>::new(d, 1000.0)
+        .solver(SolverKind::pcisph(eta))
+        .sound_speed(10.0 * (2.0 * G * side).sqrt())
+        .viscosity(0.05)
+        .fluid_block(Vector::zeros(), block)
+        .container(Vector::zeros(), tank, false)
+        .build()
+        .unwrap();
+    let max_iterations = match sim.params().solver {
+        SolverKind::Pcisph { max_iterations, .. } => max_iterations,
+        SolverKind::Wcsph => unreachable!("built with PCISPH"),
+    };
+    let (mut worst_max, mut worst_mean, mut most) = (0.0f64, 0.0f64, 0);
+    common::run_until(&mut sim, 1.5, |s| {
+        let st = s.stats();
+        assert!(st.iterations < max_iterations, "step {} (t = {:.3} s) hit the cap at error {:.3e}", st.step, st.time, st.solver_density_error);
+        assert!(st.mean_density_error < eta, "step {}: mean compression {:.3e}", st.step, st.mean_density_error);
+        worst_max = worst_max.max(st.max_density_error);
+        worst_mean = worst_mean.max(st.mean_density_error);
+        most = most.max(st.iterations);
+    });
+    println!("{} steps, at most {most} iterations, worst mean compression {worst_mean:.2e}, worst max {worst_max:.3}", sim.steps());
 }

@@ -2,9 +2,17 @@
 //! terms of eq. (15) in its predicted density.
 //!
 //! Each iteration predicts `v*_i = v_i + Δt (a_i^np + a_i^p)` and the density at
-//! `x_i + Δt v*_i`, corrects `p_i += δ (ρ*_i − ρ_lattice)` (clamped at `−p_b`, zero without a
-//! background pressure, for free surfaces; see [`crate::wcsph::EquationOfState`]), and
+//! `x_i + Δt v*_i`, corrects `p_i += δ_i (ρ*_i − ρ_lattice)` (clamped at `−p_b`, zero without
+//! a background pressure, for free surfaces; see [`crate::wcsph::EquationOfState`]), and
 //! recomputes the pressure accelerations (28) + (16) with `P_i = (p_i + p_b)/ρ0²`.
+//!
+//! `δ_i` is Solenthaler & Pajarola's prototype factor except where a particle's own
+//! neighbourhood responds more strongly than the prototype's (see [`diagonal_sum`]): there
+//! the prototype over-corrects, and a compressed particle with a one-sided neighbourhood
+//! (a jet or a sheet against a wall, up to 3x the prototype's response) makes the iteration
+//! oscillate from one iterate to the next without converging, which the next steps turn
+//! into a blow-up. `δ_i` is capped at [`MAX_RELAXATION`] of a Jacobi step on the
+//! particle's own diagonal.
 //!
 //! The predicted density is linearised about the current positions,
 //! `ρ*_i = ρ_i + Δt [Σ_j m (v*_i − v*_j)·∇W_ij + Σ_b m̂_b (v*_i − v_b)·∇W_ib]`,
@@ -14,16 +22,26 @@
 
 use crate::forces::pressure_acceleration;
 use crate::kernel::CubicSpline;
-use crate::neighbors::NeighborSearch;
+use crate::neighbors::{NeighborSearch, Neighbors};
 use crate::params::DensityNorm;
 use crate::{real, Real, Vector};
 use rayon::prelude::*;
+
+/// The largest fraction of a Jacobi step on a particle's own diagonal ([`diagonal_sum`])
+/// that its correction may take. The prototype's `δ` is ½ of one for a full neighbourhood
+/// and `S_i / 2S` in general; the one-sided particles of a 3D dam break, at `S_i` = 2-3 S,
+/// took 1-1.5 steps and oscillated. ¾ sits between; ½ (IISPH's relaxation) converged there
+/// in as many iterations, but in the stress suite's pinch of fluid under a ball driven into
+/// the floor (a chaotic case) it let the compression reach 29% against 15% at ¾.
+pub const MAX_RELAXATION: f64 = 0.75;
 
 /// Scratch array of the iteration, kept between steps.
 #[derive(Clone, Debug, Default)]
 pub struct PcisphState<T: Real> {
     /// `ρ*_i − ρ_target` per particle of the last iteration.
     density_error: Vec<T>,
+    /// `δ_i/ρ0²` per particle: the gain of the correction on `P_i`.
+    gain: Vec<T>,
 }
 
 /// `|Σ_j ∇W_ij|² + Σ_j |∇W_ij|²` for a prototype particle with a filled lattice
@@ -62,10 +80,30 @@ pub fn lattice_density_ratio<T: Real, const D: usize>(kernel: &CubicSpline<T, D>
     sum * d.powi(D as i32)
 }
 
-/// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² S)`, `S` from [`prototype_sum`].
-pub fn delta<T: Real>(prototype_sum: T, mass: T, rest_density: T, dt: T) -> T {
+/// The PCISPH scaling factor `δ = ρ0² / (2 m² Δt² S)`, `S` from [`prototype_sum`] (or
+/// from [`diagonal_sum`] where that is larger; see [`MAX_RELAXATION`]).
+pub fn delta<T: Real>(sum: T, mass: T, rest_density: T, dt: T) -> T {
     let beta = real::<T>(2.0) * (mass * dt / rest_density).powi(2);
-    T::one() / (beta * prototype_sum)
+    T::one() / (beta * sum)
+}
+
+/// `|Σ_j ∇W_ij + Σ_b (m̂_b/m) ∇W_ib|² + Σ_j |∇W_ij|²` for particle `i`: the change of its
+/// predicted density per unit of its own `P_i`, divided by `−(m Δt)²`, with the boundary
+/// terms of (15) and (16). [`prototype_sum`] is this for a full fluid lattice; `δ` built on it
+/// is a Jacobi step relaxed by ½ on the prototype's diagonal, and the diagonal of a
+/// particle with a one-sided neighbourhood can be 3x larger (its `|Σ ∇W|²` no longer
+/// cancels), where the prototype's step over-corrects.
+pub fn diagonal_sum<T: Real, const D: usize>(nbr: &Neighbors<'_, T, D>, mass: T, boundary_masses: &[T]) -> T {
+    let mut sum = Vector::<T, D>::zeros();
+    let mut sum_sq = T::zero();
+    for (_, _, g) in nbr.fluid.iter() {
+        sum += g;
+        sum_sq += g.norm_squared();
+    }
+    for (b, _, g) in nbr.boundary.iter() {
+        sum += g * (boundary_masses[b] / mass);
+    }
+    sum.norm_squared() + sum_sq
 }
 
 /// Outcome of one pressure solve.
@@ -100,8 +138,9 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub target_density: T,
     /// Step.
     pub dt: T,
-    /// The factor from [`delta`].
-    pub delta: T,
+    /// The prototype's sum from [`prototype_sum`]; `δ_i` is [`delta`] of the larger of it
+    /// and the particle's [`diagonal_sum`] over `2 MAX_RELAXATION`.
+    pub prototype_sum: T,
     /// Target `η`.
     pub eta: T,
     /// The norm of the compressions that must fall below `η`.
@@ -150,8 +189,13 @@ impl<T: Real> PcisphState<T> {
             pb.nb.par_map(accelerations, |i, nbr| pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
         };
         accelerate(accelerations, p_over_rho2);
-        // `δ (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
-        let gain = pb.delta * inv_rho0_sq;
+        // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
+        self.gain.resize(n, T::zero());
+        pb.nb.par_map(&mut self.gain, |_, nbr| {
+            let own = diagonal_sum(&nbr, pb.mass, pb.boundary_masses) / real::<T>(2.0 * MAX_RELAXATION);
+            let sum = own.max(pb.prototype_sum);
+            delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
+        });
         let offset = pb.target_density - pb.rest_density;
         let mut iterations = 0;
         let mut err = T::zero();
@@ -170,7 +214,8 @@ impl<T: Real> PcisphState<T> {
                 pb.densities[i] + dt * div - pb.target_density
             });
             // Pressure correction and the norm of the compressions `max(ρ*_i/ρ0 − 1, 0)`.
-            let compressions = p_over_rho2.par_iter_mut().zip(self.density_error.par_iter()).map(|(q, &e)| {
+            let corrections = p_over_rho2.par_iter_mut().zip(self.density_error.par_iter()).zip(self.gain.par_iter());
+            let compressions = corrections.map(|((q, &e), &gain)| {
                 *q = (*q + gain * e).max(T::zero());
                 (e + offset).max(T::zero())
             });

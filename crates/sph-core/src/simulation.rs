@@ -508,7 +508,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     rest_density: rho0,
                     target_density: self.pcisph_target,
                     dt,
-                    delta: pcisph::delta(self.pcisph_prototype, self.fluid.mass, rho0, dt),
+                    prototype_sum: self.pcisph_prototype,
                     eta: real(eta),
                     norm,
                     background_pressure: self.params.background_pressure,
