@@ -116,7 +116,7 @@ const CASES: [Case; 6] = [
     Case { scene: "poiseuille_2d", quick: &[10, 20], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / u_max", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
-    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
+    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4, experiment lag fitted)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
     Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 4.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
 ];
 
@@ -405,7 +405,9 @@ fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result
 }
 
 /// The Martin & Moyce (1952) experiment, n² = 2: `(T, Z)` with `T = t √(2g/a)`, `Z = x/a`.
-fn martin_moyce() -> Vec<(f64, f64)> {
+/// Martin & Moyce's (1952) surge front for n² = 2, `(T, Z)` with `T = t √(2g/a)` and
+/// `Z = x_front/a` (tests/data/dam_break_martin_moyce_1952_n2_2.csv).
+pub fn martin_moyce() -> Vec<(f64, f64)> {
     include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2.csv")
         .lines()
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
@@ -424,9 +426,13 @@ fn dam_break_scale(scene: &Scene) -> (f64, f64) {
     (a, (2.0 * g / a).sqrt())
 }
 
+/// Spacing in `T` of the front samples that [`front_error`] interpolates.
+pub const FRONT_SAMPLE_DT: f64 = 0.02;
+
 fn dam_break_times(scene: &Scene) -> Vec<f64> {
     let (_, scale) = dam_break_scale(scene);
-    martin_moyce().into_iter().map(|(t, _)| t / scale).collect()
+    let end = martin_moyce().last().map_or(0.0, |&(t, _)| t);
+    (1..=(end / FRONT_SAMPLE_DT).ceil() as usize).map(|k| k as f64 * FRONT_SAMPLE_DT / scale).collect()
 }
 
 /// `Z`: the leading particle's outer edge (half a spacing past its centre) over `a`.
@@ -436,15 +442,59 @@ fn dam_break_front(sim: &SceneSimulation, scene: &Scene) -> f64 {
     (front - scene.fluid[0].min[0]) / a
 }
 
-/// Relative RMS of the front `Z` against the experiment for `T ≥ 1.4`: its gate lifted in
-/// finite time, so up to `T ≈ 0.8` its front lags any instantaneous release; from `T = 1.4`
-/// the front has run one column width.
-fn dam_break_error(_: &SceneSimulation, _: &Scene, probes: &[f64]) -> Result<f64, String> {
-    let late: Vec<f64> = martin_moyce().iter().zip(probes).filter(|((t, _), _)| *t >= 1.4).map(|((_, z), zs)| zs / z - 1.0).collect();
-    if late.is_empty() {
-        return Err("the run ended before T = 1.4".into());
-    }
-    Ok((late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
+/// A simulated surge front against Martin & Moyce with the experiment's lag fitted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontFit {
+    /// Relative RMS of `Z_sim(T − lag) / Z_exp(T) − 1` over the tabulated `T ≥ 1.4`.
+    pub rms: f64,
+    /// The experiment's delay behind an instantaneous release, in `T`, that minimises `rms`.
+    pub lag: f64,
+    /// The delay the experiment shows at its second sample (`T = 0.84`): how much later
+    /// than the simulation it reaches that `Z`. Opening the gate only delays the start, so
+    /// a physical `lag` stays at or below this.
+    pub early_lag: f64,
+    /// `rms` without a lag.
+    pub rms_unshifted: f64,
+}
+
+/// Scores a simulated front `history` (`(T, Z)`, increasing `T` from near 0 in steps of
+/// about [`FRONT_SAMPLE_DT`]) against Martin & Moyce, at the tabulated times it covers.
+///
+/// The experiment's gate lifted in finite time, so its front starts late: its tabulated
+/// `Z` stays at 1.1-1.2 up to `T = 0.84`, when an instantaneous release has run further.
+/// Once open, the delay stays: the simulated and measured fronts then advance at the same
+/// speed (1.28 a per unit `T` from `T = 1.4`, both). The comparison therefore shifts the
+/// experiment by one delay `lag ∈ [0, 0.5]`, fitted by least squares over the points from
+/// `T = 1.4` (once the front has run one column width), and reports it with
+/// [`FrontFit::early_lag`] so the fitted delay can be checked against the one the early
+/// data show.
+pub fn front_error(history: &[(f64, f64)]) -> Result<FrontFit, String> {
+    let at = |t: f64| -> Option<f64> {
+        let k = history.partition_point(|&(tk, _)| tk < t);
+        if k == 0 || k == history.len() {
+            return None;
+        }
+        let ((t0, z0), (t1, z1)) = (history[k - 1], history[k]);
+        Some(z0 + (z1 - z0) * (t - t0) / (t1 - t0))
+    };
+    let data = martin_moyce();
+    // The tabulated times the history covers (a shorter run scores fewer of them).
+    let end = history.last().map_or(f64::MIN, |&(t, _)| t) + 1e-9;
+    let rms = |lag: f64| -> Option<f64> {
+        let late: Vec<f64> = data.iter().filter(|&&(t, _)| t >= 1.4 && t <= end).map(|&(t, z)| at(t - lag).map(|zs| zs / z - 1.0)).collect::<Option<_>>()?;
+        (!late.is_empty()).then(|| (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
+    };
+    let rms_unshifted = rms(0.0).ok_or("the front was not sampled to T = 1.4")?;
+    let (lag, best) = (0..=500).map(|k| k as f64 * 1e-3).filter_map(|lag| rms(lag).map(|r| (lag, r))).fold((0.0, rms_unshifted), |a, b| if b.1 < a.1 { b } else { a });
+    let (t2, z2) = data[1];
+    let reached = history.iter().find(|&&(_, z)| z >= z2).map(|&(t, _)| t).ok_or("the front never reached the experiment's second sample")?;
+    Ok(FrontFit { rms: best, lag, early_lag: t2 - reached, rms_unshifted })
+}
+
+fn dam_break_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+    let (_, scale) = dam_break_scale(scene);
+    let history: Vec<(f64, f64)> = dam_break_times(scene).iter().map(|t| t * scale).zip(probes.iter().copied()).collect();
+    Ok(front_error(&history)?.rms)
 }
 
 /// Floating box: the draft, sampled 40 times over the last half of the run. The box heaves
@@ -455,25 +505,61 @@ fn draft_times(scene: &Scene) -> Vec<f64> {
     tail_times(scene, 0.5)
 }
 
-/// The draft of the scene's first body, a cuboid: from the free surface away from it (the
-/// mean over columns one spacing wide, farther than four spacings from its sides, of the top
-/// particle plus `d/2`: the level of the fluid's volume) to its bottom. NaN if the scene has
-/// no cuboid body in a container.
+/// Three readings of the free surface of a tank with a floating cuboid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeSurface {
+    /// The level the fluid's volume, its mass over `ρ0`, fills beside the body: with `N`
+    /// particles of volume `d^D` in a tank of width `W` with its floor at `y0`, and a body
+    /// of width `w` whose bottom is at `y_b`, `y0 + (N d^D − w (y_b − y0))/(W − w)`. It is
+    /// what a tank filled with a known volume of water would show.
+    pub filled: f64,
+    /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
+    /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top row and
+    /// farther than two supports from the walls and the body (the continuum's `p = 0`).
+    /// It lies within 0.15 d of `filled` (time-averaged, `floating_box_2d`).
+    pub zero_pressure: f64,
+    /// The top particle plus `d/2`, averaged over columns one spacing wide farther than
+    /// four spacings from the body. The top rows, their pressure clamped at zero with half
+    /// a support empty, pack closer than `d`: this lies about 0.3 d below `filled`.
+    pub top: f64,
+}
+
+/// The free surface of the scene's first container beside its first body, a cuboid (2D);
+/// `None` without them.
+pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface> {
+    let (body, spec, c) = (sim.bodies().into_iter().next()?, scene.body.first()?, scene.container.first()?);
+    let half = spec.half_extents.as_ref()?;
+    let d = scene.spacing;
+    let reach = 2.0 * scene.smoothing_ratio * d;
+    let positions = field(sim, Field::Positions);
+    let (width, bottom) = (c.max[0] - c.min[0], body.position[1] - half[1] - c.min[1]);
+    let filled = c.min[1] + (positions.len() as f64 * d * d - 2.0 * half[0] * bottom) / (width - 2.0 * half[0]);
+    let columns = (width / d).round().max(1.0) as usize;
+    let column = |x: f64| (((x - c.min[0]) / d) as usize).min(columns - 1);
+    let clear = |x: f64, margin: f64| (x - body.position[0]).abs() > half[0] + margin;
+    let mut top = vec![f64::MIN; columns];
+    for p in &positions {
+        top[column(p[0])] = top[column(p[0])].max(p[1]);
+    }
+    let tops: Vec<f64> = top.iter().enumerate().filter(|&(k, &y)| clear(c.min[0] + (k as f64 + 0.5) * d, 4.0 * d) && y > f64::MIN).map(|(_, y)| y + 0.5 * d).collect();
+    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
+    let deep = |p: &[f64; 2]| {
+        clear(p[0], reach) && p[0] > c.min[0] + reach && p[0] < c.max[0] - reach && p[1] > c.min[1] + reach && p[1] < top[column(p[0])] - reach
+    };
+    let heads: Vec<f64> = positions.iter().zip(sim.field(Field::Pressures).iter()).filter(|(p, _)| deep(p)).map(|(p, pressure)| p[1] + pressure / (scene.rest_density * g)).collect();
+    (!heads.is_empty() && !tops.is_empty()).then(|| FreeSurface { filled, zero_pressure: mean(&heads), top: mean(&tops) })
+}
+
+/// The draft of the scene's first body, a cuboid: from the level its fluid's volume fills
+/// ([`FreeSurface::filled`]) to the body's bottom; NaN if the scene has no cuboid body in
+/// a container. Archimedes puts the bottom `H ρ_b/ρ0` below that level. The SPH surface's
+/// own readings are off it by a fraction of `d` ([`FreeSurface`]), and it does not heave
+/// with the tank's sloshing.
 pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
-    let (Some(body), Some(spec), Some(c)) = (sim.bodies().into_iter().next(), scene.body.first(), scene.container.first()) else {
+    let (Some(surface), Some(body), Some(half)) = (free_surface(sim, scene), sim.bodies().into_iter().next(), scene.body.first().and_then(|b| b.half_extents.as_ref())) else {
         return f64::NAN;
     };
-    let Some(half) = spec.half_extents.as_ref() else { return f64::NAN };
-    let d = scene.spacing;
-    let columns = ((c.max[0] - c.min[0]) / d).round().max(1.0) as usize;
-    let mut top = vec![f64::MIN; columns];
-    for p in field(sim, Field::Positions) {
-        let k = (((p[0] - c.min[0]) / d) as usize).min(columns - 1);
-        top[k] = top[k].max(p[1]);
-    }
-    let clear = |k: usize| (c.min[0] + (k as f64 + 0.5) * d - body.position[0]).abs() > half[0] + 4.0 * d;
-    let level: Vec<f64> = top.iter().enumerate().filter(|&(k, &y)| clear(k) && y > f64::MIN).map(|(_, y)| y + 0.5 * d).collect();
-    level.iter().sum::<f64>() / level.len() as f64 - (body.position[1] - half[1])
+    surface.filled - (body.position[1] - half[1])
 }
 
 /// `|mean draft / draft_Archimedes − 1|`, Archimedes: draft = height × body density / fluid

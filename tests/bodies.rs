@@ -28,33 +28,42 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 }
 
 /// A box of half the water's density, started at its Archimedes draft (half its height),
-/// floats there: its draft below the free surface ([`splashdown::study::draft`]), averaged
-/// over 0.25-1 s (one heave period, 0.75 s with the added mass), is within 8% of
-/// ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset so that the fluid's volume ends
-/// at its surface (sampled on it, the box floated 1.1 d high: −33% at 32 across in the
-/// study). What remains (measured −4.4% PCISPH, −5.0% WCSPH: about 0.25 d) is of the order
-/// of the free surface's own offset: the top row + d/2, the fluid's volume, lies below the
-/// level its pressure extrapolates to zero (0.2-0.4 d in PCISPH runs at 32 and 48 across:
-/// the clamped, under-dense top rows). 8% is 0.4 d.
+/// floats there: its draft ([`splashdown::study::draft`], below the level the fluid's
+/// volume fills beside it), averaged over 0.25-1 s (one heave period, 0.75 s with the added
+/// mass), is within 6% of ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset by the
+/// rest gap less d/2, so that the fluid's volume ends at its surface (sampled on it, the box
+/// floated 1.1 d high). Under load the fluid closes in on a boundary layer: the hydrostatic
+/// tank's first rows sit 0.79-0.96 d from the wall instead of the 1.11 d rest gap
+/// (tests/hydrostatic.rs). A body then displaces up to 0.32 d less along its bottom and
+/// sinks that much deeper: 6% of this draft. Measured +1.5% (WCSPH) and +2.8% (PCISPH).
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {
         let mut s = scene("floating_box_2d");
         s.solver = solver.into();
         let mut sim = splashdown::SceneSimulation::new(&s).unwrap();
-        let (mut sum, mut n, mut penetrating) = (0.0, 0.0, 0);
+        let (mut sum, mut levels, mut n, mut penetrating) = (0.0, [0.0; 2], 0.0, 0);
         while sim.time() < 1.0 {
             sim.step().unwrap();
             penetrating = penetrating.max(sim.stats().penetrating_particles);
             if sim.time() > 0.25 {
                 sum += splashdown::study::draft(&sim, &s);
+                let surface = splashdown::study::free_surface(&sim, &s).unwrap();
+                levels[0] += (surface.zero_pressure - surface.filled) / s.spacing;
+                levels[1] += (surface.top - surface.filled) / s.spacing;
                 n += 1.0;
             }
         }
         let draft = sum / n;
         let body = &sim.bodies()[0];
-        println!("{solver}: mean draft {draft:.4} m (Archimedes 0.0500, {:+.1}%), angle {:.3} rad", 100.0 * (draft / 0.05 - 1.0), body.rotation[0]);
-        assert!((draft - 0.05).abs() <= 0.08 * 0.05, "{solver}: mean draft {draft} m");
+        println!(
+            "{solver}: mean draft {draft:.4} m (Archimedes 0.0500, {:+.1}%), angle {:.3} rad; zero-pressure level {:+.2} d, top row + d/2 {:+.2} d from the filled level",
+            100.0 * (draft / 0.05 - 1.0),
+            body.rotation[0],
+            levels[0] / n,
+            levels[1] / n
+        );
+        assert!((draft - 0.05).abs() <= 0.06 * 0.05, "{solver}: mean draft {draft} m");
         assert_eq!(penetrating, 0);
     }
 }

@@ -3,50 +3,56 @@
 
 mod common;
 use splashdown::core::Simulation;
+use splashdown::study;
 
-/// Front positions Z = x_front / a at the experiment's T = t √(2g/a), for `solver`.
-fn front_history(solver: &str) -> (Vec<(f64, f64, f64)>, usize, usize) {
-    front_history_in::<f64>(solver)
-}
-
-fn front_history_in<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64, f64)>, usize, usize) {
+/// The front `Z = x_front / a` every [`study::FRONT_SAMPLE_DT`] of `T = t √(2g/a)` up to the
+/// experiment's last time, for `solver`; with the most escaped and penetrating particles.
+fn front_history<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64)>, usize, usize) {
     let mut scene = common::scene("dam_break_2d");
     scene.solver = solver.into();
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
     let d = scene.spacing;
-    let data = common::read_csv2("dam_break_martin_moyce_1952_n2_2.csv");
+    let end = study::martin_moyce().last().unwrap().0;
     let mut sim: Simulation<T, 2> = scene.build().unwrap();
     let scale = (2.0 * 9.81 / a).sqrt();
     let mut out = Vec::new();
     let (mut escaped, mut penetrating) = (0, 0);
-    for &(t_exp, z_exp) in &data {
-        common::run_until(&mut sim, t_exp / scale, |s| {
+    for k in 1..=(end / study::FRONT_SAMPLE_DT).ceil() as usize {
+        let t = k as f64 * study::FRONT_SAMPLE_DT;
+        common::run_until(&mut sim, t / scale, |s| {
             escaped = escaped.max(s.stats().escaped_particles);
             penetrating = penetrating.max(s.stats().penetrating_particles);
         });
         // The front is the leading particle's outer edge (half a spacing past its centre).
         let front = sim.fluid().positions.iter().map(|x| splashdown::core::to_f64(x[0])).fold(f64::MIN, f64::max) + 0.5 * d;
-        out.push((t_exp, z_exp, front / a));
+        out.push((t, front / a));
     }
     (out, escaped, penetrating)
 }
 
 fn check(solver: &str) {
-    let (hist, escaped, penetrating) = front_history(solver);
-    for (t, ze, zs) in &hist {
-        println!("{solver}: T = {t:.2}  Z exp {ze:.2}  sim {zs:.3}  ({:+.1}%)", 100.0 * (zs / ze - 1.0));
+    let (hist, escaped, penetrating) = front_history::<f64>(solver);
+    let fit = study::front_error(&hist).unwrap();
+    for (t, ze) in study::martin_moyce() {
+        let zs = hist.iter().find(|h| h.0 >= t - fit.lag - 1e-9).unwrap().1;
+        println!("{solver}: T = {t:.2}  Z exp {ze:.2}  sim at T - lag {zs:.3}  ({:+.1}%)", 100.0 * (zs / ze - 1.0));
     }
-    // The experiment's early lag: its gate took a finite time to lift, so the measured front
-    // trails any instantaneous release at first (the tabulated Z stays near 1.1-1.2 up to
-    // T ≈ 0.8). Compare from T ≥ 1.4, once the front has run one column width, and as
-    // relative RMS. SPH fronts with artificial viscosity run a few percent ahead of this
-    // experiment (no wall friction, no surface tension); 10% RMS bounds that.
-    let late: Vec<_> = hist.iter().filter(|h| h.0 >= 1.4).collect();
-    let rms = (late.iter().map(|(_, ze, zs)| (zs / ze - 1.0).powi(2)).sum::<f64>() / late.len() as f64).sqrt();
-    println!("{solver}: relative RMS front error for T >= 1.4: {:.2}%", 100.0 * rms);
-    assert!(rms < 0.10, "{solver}: front RMS error {rms}");
+    println!(
+        "{solver}: lag {:.3} (early data: {:.3}), relative RMS front error for T >= 1.4: {:.2}% ({:.2}% without the lag)",
+        fit.lag,
+        fit.early_lag,
+        100.0 * fit.rms,
+        100.0 * fit.rms_unshifted
+    );
+    // The experiment's early lag (study::front_error): its gate lifted in finite time, so
+    // its front starts late and then runs at the release's speed. The fitted delay must be
+    // one the early data show (at most their delay at T = 0.84), and with it the front
+    // must meet the study's 3% target. The front is read to half a spacing (d/2a = 1.25%
+    // of a, 0.3-0.8% of Z over T >= 1.4), well inside that.
+    assert!(fit.lag <= fit.early_lag, "{solver}: fitted lag {} above the early data's {}", fit.lag, fit.early_lag);
+    assert!(fit.rms < 0.03, "{solver}: front RMS error {}", fit.rms);
     // The front moves forward monotonically.
-    assert!(hist.windows(2).all(|w| w[1].2 >= w[0].2 - 0.02));
+    assert!(hist.windows(2).all(|w| w[1].1 >= w[0].1 - 0.02));
     assert_eq!(escaped, 0, "{solver}: particles left the tank");
     assert_eq!(penetrating, 0, "{solver}: particles crossed a wall");
 }
@@ -66,9 +72,9 @@ fn dam_break_front_pcisph() {
 /// steps perturbs individual particles, not the bulk flow).
 #[test]
 fn dam_break_f32_matches_f64() {
-    let (h64, ..) = front_history_in::<f64>("wcsph");
-    let (h32, escaped, _) = front_history_in::<f32>("wcsph");
-    for ((t, _, z64), (_, _, z32)) in h64.iter().zip(&h32) {
+    let (h64, ..) = front_history::<f64>("wcsph");
+    let (h32, escaped, _) = front_history::<f32>("wcsph");
+    for ((t, z64), (_, z32)) in h64.iter().zip(&h32) {
         println!("T = {t:.2}: Z f64 {z64:.3}  f32 {z32:.3}");
         assert!((z32 - z64).abs() < 0.02 * z64, "T = {t}: f32 {z32} vs f64 {z64}");
     }
