@@ -116,7 +116,7 @@ const CASES: [Case; 6] = [
     Case { scene: "poiseuille_2d", quick: &[10, 20], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / u_max", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
-    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4, experiment lag fitted)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
+    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4; experiment lag fitted)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
     Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 4.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
 ];
 
@@ -261,7 +261,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
     for r in rows {
         let error = if r.error.is_finite() { format!("{:.6e}", r.error) } else { String::new() };
         out += &format!(
-            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},{},{},{},\"{}\"\n",
+            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},\"{}\",{},{},\"{}\"\n",
             r.scene, r.resolution, r.spacing, r.solver, r.boundary, r.precision, r.particles, r.steps, r.sim_time, r.wall_time_s, r.metric, error, r.pareto as u8, r.failure.replace('"', "'")
         );
     }

@@ -147,7 +147,11 @@ fn quick_study() {
     assert!(rows.iter().any(|r| r.pareto));
     let path = std::env::temp_dir().join(format!("splashdown-quick-study-{}.csv", std::process::id()));
     study::write_csv(&rows, &path).unwrap();
-    assert_eq!(std::fs::read_to_string(&path).unwrap().lines().count(), rows.len() + 1);
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().count(), rows.len() + 1);
+    // Every line has the header's 14 fields (commas inside quoted fields do not count).
+    let fields = |l: &str| 1 + l.chars().scan(false, |quoted, c| { *quoted ^= c == '"'; Some(c == ',' && !*quoted) }).filter(|&sep| sep).count();
+    assert!(text.lines().all(|l| fields(l) == 14), "a CSV line without 14 fields");
     std::fs::remove_file(&path).ok();
     for scene in ["hydrostatic_2d", "poiseuille_2d"] {
         for (setting, boundary, precision) in study::configurations(true) {
