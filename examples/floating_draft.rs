@@ -1,0 +1,48 @@
+//! The floating 2:1 box of `scenes/floating_box_2d.toml` at a chosen resolution: its mean
+//! draft over the second half of a run against Archimedes, sampled every 0.01 s with
+//! `splashdown::study::draft`, as the study measures it but at resolutions the study does
+//! not run for their cost.
+//!
+//! `cargo run --release --example floating_draft -- N [f64|f32] [wcsph|pcisph] [END_TIME]`
+//! (N particles across the reference length 0.5 m, so spacing 0.5/N; defaults f64, wcsph, 4 s).
+
+use splashdown::simulation::SceneSimulation;
+use splashdown::{study, Scene};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let usage = "usage: floating_draft N [f64|f32] [wcsph|pcisph] [END_TIME]";
+    let n: f64 = args.first().ok_or(usage)?.parse().map_err(|e| format!("N: {e}; {usage}"))?;
+    if !(n >= 4.0) {
+        return Err(format!("N = {n}: needs at least 4 particles across; {usage}").into());
+    }
+    let end: f64 = args.get(3).map_or(Ok(4.0), |t| t.parse()).map_err(|e| format!("END_TIME: {e}; {usage}"))?;
+    let mut scene = Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/floating_box_2d.toml"))?;
+    scene.spacing = 0.5 / n;
+    scene.precision = args.get(1).cloned().unwrap_or_else(|| "f64".into());
+    scene.solver = args.get(2).cloned().unwrap_or_else(|| "wcsph".into());
+    let archimedes = 2.0 * scene.body[0].half_extents.as_ref().ok_or("the scene's body is not a cuboid")?[1] * scene.body[0].density.ok_or("the scene's body has no density")? / scene.rest_density;
+    let mut sim = SceneSimulation::new(&scene)?;
+    let (mut sum, mut samples, mut k) = (0.0, 0u32, 0u32);
+    while sim.time() < end {
+        k += 1;
+        let t = 0.01 * k as f64;
+        while sim.time() < t {
+            sim.step()?;
+        }
+        if t > 0.5 * end {
+            sum += study::draft(&sim, &scene);
+            samples += 1;
+        }
+    }
+    let draft = sum / samples as f64;
+    println!(
+        "n = {n}, {} {}: mean draft {draft:.5} m over {:.1}-{end:.1} s ({samples} samples), Archimedes {archimedes:.5} m, error {:+.2}% ({:+.3} d)",
+        scene.precision,
+        scene.solver,
+        0.5 * end,
+        100.0 * (draft / archimedes - 1.0),
+        (draft - archimedes) / scene.spacing
+    );
+    Ok(())
+}
