@@ -17,11 +17,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err(format!("N = {n}: needs at least 4 particles across; {usage}").into());
     }
     let end: f64 = args.get(3).map_or(Ok(4.0), |t| t.parse()).map_err(|e| format!("END_TIME: {e}; {usage}"))?;
+    if !(end >= 0.1) {
+        return Err(format!("END_TIME = {end}: needs at least 0.1 s to sample its second half; {usage}").into());
+    }
     let mut scene = Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/floating_box_2d.toml"))?;
     scene.spacing = 0.5 / n;
     scene.precision = args.get(1).cloned().unwrap_or_else(|| "f64".into());
     scene.solver = args.get(2).cloned().unwrap_or_else(|| "wcsph".into());
-    let archimedes = 2.0 * scene.body[0].half_extents.as_ref().ok_or("the scene's body is not a cuboid")?[1] * scene.body[0].density.ok_or("the scene's body has no density")? / scene.rest_density;
+    let archimedes = study::archimedes_draft(&scene)?;
     let mut sim = SceneSimulation::new(&scene)?;
     let (mut sum, mut samples, mut k) = (0.0, 0u32, 0u32);
     while sim.time() < end {

@@ -562,12 +562,17 @@ pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
     surface.filled - (body.position[1] - half[1])
 }
 
-/// `|mean draft / draft_Archimedes − 1|`, Archimedes: draft = height × body density / fluid
+/// Archimedes' draft of the scene's first body, a cuboid: its height × body density / fluid
 /// density.
-fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+pub fn archimedes_draft(scene: &Scene) -> Result<f64, String> {
     let spec = scene.body.first().ok_or("the scene has no body")?;
     let half_height = spec.half_extents.as_ref().ok_or("the body is not a cuboid")?[1];
-    let archimedes = 2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density;
+    Ok(2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density)
+}
+
+/// `|mean draft / draft_Archimedes − 1|` ([`archimedes_draft`]).
+fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+    let archimedes = archimedes_draft(scene)?;
     if probes.is_empty() || probes.iter().any(|p| !p.is_finite()) {
         return Err("the draft could not be sampled".into());
     }
