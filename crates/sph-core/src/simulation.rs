@@ -450,7 +450,16 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// Advances one step. Stops with [`SphError::NonFinite`], [`SphError::DensityLimit`],
     /// [`SphError::Escaped`] or [`SphError::TimeStep`] if the state blows up.
+    ///
+    /// The step runs as one job on a thread of the current rayon pool: called from outside
+    /// the pool, each of its dozen parallel passes would otherwise be handed to the pool and
+    /// waited for separately (a sleep and a wake-up of the calling thread per pass).
     pub fn step(&mut self) -> Result<&StepStats, SphError> {
+        rayon::scope(|_| self.advance())?;
+        Ok(&self.stats)
+    }
+
+    fn advance(&mut self) -> Result<(), SphError> {
         self.refresh();
         let rho0 = self.params.rest_density;
         let n = self.fluid.len();
@@ -573,7 +582,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             penetrating_particles: penetrating,
         };
         self.steps += 1;
-        Ok(&self.stats)
+        Ok(())
     }
 
     /// Places the particles of the moving boundary set `set` at world `positions` with
