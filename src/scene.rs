@@ -165,6 +165,9 @@ impl PeriodicConfig {
 fn default_f64<const N: u32>() -> f64 {
     N as f64
 }
+fn default_true() -> bool {
+    true
+}
 fn default_alpha() -> f64 {
     0.02
 }
@@ -242,6 +245,9 @@ pub struct Scene {
     /// surface.
     #[serde(default)]
     pub background_pressure: f64,
+    /// False for a fluid that fills its domain: pressures are not clamped at `−p_b`.
+    #[serde(default = "default_true")]
+    pub free_surface: bool,
     /// Particle shifting coefficient A (0: off).
     #[serde(default)]
     pub particle_shifting: f64,
@@ -517,6 +523,7 @@ impl Scene {
             let p = b.params_mut();
             p.kinematic_viscosity = r(self.kinematic_viscosity);
             p.background_pressure = r(self.background_pressure);
+            p.free_surface = self.free_surface;
             p.particle_shifting = r(self.particle_shifting);
         }
         for f in &self.fluid {

@@ -85,6 +85,34 @@ fn shear_wave_decays_at_the_laminar_rate() {
     assert!((amplitude / exact - 1.0).abs() < 0.01, "amplitude {amplitude}, exact {exact}");
 }
 
+/// The Taylor-Green vortex fills its box, and its exact pressure
+/// `p = −ρ0 U²/4 (cos 2kx + cos 2ky)` falls `ρ0 U²/2` below the mean in the vortex cores:
+/// `δρ/ρ0 = −U²/(2c²) = −0.5%` at `c = 10 U`. Started from a lattice at rest density (zero
+/// pressure), the field builds up as a sound wave, which overshoots by at most as much
+/// again (−1.0%; measured −0.97% at 32 per side). The bound, `0.985 ρ0` until the lattice
+/// breaks up (t ≈ 0.12 s), leaves half as much again for the discrete start (16 particles
+/// per wavelength of the pressure field). With the clamp of a free surface the cores lose
+/// that suction and cavitate at once (0.92 ρ0), which the same bound must catch.
+#[test]
+fn taylor_green_cores_hold_tension_without_free_surface() {
+    let least_density = |free_surface: bool| {
+        let mut scene = common::scene("taylor_green_2d");
+        scene.spacing = 1.0 / 32.0;
+        scene.free_surface = free_surface;
+        let mut sim = SceneSimulation::new(&scene).unwrap();
+        let mut least = f64::INFINITY;
+        while sim.time() < 0.1 {
+            sim.step().unwrap();
+            least = sim.field(Field::Densities).into_iter().fold(least, f64::min);
+        }
+        least / scene.rest_density
+    };
+    let (open, closed) = (least_density(false), least_density(true));
+    println!("least density over rho0 up to t = 0.1 s: {open:.4} unclamped, {closed:.4} clamped");
+    assert!(open > 0.985, "unclamped: least density {open} rho0");
+    assert!(closed < 0.985, "clamped: least density {closed} rho0 (the check cannot see cavitation)");
+}
+
 /// The exact series used for the channels reproduces the tabulated Morris et al. (1997)
 /// profiles (their 4-digit rounding: within 1e-4 in units of 1e-5 m/s).
 #[test]

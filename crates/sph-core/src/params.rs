@@ -85,6 +85,13 @@ pub struct SolverParams<T: Real, const D: usize> {
     /// clamped at zero (see [`crate::wcsph::EquationOfState`]); 0 by default, for free
     /// surfaces. Flows without a free surface use a few percent of `ρ0 c²`.
     pub background_pressure: T,
+    /// True (the default) where the fluid may have a free surface: pressures are clamped at
+    /// `−p_b` there, so that surface particles, whose supports are only partly filled and
+    /// read `ρ < ρ0`, do not pull the surface together. False for a fluid that fills its
+    /// domain (periodic or closed): the pressure is not clamped, and may fall as far below
+    /// its mean as the flow needs, as the exact `p = −ρ0 U²/4 (cos 2kx + cos 2ky)` of the
+    /// Taylor-Green vortex does in its cores.
+    pub free_surface: bool,
     /// Particle shifting coefficient `A` (0: off, the default): after each step particles
     /// move by `δx_i = −A h U Δt Σ_j V_j ∇W_ij` down their concentration gradient, `U` the
     /// largest speed (after Xu et al. 2009 and Skillen et al. 2013, who scale by the local
@@ -142,6 +149,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             viscosity_alpha: crate::real(0.02),
             kinematic_viscosity: T::zero(),
             background_pressure: T::zero(),
+            free_surface: true,
             particle_shifting: T::zero(),
             gravity,
             gravity_ramp: T::zero(),
@@ -182,6 +190,16 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             SolverKind::Pcisph { .. } => T::zero(),
         });
         ratio * self.spacing
+    }
+
+    /// The least pressure `p` (Pa, relative to `p_b`): `−p_b` with a free surface, unbounded
+    /// (`−T::MAX`) without (see [`Self::free_surface`]).
+    pub fn pressure_floor(&self) -> T {
+        if self.free_surface {
+            -self.background_pressure
+        } else {
+            -T::max_value().unwrap_or_else(|| crate::real(f64::MAX))
+        }
     }
 
     /// Fluid particle mass `ρ0 d^D`.

@@ -2,8 +2,9 @@
 //! terms of eq. (15) in its predicted density.
 //!
 //! Each iteration predicts `v*_i = v_i + Δt (a_i^np + a_i^p)` and the density at
-//! `x_i + Δt v*_i`, corrects `p_i += δ_i (ρ*_i − ρ_lattice)` (clamped at `−p_b`, zero without
-//! a background pressure, for free surfaces; see [`crate::wcsph::EquationOfState`]), and
+//! `x_i + Δt v*_i`, corrects `p_i += δ_i (ρ*_i − ρ_lattice)` (clamped at the pressure floor:
+//! `−p_b`, zero without a background pressure, for free surfaces; see
+//! [`crate::wcsph::EquationOfState`]), and
 //! recomputes the pressure accelerations (28) + (16) with `P_i = (p_i + p_b)/ρ0²`.
 //!
 //! `δ_i` is Solenthaler & Pajarola's prototype factor except where a particle's own
@@ -145,8 +146,11 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub eta: T,
     /// The norm of the compressions that must fall below `η`.
     pub norm: DensityNorm,
-    /// Background pressure `p_b` (Pa): pressures may fall to `−p_b`.
+    /// Background pressure `p_b` (Pa).
     pub background_pressure: T,
+    /// The least pressure `p` ([`crate::SolverParams::pressure_floor`]): `−p_b`, or
+    /// unbounded without a free surface.
+    pub pressure_floor: T,
     /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
     pub warm_start: T,
     /// Minimum iterations.
@@ -162,8 +166,8 @@ impl<T: Real> PcisphState<T> {
     /// An iteration is three parallel passes: the accelerations from the current
     /// pressures, the predicted density errors (the predicted velocities
     /// `v*_j = v_j + Δt a_j` formed on the fly), and the pressure correction with the
-    /// stop criterion's reduction. The iteration updates `P_i` alone, clamped at 0
-    /// (`p_i ≥ −p_b`); `p_i` follows once at the end.
+    /// stop criterion's reduction. The iteration updates `P_i` alone, clamped where
+    /// `p_i` reaches the pressure floor; `p_i` follows once at the end.
     pub fn solve<const D: usize>(
         &mut self,
         pb: &Problem<'_, T, D>,
@@ -197,6 +201,7 @@ impl<T: Real> PcisphState<T> {
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
         let offset = pb.target_density - pb.rest_density;
+        let least = (pb.pressure_floor + pb.background_pressure) * inv_rho0_sq;
         let mut iterations = 0;
         let mut err = T::zero();
         while iterations < pb.max_iterations {
@@ -216,7 +221,7 @@ impl<T: Real> PcisphState<T> {
             // Pressure correction and the norm of the compressions `max(ρ*_i/ρ0 − 1, 0)`.
             let corrections = p_over_rho2.par_iter_mut().zip(self.density_error.par_iter()).zip(self.gain.par_iter());
             let compressions = corrections.map(|((q, &e), &gain)| {
-                *q = (*q + gain * e).max(T::zero());
+                *q = (*q + gain * e).max(least);
                 (e + offset).max(T::zero())
             });
             err = match pb.norm {

@@ -521,6 +521,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     eta: real(eta),
                     norm,
                     background_pressure: self.params.background_pressure,
+                    pressure_floor: self.params.pressure_floor(),
                     warm_start: real(warm_start),
                     min_iterations,
                     max_iterations,
