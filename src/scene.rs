@@ -119,6 +119,10 @@ pub struct FluidBlock {
     /// (2D): `u = −U cos(2πx/Lx) sin(2πy/Ly)`, `v = U sin(2πx/Lx) cos(2πy/Ly)`.
     #[serde(default)]
     pub taylor_green_speed: Option<f64>,
+    /// `"square"` (the default): the axis-aligned lattice of `sampling::lattice_block`;
+    /// `"turned"` (2D): the same lattice turned by 36.87°, `sampling::turned_lattice_block`.
+    #[serde(default = "default_lattice")]
+    pub lattice: String,
 }
 
 /// A static box container: `[min, max]` is the region the fluid may fill.
@@ -164,6 +168,9 @@ impl PeriodicConfig {
 
 fn default_f64<const N: u32>() -> f64 {
     N as f64
+}
+fn default_lattice() -> String {
+    "square".into()
 }
 fn default_true() -> bool {
     true
@@ -419,6 +426,23 @@ impl Scene {
                     return Err(self.invalid(format!("fluid[{k}].taylor_green_speed"), format!("{u}: the vortex is 2D and its speed must be finite")));
                 }
             }
+            match b.lattice.as_str() {
+                "square" => {}
+                "turned" if d == 2 => {
+                    // Across a periodic seam the turned lattice continues only over sides
+                    // that are multiples of 5 d.
+                    for (axis, name, _) in self.periodic.axes() {
+                        let fives = (b.max[axis] - b.min[axis]) / (5.0 * self.spacing);
+                        if (fives - fives.round()).abs() > 1e-6 || fives.round() < 1.0 {
+                            return Err(self.invalid(
+                                format!("fluid[{k}].lattice"),
+                                format!("\"turned\": the block's side along {name} ({} m) must be a multiple of 5 x spacing ({} m)", b.max[axis] - b.min[axis], 5.0 * self.spacing),
+                            ));
+                        }
+                    }
+                }
+                other => return Err(self.invalid(format!("fluid[{k}].lattice"), format!("{other:?}: expected \"square\", or \"turned\" in 2D"))),
+            }
         }
         for (k, c) in self.container.iter().enumerate() {
             check_vec(format!("container[{k}].min"), &c.min)?;
@@ -528,12 +552,13 @@ impl Scene {
         }
         for f in &self.fluid {
             let vel = f.velocity.as_deref().map(v).unwrap_or_else(Vector::<T, D>::zeros);
-            match f.taylor_green_speed {
-                None => b = b.fluid_block_with_velocity(v(&f.min), v(&f.max), vel),
-                Some(u) => {
-                    let (lo, hi) = (v(&f.min), v(&f.max));
-                    let points = sph_core::sampling::lattice_block(&lo, &hi, r(self.spacing));
-                    b = b.fluid_particles(points.into_iter().map(|x| (x, vel + taylor_green(&x, &lo, &hi, u))));
+            let (lo, hi) = (v(&f.min), v(&f.max));
+            match (f.taylor_green_speed, f.lattice.as_str()) {
+                (None, "square") => b = b.fluid_block_with_velocity(lo, hi, vel),
+                (u, lattice) => {
+                    let points = if lattice == "turned" { turned_lattice(&lo, &hi, self.spacing) } else { sph_core::sampling::lattice_block(&lo, &hi, r(self.spacing)) };
+                    let swirl = |x: &Vector<T, D>| u.map_or_else(Vector::<T, D>::zeros, |u| taylor_green(x, &lo, &hi, u));
+                    b = b.fluid_particles(points.into_iter().map(|x| (x, vel + swirl(&x))));
                 }
             }
         }
@@ -548,6 +573,16 @@ impl Scene {
         }
         Ok(b)
     }
+}
+
+/// `sampling::turned_lattice_block` over `[lo, hi]` (2D; the caller has checked the
+/// dimension).
+fn turned_lattice<T: Real, const D: usize>(lo: &Vector<T, D>, hi: &Vector<T, D>, d: f64) -> Vec<Vector<T, D>> {
+    let flat = |x: &Vector<T, D>| Vector::<f64, 2>::new(sph_core::to_f64(x[0]), sph_core::to_f64(x[1]));
+    sph_core::sampling::turned_lattice_block(&flat(lo), &flat(hi), d)
+        .into_iter()
+        .map(|p| Vector::<T, D>::from_fn(|a, _| sph_core::real(p[a])))
+        .collect()
 }
 
 /// Velocity of the Taylor-Green vortex of speed `u` with period `[lo, hi]` at `x` (2D; the

@@ -42,7 +42,7 @@ fn default_guard_catches_a_head_on_collision() {
     scene.gravity = Some(vec![0.0, 0.0]);
     scene.sound_speed = 2.0;
     scene.viscosity = 0.0;
-    let block = |x0: f64, v: f64| splashdown::scene::FluidBlock { min: vec![x0, 0.1], max: vec![x0 + 0.2, 0.3], velocity: Some(vec![v, 0.0]), taylor_green_speed: None };
+    let block = |x0: f64, v: f64| splashdown::scene::FluidBlock { min: vec![x0, 0.1], max: vec![x0 + 0.2, 0.3], velocity: Some(vec![v, 0.0]), taylor_green_speed: None, lattice: "square".into() };
     scene.fluid = vec![block(0.02, 30.0), block(0.28, -30.0)];
     let opts = RunOptions { time: Some(0.05), ..Default::default() };
     match run(&scene, &opts) {

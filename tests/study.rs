@@ -61,11 +61,15 @@ fn particles_cross_the_seam() {
 /// A shear wave `u = U sin(ky)` in a periodic box decays as `exp(−ν k² t)` (the viscous
 /// term alone: no pressure gradient, no walls). The laminar viscosity's Laplacian is
 /// second-order accurate; at 50 particles per wavelength and h = 1.3 d its discretisation
-/// error stays below 1% of ν, so the amplitude after one e-folding agrees within 1%.
+/// error stays below 1% of ν, so the amplitude after one e-folding agrees within 1%. The
+/// particles sit on the axis-aligned lattice, whose rows the shear slides past each other
+/// undeformed (on the vortex's turned lattice, without shifting, the shear disorders the
+/// particles at once and the wave decays at twice the rate).
 #[test]
 fn shear_wave_decays_at_the_laminar_rate() {
     let mut scene = common::scene("taylor_green_2d");
     scene.fluid[0].taylor_green_speed = None;
+    scene.fluid[0].lattice = "square".into();
     scene.particle_shifting = 0.0;
     let mut sim = SceneSimulation::new(&scene).unwrap();
     let k = 2.0 * PI;
@@ -89,15 +93,15 @@ fn shear_wave_decays_at_the_laminar_rate() {
 /// `p = −ρ0 U²/4 (cos 2kx + cos 2ky)` falls `ρ0 U²/2` below the mean in the vortex cores:
 /// `δρ/ρ0 = −U²/(2c²) = −0.5%` at `c = 10 U`. Started from a lattice at rest density (zero
 /// pressure), the field builds up as a sound wave, which overshoots by at most as much
-/// again (−1.0%; measured −0.97% at 32 per side). The bound, `0.985 ρ0` until the lattice
-/// breaks up (t ≈ 0.12 s), leaves half as much again for the discrete start (16 particles
-/// per wavelength of the pressure field). With the clamp of a free surface the cores lose
-/// that suction and cavitate at once (0.92 ρ0), which the same bound must catch.
+/// again (−1.0%; measured −0.98% at 30 per side). The bound, `0.985 ρ0` over the first
+/// 0.1 s, leaves half as much again for the discrete start (15 particles per wavelength of
+/// the pressure field). With the clamp of a free surface the cores lose that suction and
+/// cavitate at once (0.93 ρ0), which the same bound must catch.
 #[test]
 fn taylor_green_cores_hold_tension_without_free_surface() {
     let least_density = |free_surface: bool| {
         let mut scene = common::scene("taylor_green_2d");
-        scene.spacing = 1.0 / 32.0;
+        scene.spacing = 1.0 / 30.0;
         scene.free_surface = free_surface;
         let mut sim = SceneSimulation::new(&scene).unwrap();
         let mut least = f64::INFINITY;
@@ -111,6 +115,32 @@ fn taylor_green_cores_hold_tension_without_free_surface() {
     println!("least density over rho0 up to t = 0.1 s: {open:.4} unclamped, {closed:.4} clamped");
     assert!(open > 0.985, "unclamped: least density {open} rho0");
     assert!(closed < 0.985, "clamped: least density {closed} rho0 (the check cannot see cavitation)");
+}
+
+/// The Taylor-Green vortex starts on a lattice turned by 36.87° (`lattice = "turned"`). On
+/// the axis-aligned lattice the inflow at the four stagnation points presses rows of
+/// particles head-on into each other, and at 50 per side they burst out at t ≈ 0.13 s
+/// (single particles 35% compressed, kinetic energy 3.3x the exact one at 0.15 s and 10%
+/// short of it at 0.3 s). Turned, the vortex's own density range is `±U²/(2c²) = ±0.5%`,
+/// doubled by the start from zero pressure: a compression bound of 3% leaves room for
+/// particle-scale noise and catches such a burst. The kinetic energy at t = 0.3 s must be
+/// within the study's 5% of the exact `E0 exp(−4νk²t)` (measured +2.6%).
+#[test]
+fn taylor_green_vortex_keeps_its_lattice_at_the_stagnation_points() {
+    let mut scene = common::scene("taylor_green_2d");
+    scene.spacing = 1.0 / 50.0;
+    let mut sim = SceneSimulation::new(&scene).unwrap();
+    let mut worst = 0.0f64;
+    while sim.time() < 0.3 {
+        worst = worst.max(sim.step().unwrap().max_density_error);
+    }
+    let k = 2.0 * PI;
+    let e0 = 0.25 * scene.rest_density * 1.0;
+    let exact = e0 * (-4.0 * scene.kinematic_viscosity * k * k * sim.time()).exp();
+    let ratio = sim.stats().kinetic_energy / exact;
+    println!("max compression {worst:.4}, E/E_exact {ratio:.4} at t = {:.3} s", sim.time());
+    assert!(worst < 0.03, "max compression {worst}");
+    assert!((ratio - 1.0).abs() < 0.05, "E/E_exact = {ratio}");
 }
 
 /// The exact series used for the channels reproduces the tabulated Morris et al. (1997)

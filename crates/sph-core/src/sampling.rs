@@ -27,6 +27,37 @@ pub fn lattice_block<T: Real, const D: usize>(min: &Vector<T, D>, max: &Vector<T
         .collect()
 }
 
+/// Points of the square lattice at spacing `d` turned by `atan(3/4)` (36.87°), with lattice
+/// vectors `(4, 3) d/5` and `(−3, 4) d/5`, filling the 2D box `[min, max)`, one point offset
+/// `d/10` from `min`. The lattice is periodic over any box whose sides are multiples of
+/// `5 d`, since `(5d, 0) = 4 (4, 3) d/5 − 3 (−3, 4) d/5` and `(0, 5d) = 3 (4, 3) d/5 +
+/// 4 (−3, 4) d/5` are lattice vectors: such a box holds exactly as many points as
+/// [`lattice_block`] puts in it, and wrapped across its seams the lattice continues without
+/// a defect. No lattice row lies along an axis, so a
+/// flow that compresses the fluid along one axis (the stagnation points of the
+/// Taylor-Green vortex) does not press rows of particles head-on into each other.
+pub fn turned_lattice_block<T: Real>(min: &Vector<T, 2>, max: &Vector<T, 2>, d: T) -> Vec<Vector<T, 2>> {
+    let (d, lo) = (to_f64(d), [to_f64(min[0]), to_f64(min[1])]);
+    let size = [to_f64(max[0]) - lo[0], to_f64(max[1]) - lo[1]];
+    if !(d > 0.0 && size[0] > 0.0 && size[1] > 0.0) {
+        return Vec::new();
+    }
+    // Lattice point (a, b) sits at `a (4, 3) d/5 + b (−3, 4) d/5`; solving for the box's
+    // corners bounds `a` and `b` by `(|x| + |y|)/d` each.
+    let reach = ((size[0] + size[1]) / d).ceil() as i64 + 1;
+    let mut out = Vec::new();
+    for a in -reach..=reach {
+        for b in -reach..=reach {
+            let x = (4 * a - 3 * b) as f64 * d / 5.0 + 0.1 * d;
+            let y = (3 * a + 4 * b) as f64 * d / 5.0 + 0.1 * d;
+            if (0.0..size[0]).contains(&x) && (0.0..size[1]).contains(&y) {
+                out.push(Vector::<T, 2>::new(real(lo[0] + x), real(lo[1] + y)));
+            }
+        }
+    }
+    out
+}
+
 /// Evenly spaced samples of the surface of the box `[min, max]`, at a spacing as close to
 /// `spacing` as divides each edge evenly. Edges and corners are sampled once. With
 /// `open_top`, the face at the top of the last axis is left out (its rim stays).
@@ -245,5 +276,36 @@ impl<T: Real, const D: usize> BoxContainer<T, D> {
             hi[a] = top;
         }
         (lo, hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Over a box of 5 x 4 spacings by 5 x 2, the turned lattice holds as many points as the
+    /// square one, and wrapped across the box's seams it is a perfect square lattice: every
+    /// point has exactly four nearest neighbours, all at distance `d` (to round-off), and
+    /// none closer.
+    #[test]
+    fn turned_lattice_is_periodic_over_multiples_of_five_spacings() {
+        let d = 0.1;
+        let (lo, hi) = (Vector::<f64, 2>::new(-0.3, 0.2), Vector::<f64, 2>::new(1.7, 1.2));
+        let points = turned_lattice_block(&lo, &hi, d);
+        assert_eq!(points.len(), lattice_block(&lo, &hi, d).len());
+        let size = hi - lo;
+        for (i, p) in points.iter().enumerate() {
+            let mut nearest = 0;
+            for (j, q) in points.iter().enumerate().filter(|&(j, _)| j != i) {
+                let mut r = p - q;
+                for a in 0..2 {
+                    r[a] -= size[a] * (r[a] / size[a]).round();
+                }
+                let dist = r.norm();
+                assert!(dist > d * (1.0 - 1e-9), "points {i} and {j} {dist} apart");
+                nearest += (dist < d * (1.0 + 1e-9)) as usize;
+            }
+            assert_eq!(nearest, 4, "point {i} at {p:?}");
+        }
     }
 }
