@@ -33,9 +33,9 @@ pub fn lattice_block<T: Real, const D: usize>(min: &Vector<T, D>, max: &Vector<T
 /// `5 d`, since `(5d, 0) = 4 (4, 3) d/5 − 3 (−3, 4) d/5` and `(0, 5d) = 3 (4, 3) d/5 +
 /// 4 (−3, 4) d/5` are lattice vectors: such a box holds exactly as many points as
 /// [`lattice_block`] puts in it, and wrapped across its seams the lattice continues without
-/// a defect. No lattice row lies along an axis, so a
-/// flow that compresses the fluid along one axis (the stagnation points of the
-/// Taylor-Green vortex) does not press rows of particles head-on into each other.
+/// a defect. No lattice row lies along an axis, so a flow that compresses the fluid along
+/// one axis (the stagnation points of the Taylor-Green vortex) does not press rows of
+/// particles head-on into each other.
 pub fn turned_lattice_block<T: Real>(min: &Vector<T, 2>, max: &Vector<T, 2>, d: T) -> Vec<Vector<T, 2>> {
     let (d, lo) = (to_f64(d), [to_f64(min[0]), to_f64(min[1])]);
     let size = [to_f64(max[0]) - lo[0], to_f64(max[1]) - lo[1]];
