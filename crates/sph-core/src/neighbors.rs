@@ -228,12 +228,20 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     /// `support + skin` are rebuilt when [`Self::rebuild_due`]; between rebuilds only the
     /// listed candidates are tested, so a step costs about the neighbours found, not the
     /// 3^D cells around each particle.
+    ///
+    /// Without a skin the lists would serve one step only, so the grid sweep evaluates the
+    /// pairs itself and keeps no candidate lists.
     pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
         if self.rebuild_due(x, xb, skin) {
             if self.boundary_moving {
                 self.index_boundary(xb, kernel, skin);
             }
-            self.build_candidates(x, xb, kernel.support() + skin);
+            if skin <= T::zero() {
+                self.sweep(x, xb, kernel.support(), Some(kernel));
+                self.lists_stale = true;
+                return;
+            }
+            self.sweep(x, xb, kernel.support() + skin, None);
             self.built_at.clear();
             self.built_at.extend_from_slice(x);
             self.lists_stale = false;
@@ -264,9 +272,10 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         });
     }
 
-    /// Rebuilds the fluid grid (cells `radius` wide) and every particle's candidates
-    /// within `radius`, fluid (self excluded) and boundary.
-    fn build_candidates(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], radius: T) {
+    /// Rebuilds the fluid grid (cells `radius` wide) and finds every particle's neighbours
+    /// within `radius`, fluid (self excluded) and boundary: as candidate lists, or, given
+    /// the `kernel` (`radius` its support), as this step's pairs.
+    fn sweep(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], radius: T, kernel: Option<&CubicSpline<T, D>>) {
         let cell = crate::to_f64(radius);
         self.fluid_grid.rebuild(x, cell);
         self.n_fluid = x.len();
@@ -306,9 +315,23 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 grid.for_each_point_near_box(&qlo, &qhi, |j| f(xs[j as usize] + s, j));
             });
         };
+        // Keeps a neighbour `j` at separation `r` (`r2 = |r|²` within `radius`).
+        let keep = |candidates: &mut CandidateBlock, pairs: &mut PairBlock<T, D>, j: u32, r: Vector<T, D>, r2: T| match kernel {
+            Some(k) => {
+                let (w, g) = k.w_and_grad(&r, r2);
+                pairs.push(j, w, g);
+            }
+            None => candidates.index.push(j),
+        };
+        let close_rows = |candidates: &mut CandidateBlock, pairs: &mut PairBlock<T, D>| match kernel {
+            Some(_) => pairs.close_row(),
+            None => candidates.close_row(),
+        };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid_candidates.clear();
             ch.boundary_candidates.clear();
+            ch.fluid.clear();
+            ch.boundary.clear();
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
@@ -338,25 +361,31 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     }
                 }
                 for (xj, &j) in cand_x.iter().zip(&cand_j) {
-                    if (xi - xj).norm_squared() < r2max && j as usize != i {
-                        ch.fluid_candidates.index.push(j);
+                    let r = xi - xj;
+                    let r2 = r.norm_squared();
+                    if r2 < r2max && j as usize != i {
+                        keep(&mut ch.fluid_candidates, &mut ch.fluid, j, r, r2);
                     }
                 }
-                ch.fluid_candidates.close_row();
+                close_rows(&mut ch.fluid_candidates, &mut ch.fluid);
                 let c = c as usize;
                 for &nc in bcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                     for &b in bg.points_in(nc) {
-                        if (xi - xb[b as usize]).norm_squared() < r2max {
-                            ch.boundary_candidates.index.push(b);
+                        let r = xi - xb[b as usize];
+                        let r2 = r.norm_squared();
+                        if r2 < r2max {
+                            keep(&mut ch.boundary_candidates, &mut ch.boundary, b, r, r2);
                         }
                     }
                 }
                 images(bg, xb, &xi, &xi, &mut |xj, b| {
-                    if (xi - xj).norm_squared() < r2max {
-                        ch.boundary_candidates.index.push(b);
+                    let r = xi - xj;
+                    let r2 = r.norm_squared();
+                    if r2 < r2max {
+                        keep(&mut ch.boundary_candidates, &mut ch.boundary, b, r, r2);
                     }
                 });
-                ch.boundary_candidates.close_row();
+                close_rows(&mut ch.boundary_candidates, &mut ch.boundary);
             }
         });
     }
@@ -421,10 +450,16 @@ mod tests {
         out
     }
 
-    /// Reused candidate lists give exactly the pairs of a fresh search, also after the
-    /// particles moved (less than half the skin), and are rebuilt once one moved further.
+    /// Reused candidate lists give exactly the pairs of a fresh (skinless) search, also
+    /// after the particles moved (less than half the skin), and are rebuilt once one moved
+    /// further; with and without a periodic axis.
     #[test]
     fn verlet_lists_match_fresh_search() {
+        verlet_lists_match_fresh_search_in(Periodic::default());
+        verlet_lists_match_fresh_search_in(Periodic::default().with_axis(0, 0.0, 0.5));
+    }
+
+    fn verlet_lists_match_fresh_search_in(periodic: Periodic<f64, 2>) {
         let kernel = CubicSpline::<f64, 2>::new(0.01);
         let mut seed = 7u64;
         let mut rnd = move || {
@@ -435,15 +470,18 @@ mod tests {
         let xb: Vec<Vector<f64, 2>> = (0..100).map(|k| Vector::<f64, 2>::new(k as f64 * 0.005, -0.005)).collect();
         let skin = 0.003;
         let mut lists = NeighborSearch::<f64, 2>::default();
+        lists.set_periodic(periodic);
         lists.index_boundary(&xb, &kernel, skin);
         lists.update(&x, &xb, &kernel, skin);
         for round in 0..3 {
             for p in x.iter_mut() {
                 *p += Vector::<f64, 2>::new(rnd() - 0.5, rnd() - 0.5) * (0.5 * skin);
+                periodic.wrap(p);
             }
             let due = lists.rebuild_due(&x, &xb, skin);
             lists.update(&x, &xb, &kernel, skin);
             let mut fresh = NeighborSearch::<f64, 2>::default();
+            fresh.set_periodic(periodic);
             fresh.index_boundary(&xb, &kernel, 0.0);
             fresh.update(&x, &xb, &kernel, 0.0);
             assert_eq!(sorted_pairs(&lists, x.len()), sorted_pairs(&fresh, x.len()), "round {round}, rebuilt: {due}");
