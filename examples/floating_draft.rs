@@ -4,7 +4,7 @@
 //! not run for their cost.
 //!
 //! `cargo run --release --example floating_draft -- N [f64|f32] [wcsph|pcisph] [END_TIME]`
-//! (N particles across the reference length 0.5 m, so spacing 0.5/N; defaults f64, wcsph, 4 s).
+//! (N particles across the reference length 0.5 m, so spacing 0.5/N; defaults f64, wcsph, 6 s as the study).
 
 use splashdown::simulation::SceneSimulation;
 use splashdown::{study, Scene};
@@ -16,7 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if !(n >= 4.0) {
         return Err(format!("N = {n}: needs at least 4 particles across; {usage}").into());
     }
-    let end: f64 = args.get(3).map_or(Ok(4.0), |t| t.parse()).map_err(|e| format!("END_TIME: {e}; {usage}"))?;
+    let end: f64 = args.get(3).map_or(Ok(6.0), |t| t.parse()).map_err(|e| format!("END_TIME: {e}; {usage}"))?;
     if !(end >= 0.1) {
         return Err(format!("END_TIME = {end}: needs at least 0.1 s to sample its second half; {usage}").into());
     }

@@ -117,7 +117,7 @@ const CASES: [Case; 6] = [
     Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
     Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
     Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4; experiment lag fitted)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
-    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 4.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
+    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 6.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
 ];
 
 /// The configurations of one resolution: every solver setting and boundary model in f64,
@@ -500,7 +500,9 @@ fn dam_break_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result
 /// Floating box: the draft, sampled 40 times over the last half of the run. The box heaves
 /// about its equilibrium (period about 0.75 s with the added mass; little damping in a
 /// closed tank, and ±15% of the draft at 32 across) and the tank sloshes, so one sample at
-/// the end says little; the study runs it for 4 s and averages two and a half periods.
+/// the end says little. The study runs it for 6 s and averages over 3-6 s, four periods
+/// after the start-up heave has died down: at 32 across (WCSPH, f64) the mean over 2-4 s
+/// still read 0.03 d deeper than over 3-6 s, which in turn is within 0.005 d of 4-8 s.
 fn draft_times(scene: &Scene) -> Vec<f64> {
     tail_times(scene, 0.5)
 }
@@ -508,10 +510,14 @@ fn draft_times(scene: &Scene) -> Vec<f64> {
 /// Three readings of the free surface of a tank with a floating cuboid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FreeSurface {
-    /// The level the fluid's volume, its mass over `ρ0`, fills beside the body: with `N`
-    /// particles of volume `d^D` in a tank of width `W` with its floor at `y0`, and a body
-    /// of width `w` whose bottom is at `y_b`, `y0 + (N d^D − w (y_b − y0))/(W − w)`. It is
-    /// what a tank filled with a known volume of water would show.
+    /// The level the fluid's volume fills beside the body: with the volume `V = Σ m/ρ_i`
+    /// in a tank of width `W` with its floor at `y0`, and a body of width `w` whose bottom
+    /// is at `y_b`, `y0 + (V − w (y_b − y0))/(W − w)`. It is where a tank holding that
+    /// volume shows its surface. Each particle counts its mass over its density (eq. 15),
+    /// not below `ρ0`: a weakly compressible column is compressed by its own weight (by
+    /// `g H/(2 c²)` on average, 0.24% in `floating_box_2d`), which lowers its surface by
+    /// `g H²/(2 c²)` whatever the resolution, while a deficit at the free surface is
+    /// missing neighbours, not expansion (the pressure is clamped there too).
     pub filled: f64,
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top row and
@@ -533,7 +539,8 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
     let reach = 2.0 * scene.smoothing_ratio * d;
     let positions = field(sim, Field::Positions);
     let (width, bottom) = (c.max[0] - c.min[0], body.position[1] - half[1] - c.min[1]);
-    let filled = c.min[1] + (positions.len() as f64 * d * d - 2.0 * half[0] * bottom) / (width - 2.0 * half[0]);
+    let volume: f64 = sim.field(Field::Densities).iter().map(|rho| d * d * scene.rest_density / rho.max(scene.rest_density)).sum();
+    let filled = c.min[1] + (volume - 2.0 * half[0] * bottom) / (width - 2.0 * half[0]);
     let columns = (width / d).round().max(1.0) as usize;
     let column = |x: f64| (((x - c.min[0]) / d) as usize).min(columns - 1);
     let clear = |x: f64, margin: f64| (x - body.position[0]).abs() > half[0] + margin;

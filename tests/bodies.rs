@@ -30,12 +30,14 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 /// A box of half the water's density, started at its Archimedes draft (half its height),
 /// floats there: its draft ([`splashdown::study::draft`], below the level the fluid's
 /// volume fills beside it), averaged over 0.25-1 s (one heave period, 0.75 s with the added
-/// mass), is within 6% of ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset by the
+/// mass), is within 4% of ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset by the
 /// rest gap less d/2, so that the fluid's volume ends at its surface (sampled on it, the box
-/// floated 1.1 d high). Under load the fluid closes in on a boundary layer: the hydrostatic
-/// tank's first rows sit 0.79-0.96 d from the wall instead of the 1.11 d rest gap
-/// (tests/hydrostatic.rs). A body then displaces up to 0.32 d less along its bottom and
-/// sinks that much deeper: 6% of this draft. Measured +1.5% (WCSPH) and +2.8% (PCISPH).
+/// floated 1.1 d high). The bound: the particles under and beside the box settle into
+/// packings whose equilibria differ by up to 0.12 d (the f32 and f64 twins of the study at
+/// 24-32 across), 2.4% of this draft, and one period's window leaves up to 1.5% of the
+/// heave. Measured −0.4% (WCSPH) and +0.2% (PCISPH); from the rest volume `N d²`, which
+/// ignores the column's compression under its own weight (`g H²/(2c²)` = 0.07 d of level
+/// with WCSPH here), they read +1.5% and +2.8%.
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {
@@ -63,7 +65,7 @@ fn floating_box_holds_its_archimedes_draft() {
             levels[0] / n,
             levels[1] / n
         );
-        assert!((draft - 0.05).abs() <= 0.06 * 0.05, "{solver}: mean draft {draft} m");
+        assert!((draft - 0.05).abs() <= 0.04 * 0.05, "{solver}: mean draft {draft} m");
         assert_eq!(penetrating, 0);
     }
 }
