@@ -6,13 +6,14 @@
 //! moving fluid all take part. Each benchmark restarts from the warmed-up state every
 //! [`RESTART`] steps (the restart is not timed), so every size and solver is measured over
 //! the same stretch of the collapse, however many iterations criterion asks for (how long
-//! criterion runs depends on the machine's speed). `far_wall_*` compares the 10k WCSPH
+//! criterion runs depends on the machine's speed). `pcisph_fixed` runs PCISPH with
+//! [`FIXED_ITERATIONS`] iterations every step, whatever the density error. `far_wall_*` compares the 10k WCSPH
 //! step without and with a static wall of 10k boundary particles far from the fluid.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use splashdown::core::{Simulation, SimulationBuilder, SolverKind, Vector};
+use splashdown::core::{DensityNorm, Simulation, SimulationBuilder, SolverKind, Vector};
 
 /// The dam-break scene of about `n` particles; with `far_wall`, plus a static wall of `n`
 /// boundary particles (a line, or a square sheet in 3D, at half the fluid spacing) a tank
@@ -56,6 +57,9 @@ fn scene<const D: usize>(n: usize, solver: SolverKind, far_wall: bool) -> Simula
     sim
 }
 
+/// PCISPH iterations per step in the `pcisph_fixed` groups.
+const FIXED_ITERATIONS: u32 = 4;
+
 /// Steps after the warm-up before a benchmark starts again from the warmed-up state.
 const RESTART: u64 = 200;
 
@@ -81,7 +85,11 @@ fn time_steps<const D: usize>(group: &mut criterion::BenchmarkGroup<'_, criterio
 
 fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     let pcisph = SolverKind::pcisph(0.01);
-    for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph)] {
+    // The iteration count PCISPH needs for η grows with the column (its correction is
+    // Jacobi-like), so its step cost moves with size for a reason of the method; with the
+    // count fixed, the cost per particle shows how the implementation itself scales.
+    let fixed = SolverKind::Pcisph { eta: 1e-9, norm: DensityNorm::Max, min_iterations: FIXED_ITERATIONS, max_iterations: FIXED_ITERATIONS, warm_start: 0.0 };
+    for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph), ("pcisph_fixed", fixed)] {
         let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
         for &n in sizes {
             let warm = scene::<D>(n, solver, false);
