@@ -522,11 +522,11 @@ pub struct FreeSurface {
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top row and
     /// farther than two supports from the walls and the body (the continuum's `p = 0`).
-    /// It lies within 0.15 d of `filled` (time-averaged, `floating_box_2d`).
+    /// It lies 0.13-0.17 d above `filled` (time-averaged, `floating_box_2d`).
     pub zero_pressure: f64,
     /// The top particle plus `d/2`, averaged over columns one spacing wide farther than
     /// four spacings from the body. The top rows, their pressure clamped at zero with half
-    /// a support empty, pack closer than `d`: this lies about 0.3 d below `filled`.
+    /// a support empty, pack closer than `d`: this lies 0.23-0.30 d below `filled`.
     pub top: f64,
 }
 
