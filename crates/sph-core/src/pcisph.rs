@@ -192,7 +192,13 @@ impl<T: Real> PcisphState<T> {
         let accelerate = |accelerations: &mut [Vector<T, D>], q: &[T]| {
             pb.nb.par_map(accelerations, |i, nbr| pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
         };
-        accelerate(accelerations, p_over_rho2);
+        if gamma == T::zero() && pb.background_pressure == T::zero() {
+            // A cold start without background pressure: every `P_i` is zero, and so are
+            // the pressure accelerations; no pass over the pairs needed.
+            accelerations.par_iter_mut().zip(pb.non_pressure.par_iter()).for_each(|(a, np)| *a = *np);
+        } else {
+            accelerate(accelerations, p_over_rho2);
+        }
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
         self.gain.resize(n, T::zero());
         pb.nb.par_map(&mut self.gain, |_, nbr| {
