@@ -13,8 +13,10 @@ use crate::periodic::Periodic;
 use crate::{Real, Vector};
 use rayon::prelude::*;
 
-/// Fluid particles per pair block (one rayon task).
-pub const CHUNK: usize = 2048;
+/// Fluid particles per pair block (one rayon task). Blocks of 2048 left a 10k scene five
+/// tasks for two threads and measured 10-25% slower per step than 512 from 10k to 100k
+/// particles (criterion, 2 threads), the same at 1M; 256 was slower again in 3D.
+pub const CHUNK: usize = 512;
 const NONE: u32 = u32::MAX;
 
 /// Pairs of a block of particles in compressed-row form.
