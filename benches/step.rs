@@ -7,8 +7,9 @@
 //! [`RESTART`] steps (the restart is not timed), so every size and solver is measured over
 //! the same stretch of the collapse, however many iterations criterion asks for (how long
 //! criterion runs depends on the machine's speed). `pcisph_fixed` runs PCISPH with
-//! [`FIXED_ITERATIONS`] iterations every step, whatever the density error. `far_wall_*` compares the 10k WCSPH
-//! step without and with a static wall of 10k boundary particles far from the fluid.
+//! [`FIXED_ITERATIONS`] iterations every step, whatever the density error. `far_wall_*`
+//! compares the 10k WCSPH step without and with a static wall of 10k boundary particles
+//! far from the fluid.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
