@@ -91,17 +91,22 @@ impl<T: Real> Viscosity<T> {
     /// Acceleration of `i` per unit mass of partner `j`, eqs. (10) and (18) plus the
     /// laminar term: `−Π_ij ∇W_ij + ν (ρ_i + ρ_j)/(ρ_i ρ_j) (x_ij·∇W_ij)/(|x_ij|² + εh²) v_ij`,
     /// with `rho_j = ρ0` for a boundary partner (eq. 17).
+    ///
+    /// `Π_ij` is evaluated for every pair and zeroed for receding ones by a selection, not a
+    /// branch: about half the pairs approach, in no order a branch predictor could learn.
+    /// Each term takes one division (their latency, not the multiplications, sets the cost
+    /// of the pass).
     #[inline(always)]
     pub fn pair<const D: usize>(&self, v_ij: &Vector<T, D>, x_ij: &Vector<T, D>, grad: &Vector<T, D>, rho_i: T, rho_j: T) -> Vector<T, D> {
         let vx = v_ij.dot(x_ij);
         let r2 = x_ij.norm_squared() + self.eps_h2;
         let mut a = Vector::<T, D>::zeros();
-        if vx < T::zero() && self.two_alpha_h_c > T::zero() {
-            let pi = -self.two_alpha_h_c / (rho_i + rho_j) * vx / r2;
-            a -= grad * pi;
+        if self.two_alpha_h_c > T::zero() {
+            let pi = -self.two_alpha_h_c * vx / ((rho_i + rho_j) * r2);
+            a -= grad * if vx < T::zero() { pi } else { T::zero() };
         }
         if self.laminar > T::zero() {
-            a += v_ij * (self.laminar * (rho_i + rho_j) / (rho_i * rho_j) * x_ij.dot(grad) / r2);
+            a += v_ij * (self.laminar * (rho_i + rho_j) * x_ij.dot(grad) / (rho_i * rho_j * r2));
         }
         a
     }

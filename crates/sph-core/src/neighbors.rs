@@ -49,6 +49,21 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
         self.offsets.push(self.index.len() as u32);
     }
 
+    /// Appends one row: the pairs `(r, |r|², j)` of `near`, with their kernel values.
+    /// The values are written in place rather than pushed one by one, which leaves the
+    /// evaluations of a row independent of each other (no length update between them).
+    #[inline]
+    fn push_row(&mut self, kernel: &CubicSpline<T, D>, near: &[Near<T, D>]) {
+        self.index.extend(near.iter().map(|p| p.2));
+        let start = self.w.len();
+        self.w.resize(start + near.len(), T::zero());
+        self.grad.resize(start + near.len(), Vector::zeros());
+        for ((w, g), (r, r2, _)) in self.w[start..].iter_mut().zip(&mut self.grad[start..]).zip(near) {
+            (*w, *g) = kernel.w_and_grad(r, *r2);
+        }
+        self.close_row();
+    }
+
     #[inline]
     fn row(&self, li: usize) -> PairSlice<'_, T, D> {
         let (a, b) = (self.offsets[li] as usize, self.offsets[li + 1] as usize);
@@ -112,6 +127,30 @@ impl<T: Real, const D: usize> Neighbors<'_, T, D> {
     pub fn separation(&self, xi: &Vector<T, D>, xj: &Vector<T, D>) -> Vector<T, D> {
         self.periodic.image(xi - xj)
     }
+}
+
+/// A neighbour `j` at separation `r = x_i − x_j` with `|r|²`.
+type Near<T, const D: usize> = (Vector<T, D>, T, u32);
+
+/// Writes the candidates `(r, j)` with `|r|² < r2max`, except `j = skip` (the particle
+/// itself), to the front of `near` and returns how many there are. The test is a
+/// selection, not a branch: between a third (grid sweep) and three quarters (Verlet lists)
+/// of the candidates pass, in no order a branch predictor could learn.
+#[inline]
+fn compact_within<T: Real, const D: usize>(
+    near: &mut Vec<Near<T, D>>,
+    r2max: T,
+    skip: u32,
+    candidates: impl ExactSizeIterator<Item = (Vector<T, D>, u32)>,
+) -> usize {
+    near.resize(candidates.len() + 1, (Vector::zeros(), T::zero(), 0));
+    let mut m = 0;
+    for (r, j) in candidates {
+        let r2 = r.norm_squared();
+        near[m] = (r, r2, j);
+        m += ((r2 < r2max) & (j != skip)) as usize;
+    }
+    m
 }
 
 /// Candidate lists (Verlet lists) of a block: indices within `support + skin`.
@@ -252,24 +291,18 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let periodic = &self.periodic;
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
         // appends its pairs with their kernel values as one row of `out`.
-        let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], out: &mut PairBlock<T, D>| {
-            for &j in js {
-                let r = periodic.image(xi - xs[j as usize]);
-                let r2 = r.norm_squared();
-                if r2 < r2max {
-                    let (w, g) = kernel.w_and_grad(&r, r2);
-                    out.push(j, w, g);
-                }
-            }
-            out.close_row();
+        let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], near: &mut Vec<Near<T, D>>, out: &mut PairBlock<T, D>| {
+            let m = compact_within(near, r2max, NONE, js.iter().map(|&j| (periodic.image(xi - xs[j as usize]), j)));
+            out.push_row(kernel, &near[..m]);
         };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid.clear();
             ch.boundary.clear();
+            let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for (li, i) in (ci * CHUNK..end).enumerate() {
-                row(&x[i], ch.fluid_candidates.row(li), x, &mut ch.fluid);
-                row(&x[i], ch.boundary_candidates.row(li), xb, &mut ch.boundary);
+                row(&x[i], ch.fluid_candidates.row(li), x, &mut near, &mut ch.fluid);
+                row(&x[i], ch.boundary_candidates.row(li), xb, &mut near, &mut ch.boundary);
             }
         });
     }
@@ -337,6 +370,7 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
+            let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for i in ci * CHUNK..end {
                 let xi = x[i];
@@ -362,14 +396,16 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                         });
                     }
                 }
-                for (xj, &j) in cand_x.iter().zip(&cand_j) {
-                    let r = xi - xj;
-                    let r2 = r.norm_squared();
-                    if r2 < r2max && j as usize != i {
-                        keep(&mut ch.fluid_candidates, &mut ch.fluid, j, r, r2);
+                // About a third of the candidates lie within `radius`.
+                let candidates = cand_x.iter().zip(&cand_j).map(|(xj, &j)| (xi - xj, j));
+                let m = compact_within(&mut near, r2max, i as u32, candidates);
+                match kernel {
+                    Some(k) => ch.fluid.push_row(k, &near[..m]),
+                    None => {
+                        ch.fluid_candidates.index.extend(near[..m].iter().map(|p| p.2));
+                        ch.fluid_candidates.close_row();
                     }
                 }
-                close_rows(&mut ch.fluid_candidates, &mut ch.fluid);
                 let c = c as usize;
                 for &nc in bcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                     for &b in bg.points_in(nc) {

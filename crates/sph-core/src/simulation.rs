@@ -540,29 +540,36 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             let (f, b) = (&self.fluid, &self.boundary);
             self.nb.par_map(&mut self.non_pressure, |_, n| shift(&n, f, b, rho0) * scale);
         }
-        // Symplectic Euler, eq. (33), then the shift, positions kept inside periodic domains.
+        // Symplectic Euler, eq. (33), then the shift, positions kept inside periodic domains;
+        // the blow-up guards and the momenta read the new state in the same pass.
         let periodic = *self.nb.periodic();
         let shifts = &self.non_pressure;
-        self.fluid
+        let (domain, walls, m) = (self.domain, &self.walls, to_f64(self.fluid.mass));
+        let tally = self
+            .fluid
             .velocities
             .par_iter_mut()
             .zip(self.fluid.positions.par_iter_mut())
             .zip(self.fluid.accelerations.par_iter().zip(shifts.par_iter()))
-            .for_each(|((v, x), (a, s))| {
+            .map(|((v, x), (a, s))| {
                 *v += a * dt;
                 *x += *v * dt;
                 if shifting {
                     *x += s;
                 }
                 periodic.wrap(x);
-            });
-        self.check_finite()?;
+                EndOfStep::of(x, v, m, domain.as_ref(), walls)
+            })
+            .reduce(EndOfStep::default, EndOfStep::add);
+        if tally.non_finite > 0 {
+            return Err(self.non_finite_error());
+        }
         self.time += to_f64(dt);
-        let (escaped, penetrating) = self.count_outside();
-        if escaped > 0 {
+        if tally.escaped > 0 {
             return Err(self.escape_error());
         }
-        let (ke, p, l) = self.momenta();
+        let (escaped, penetrating) = (tally.escaped, tally.penetrating);
+        let (ke, p, l) = (tally.kinetic_energy, tally.linear_momentum.into(), tally.angular_momentum.into());
         self.stats = StepStats {
             step: self.steps,
             time: self.time,
@@ -710,15 +717,17 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.boundary.sets.iter().position(|s| s.name == name)
     }
 
-    fn check_finite(&self) -> Result<(), SphError> {
+    /// The blow-up guard's error once some fluid position or velocity is not finite: the
+    /// first such particle, named by id.
+    fn non_finite_error(&self) -> SphError {
         let f = &self.fluid;
         let bad = |v: &Vector<T, D>| v.iter().any(|c| !to_f64(*c).is_finite());
-        for (quantity, field) in [("position", &f.positions), ("velocity", &f.velocities)] {
-            if let Some(i) = field.par_iter().position_first(bad) {
-                return Err(SphError::NonFinite { step: self.steps, particle: f.ids[i], quantity });
-            }
-        }
-        Ok(())
+        let at = |field: &[Vector<T, D>]| field.iter().position(bad);
+        let (i, quantity) = match at(&f.positions) {
+            Some(i) => (i, "position"),
+            None => (at(&f.velocities).unwrap_or(0), "velocity"),
+        };
+        SphError::NonFinite { step: self.steps, particle: f.ids[i], quantity }
     }
 
     /// The blow-up guard's error, once the step's density statistics (computed anyway)
@@ -748,43 +757,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let i = self.fluid.positions.iter().position(|x| !in_box(x, &domain)).unwrap_or(0);
         let position = self.fluid.positions[i].iter().map(|c| to_f64(*c)).collect();
         SphError::Escaped { step: self.steps, particle: self.fluid.ids[i], position }
-    }
-
-    /// Fluid particles outside the domain, and behind a container wall.
-    fn count_outside(&self) -> (usize, usize) {
-        if self.walls.is_empty() {
-            return (0, 0);
-        }
-        let domain = self.domain.expect("walls imply a domain");
-        self.fluid
-            .positions
-            .par_iter()
-            .map(|x| {
-                let escaped = !in_box(x, &domain);
-                let behind = !self.walls.iter().any(|w| in_box(x, w));
-                (escaped as usize, (behind && !escaped) as usize)
-            })
-            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
-    }
-
-    /// Kinetic energy, linear and angular momentum (about the origin) of the fluid.
-    fn momenta(&self) -> (f64, [f64; 3], [f64; 3]) {
-        let m = to_f64(self.fluid.mass);
-        let (ke, p, l) = self
-            .fluid
-            .positions
-            .par_iter()
-            .zip(self.fluid.velocities.par_iter())
-            .map(|(x, v)| {
-                let x3 = lift(x);
-                let v3 = lift(v);
-                (0.5 * m * v3.norm_squared(), v3 * m, x3.cross(&v3) * m)
-            })
-            .reduce(
-                || (0.0, nalgebra::Vector3::zeros(), nalgebra::Vector3::zeros()),
-                |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2),
-            );
-        (ke, p.into(), l.into())
     }
 
     /// Statistics of the last step.
@@ -890,6 +862,51 @@ fn lattice_neighbours<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T)
         count += (dist2 > 0 && (dist2 as f64) < r2) as usize;
     });
     count
+}
+
+/// What the end of a step reads from each particle's new state, summed over particles:
+/// the blow-up guards (non-finite values, escapes from the domain, particles behind a
+/// container wall) and the fluid's kinetic energy, linear and angular momentum (about the
+/// origin).
+#[derive(Default)]
+struct EndOfStep {
+    non_finite: usize,
+    escaped: usize,
+    penetrating: usize,
+    kinetic_energy: f64,
+    linear_momentum: nalgebra::Vector3<f64>,
+    angular_momentum: nalgebra::Vector3<f64>,
+}
+
+impl EndOfStep {
+    /// One particle at `x` with velocity `v` and mass `m`; `domain` and `walls` as in
+    /// [`Simulation`] (no domain: nothing can escape).
+    #[inline]
+    fn of<T: Real, const D: usize>(x: &Vector<T, D>, v: &Vector<T, D>, m: f64, domain: Option<&(Vector<T, D>, Vector<T, D>)>, walls: &[(Vector<T, D>, Vector<T, D>)]) -> Self {
+        let (x3, v3) = (lift(x), lift(v));
+        let non_finite = !(x3.iter().chain(v3.iter()).all(|c| c.is_finite()));
+        let escaped = !walls.is_empty() && domain.is_some_and(|d| !in_box(x, d));
+        let behind = !walls.is_empty() && !escaped && !walls.iter().any(|w| in_box(x, w));
+        EndOfStep {
+            non_finite: non_finite as usize,
+            escaped: escaped as usize,
+            penetrating: behind as usize,
+            kinetic_energy: 0.5 * m * v3.norm_squared(),
+            linear_momentum: v3 * m,
+            angular_momentum: x3.cross(&v3) * m,
+        }
+    }
+
+    fn add(self, o: Self) -> Self {
+        EndOfStep {
+            non_finite: self.non_finite + o.non_finite,
+            escaped: self.escaped + o.escaped,
+            penetrating: self.penetrating + o.penetrating,
+            kinetic_energy: self.kinetic_energy + o.kinetic_energy,
+            linear_momentum: self.linear_momentum + o.linear_momentum,
+            angular_momentum: self.angular_momentum + o.angular_momentum,
+        }
+    }
 }
 
 fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {
