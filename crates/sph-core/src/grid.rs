@@ -80,6 +80,14 @@ mod tests {
             assert_eq!(morton_key(c), slow(c));
         }
     }
+
+    /// The truncating floor agrees with `f64::floor` on both sides of zero and at integers.
+    #[test]
+    fn floor_to_int_matches_floor() {
+        for v in [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.999, -2.999, 1e-300, -1e-300, 123456.0, -123456.0, -3.0000001] {
+            assert_eq!(floor_to_int(v), v.floor() as i64, "{v}");
+        }
+    }
 }
 
 /// One non-empty cell: its integer coordinate and its range in [`CellGrid::order`].
@@ -134,7 +142,16 @@ pub fn for_each_coord<const D: usize>(first: [i64; D], last: [i64; D], mut f: im
 /// Integer cell of a point for a given cell size.
 #[inline]
 pub fn cell_coord<T: Real, const D: usize>(x: &Vector<T, D>, inv_cell: f64) -> [i64; D] {
-    std::array::from_fn(|a| (to_f64(x[a]) * inv_cell).floor() as i64)
+    std::array::from_fn(|a| floor_to_int(to_f64(x[a]) * inv_cell))
+}
+
+/// `⌊v⌋` as an integer, by truncation and a correction below zero: `f64::floor` is a
+/// library call on baseline x86-64 (no SSE4.1 rounding instruction), made for every
+/// particle at every grid rebuild.
+#[inline(always)]
+fn floor_to_int(v: f64) -> i64 {
+    let t = v as i64;
+    t - ((t as f64) > v) as i64
 }
 
 impl<const D: usize> CellGrid<D> {
