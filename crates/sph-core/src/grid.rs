@@ -81,6 +81,30 @@ mod tests {
         }
     }
 
+    /// Both lookups, the dense table of a compact point set and the hash map of a scattered
+    /// one, find exactly the non-empty cells.
+    #[test]
+    fn cell_lookup_finds_exactly_the_occupied_cells() {
+        use crate::Vector;
+        let compact: Vec<Vector<f64, 2>> = (0..200).map(|k| Vector::<f64, 2>::new((k % 20) as f64 * 0.37 - 1.1, (k / 20) as f64 * 0.53 - 2.0)).collect();
+        let mut scattered = compact.clone();
+        scattered.push(Vector::<f64, 2>::new(1.0e6, -3.0e5));
+        for (points, dense) in [(&compact, true), (&scattered, false)] {
+            let mut grid = CellGrid::<2>::default();
+            grid.rebuild(points, 0.5);
+            assert_eq!(matches!(grid.lookup, CellLookup::Dense { .. }), dense);
+            let occupied: std::collections::HashSet<[i64; 2]> = points.iter().map(|x| cell_coord(x, 2.0)).collect();
+            for_each_coord([-8, -10], [20, 12], |c| {
+                let found = grid.find(&c);
+                assert_eq!(found.is_some(), occupied.contains(&c), "{c:?}");
+                if let Some(k) = found {
+                    assert_eq!(grid.cells[k as usize].coord, c);
+                }
+            });
+            assert!(grid.find(&[2_000_000, -600_000]).is_some() != dense);
+        }
+    }
+
     /// The truncating floor agrees with `f64::floor` on both sides of zero and at integers.
     #[test]
     fn floor_to_int_matches_floor() {
@@ -110,9 +134,97 @@ pub struct CellGrid<const D: usize> {
     pub cells: Vec<Cell<D>>,
     /// Cell index of each point (by point index).
     pub cell_of: Vec<u32>,
-    lookup: FxHashMap<[i64; D], u32>,
+    lookup: CellLookup<D>,
     keys: Vec<(u64, u32)>,
     cell_size: f64,
+}
+
+/// Finds a non-empty cell by its coordinate: a dense table over the cells' bounding box
+/// when that box is not much larger than the cells (a tank's fluid, its walls), a hash map
+/// otherwise (a few particles far apart). A dense lookup is an index computation; the hash
+/// map's was a third of the time the grid sweep spent outside the pairs.
+#[derive(Clone, Debug)]
+enum CellLookup<const D: usize> {
+    /// Cell indices (or `u32::MAX`) over the box `origin .. origin + dims`, first axis fastest.
+    Dense { origin: [i64; D], dims: [i64; D], slots: Vec<u32> },
+    Hashed(FxHashMap<[i64; D], u32>),
+}
+
+impl<const D: usize> Default for CellLookup<D> {
+    fn default() -> Self {
+        CellLookup::Hashed(FxHashMap::default())
+    }
+}
+
+/// A dense table is used up to this many slots per non-empty cell, or up to
+/// [`DENSE_SLOTS`] slots (1 MiB) whatever the cell count.
+const DENSE_SLOTS_PER_CELL: usize = 16;
+const DENSE_SLOTS: usize = 1 << 18;
+const EMPTY: u32 = u32::MAX;
+
+impl<const D: usize> CellLookup<D> {
+    /// Indexes `cells` (their position in the slice is their index), reusing allocations.
+    fn index(&mut self, cells: &[Cell<D>]) {
+        let (mut lo, mut hi) = ([i64::MAX; D], [i64::MIN; D]);
+        for c in cells {
+            for a in 0..D {
+                lo[a] = lo[a].min(c.coord[a]);
+                hi[a] = hi[a].max(c.coord[a]);
+            }
+        }
+        let dims: [i64; D] = std::array::from_fn(|a| hi[a].saturating_sub(lo[a]).saturating_add(1).max(0));
+        let volume = dims.iter().try_fold(1usize, |v, &n| v.checked_mul(usize::try_from(n).ok()?));
+        let limit = (DENSE_SLOTS_PER_CELL * cells.len()).max(DENSE_SLOTS);
+        match volume {
+            Some(volume) if volume <= limit => {
+                let mut slots = match std::mem::take(self) {
+                    CellLookup::Dense { slots, .. } => slots,
+                    CellLookup::Hashed(_) => Vec::new(),
+                };
+                slots.clear();
+                slots.resize(volume, EMPTY);
+                *self = CellLookup::Dense { origin: lo, dims, slots };
+                let CellLookup::Dense { slots, .. } = self else { unreachable!() };
+                for (k, c) in cells.iter().enumerate() {
+                    slots[dense_slot(&lo, &dims, &c.coord).expect("inside the box")] = k as u32;
+                }
+            }
+            _ => {
+                let mut map = match std::mem::take(self) {
+                    CellLookup::Hashed(map) => map,
+                    CellLookup::Dense { .. } => FxHashMap::default(),
+                };
+                map.clear();
+                map.extend(cells.iter().enumerate().map(|(k, c)| (c.coord, k as u32)));
+                *self = CellLookup::Hashed(map);
+            }
+        }
+    }
+
+    #[inline]
+    fn find(&self, coord: &[i64; D]) -> Option<u32> {
+        match self {
+            CellLookup::Dense { origin, dims, slots } => {
+                let k = dense_slot(origin, dims, coord)?;
+                Some(slots[k]).filter(|&c| c != EMPTY)
+            }
+            CellLookup::Hashed(map) => map.get(coord).copied(),
+        }
+    }
+}
+
+/// Slot of `coord` in a dense table over `origin .. origin + dims`, if inside.
+#[inline]
+fn dense_slot<const D: usize>(origin: &[i64; D], dims: &[i64; D], coord: &[i64; D]) -> Option<usize> {
+    let mut k = 0usize;
+    for a in (0..D).rev() {
+        let u = coord[a].checked_sub(origin[a])?;
+        if !(0..dims[a]).contains(&u) {
+            return None;
+        }
+        k = k * dims[a] as usize + u as usize;
+    }
+    Some(k)
 }
 
 /// Calls `f` with every integer coordinate in the box `[first, last]` (inclusive), first
@@ -171,7 +283,6 @@ impl<const D: usize> CellGrid<D> {
         self.order.clear();
         self.order.extend(self.keys.iter().map(|k| k.1));
         self.cells.clear();
-        self.lookup.clear();
         self.cell_of.resize(points.len(), 0);
         let mut start = 0usize;
         while start < self.keys.len() {
@@ -183,18 +294,18 @@ impl<const D: usize> CellGrid<D> {
             let coord = cell_coord(&points[self.keys[start].1 as usize], inv);
             let c = self.cells.len() as u32;
             self.cells.push(Cell { coord, start: start as u32, end: end as u32 });
-            self.lookup.insert(coord, c);
             for k in &self.keys[start..end] {
                 self.cell_of[k.1 as usize] = c;
             }
             start = end;
         }
+        self.lookup.index(&self.cells);
     }
 
     /// Index of the non-empty cell at `coord`, if any.
     #[inline]
     pub fn find(&self, coord: &[i64; D]) -> Option<u32> {
-        self.lookup.get(coord).copied()
+        self.lookup.find(coord)
     }
 
     /// Calls `f` with every non-empty cell of this grid in the 3^D block around `coord`.
