@@ -78,46 +78,46 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
         }
     }
 
-    /// `W` and `dW/dr` at distance `0 ≤ r < 2h` in one evaluation.
+    /// `W` and `dW/dr` at distance `r ≥ 0` in one evaluation.
     #[inline(always)]
     pub fn w_and_dw_dr(&self, r: T) -> (T, T) {
-        let q = r * self.inv_h;
-        let one = T::one();
-        let two = one + one;
-        let s = self.sigma * self.inv_h;
-        if q < one {
-            let w = self.sigma * (one - real::<T>(1.5) * q * q + real::<T>(0.75) * q * q * q);
-            (w, s * (real::<T>(-3.0) * q + real::<T>(2.25) * q * q))
-        } else if q < two {
-            let t = two - q;
-            (self.sigma * real::<T>(0.25) * t * t * t, s * real::<T>(-0.75) * t * t)
+        if r * self.inv_h < real::<T>(2.0) {
+            self.inside_support(r)
         } else {
             (T::zero(), T::zero())
         }
     }
 
     /// `W` and `∇_i W` for `r = x_i − x_j` with `|r|² = r2 < (2h)²`, in one evaluation.
-    ///
-    /// Both pieces of the spline are evaluated and one is selected, without a branch: a
-    /// pair sits inside `q < 1` or beyond it about equally often, so a branch would be
-    /// mispredicted on every other pair of the neighbour search. Near `r = 0` the
-    /// inner piece's `dW/dr` vanishes with `|r|`, and dividing by `max(|r|, ε h)` keeps the
-    /// gradient zero there (the only place its direction is undefined).
+    /// Near `r = 0` the inner piece's `dW/dr` vanishes with `|r|`, and dividing by
+    /// `max(|r|, ε h)` keeps the gradient zero there (the only place its direction is
+    /// undefined).
     #[inline(always)]
     pub fn w_and_grad(&self, r: &Vector<T, D>, r2: T) -> (T, Vector<T, D>) {
         let d = r2.sqrt();
-        let q = d * self.inv_h;
+        let (w, dw) = self.inside_support(d);
+        (w, r * (dw / d.max(T::default_epsilon() * self.h)))
+    }
+
+    /// `W` and `dW/dr` at `0 ≤ r < 2h`. Both pieces of the spline are evaluated and one is
+    /// selected, without a branch: a pair sits inside `q < 1` or beyond it about equally
+    /// often, so a branch would be mispredicted on every other pair of the neighbour search.
+    #[inline(always)]
+    fn inside_support(&self, r: T) -> (T, T) {
+        let q = r * self.inv_h;
         let one = T::one();
         let two = one + one;
         let s = self.sigma * self.inv_h;
         let t = two - q;
-        let inner = q < one;
         let w_inner = self.sigma * (one - real::<T>(1.5) * q * q + real::<T>(0.75) * q * q * q);
         let w_outer = self.sigma * real::<T>(0.25) * t * t * t;
         let dw_inner = s * (real::<T>(-3.0) * q + real::<T>(2.25) * q * q);
         let dw_outer = s * real::<T>(-0.75) * t * t;
-        let (w, dw) = if inner { (w_inner, dw_inner) } else { (w_outer, dw_outer) };
-        (w, r * (dw / d.max(T::default_epsilon() * self.h)))
+        if q < one {
+            (w_inner, dw_inner)
+        } else {
+            (w_outer, dw_outer)
+        }
     }
 
     /// `r · (dW/dr)/|r|`, zero at `r = 0` (the only place the direction is undefined).
