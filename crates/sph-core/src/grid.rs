@@ -183,11 +183,10 @@ impl<const D: usize> CellLookup<D> {
                 };
                 slots.clear();
                 slots.resize(volume, EMPTY);
-                *self = CellLookup::Dense { origin: lo, dims, slots };
-                let CellLookup::Dense { slots, .. } = self else { unreachable!() };
                 for (k, c) in cells.iter().enumerate() {
                     slots[dense_slot(&lo, &dims, &c.coord).expect("inside the box")] = k as u32;
                 }
+                *self = CellLookup::Dense { origin: lo, dims, slots };
             }
             _ => {
                 let mut map = match std::mem::take(self) {
