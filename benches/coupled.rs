@@ -16,7 +16,9 @@ fn benches(c: &mut Criterion) {
             sim.step().expect("warm-up step");
         }
         group.throughput(Throughput::Elements(sim.fluid().fluid().len() as u64));
-        group.bench_function(BenchmarkId::from_parameter(model), |b| b.iter(|| sim.step().map(|s| s.fluid.dt).unwrap()));
+        group.bench_function(BenchmarkId::from_parameter(model), |b| {
+            b.iter(|| sim.step().map(|s| s.fluid.dt).unwrap())
+        });
     }
     group.finish();
 }

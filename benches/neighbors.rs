@@ -10,7 +10,11 @@ fn search<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     for &n in sizes {
         let d = 0.01;
         let side = (n as f64).powf(1.0 / D as f64).round();
-        let x = lattice_block(&Vector::<f64, D>::zeros(), &Vector::<f64, D>::repeat(side * d), d);
+        let x = lattice_block(
+            &Vector::<f64, D>::zeros(),
+            &Vector::<f64, D>::repeat(side * d),
+            d,
+        );
         let kernel = CubicSpline::<f64, D>::new(d);
         let mut nb = NeighborSearch::<f64, D>::default();
         group.throughput(Throughput::Elements(x.len() as u64));
@@ -19,7 +23,9 @@ fn search<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
         for (label, skin) in [("grid", 0.0), ("lists", 0.3 * d)] {
             nb.index_boundary(&[], &kernel, skin);
             nb.update(&x, &[], &kernel, skin);
-            group.bench_with_input(BenchmarkId::new(label, x.len()), &x, |b, x| b.iter(|| nb.update(x, &[], &kernel, skin)));
+            group.bench_with_input(BenchmarkId::new(label, x.len()), &x, |b, x| {
+                b.iter(|| nb.update(x, &[], &kernel, skin))
+            });
         }
     }
     group.finish();

@@ -19,7 +19,15 @@ fn main() {
     let rows = study::run(mode, &root.join("scenes"), |r| {
         eprintln!(
             "{:16} n={:3} {:12} {:18} {:3} {:7} particles {:7.2} s  error {:.4e} {}",
-            r.scene, r.resolution, r.solver, r.boundary, r.precision, r.particles, r.wall_time_s, r.error, r.failure
+            r.scene,
+            r.resolution,
+            r.solver,
+            r.boundary,
+            r.precision,
+            r.particles,
+            r.wall_time_s,
+            r.error,
+            r.failure
         )
     })
     .unwrap_or_else(|e| {
@@ -34,10 +42,15 @@ fn main() {
     }
     std::fs::write(out.join("orders.csv"), orders).expect("orders.csv written");
     eprintln!("wrote {}", out.join("study.csv").display());
-    let plot = std::process::Command::new("python3").arg(root.join("benches/plot_study.py")).arg(&out).status();
+    let plot = std::process::Command::new("python3")
+        .arg(root.join("benches/plot_study.py"))
+        .arg(&out)
+        .status();
     match plot {
         Ok(s) if s.success() => eprintln!("plots written to {}", out.display()),
-        Ok(s) => eprintln!("plot_study.py failed ({s}); the CSVs are written (it needs matplotlib)"),
+        Ok(s) => {
+            eprintln!("plot_study.py failed ({s}); the CSVs are written (it needs matplotlib)")
+        }
         Err(e) => eprintln!("could not run python3 for the plots: {e}; the CSVs are written"),
     }
 }

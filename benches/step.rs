@@ -12,9 +12,9 @@
 //! far from the fluid.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use splashdown::core::{DensityNorm, Simulation, SimulationBuilder, SolverKind, Vector};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use splashdown::core::{DensityNorm, Simulation, SimulationBuilder, SolverKind, Vector};
 
 /// The dam-break scene of about `n` particles; with `far_wall`, plus a static wall of `n`
 /// boundary particles (a line, or a square sheet in 3D, at half the fluid spacing) a tank
@@ -49,9 +49,7 @@ fn scene<const D: usize>(n: usize, solver: SolverKind, far_wall: bool) -> Simula
             .collect();
         builder = builder.static_boundary("far wall", wall);
     }
-    let mut sim = builder
-        .build()
-        .expect("benchmark scene builds");
+    let mut sim = builder.build().expect("benchmark scene builds");
     for _ in 0..5 {
         sim.step().expect("warm-up step");
     }
@@ -65,7 +63,11 @@ const FIXED_ITERATIONS: u32 = 4;
 const RESTART: u64 = 200;
 
 /// Times steps of `warm`'s copy, restarting from `warm` every [`RESTART`] steps.
-fn time_steps<const D: usize>(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, id: BenchmarkId, warm: &Simulation<f32, D>) {
+fn time_steps<const D: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    warm: &Simulation<f32, D>,
+) {
     let mut sim = warm.clone();
     group.throughput(Throughput::Elements(sim.fluid().len() as u64));
     group.bench_function(id, |b| {
@@ -89,12 +91,26 @@ fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     // The iteration count PCISPH needs for η grows with the column (its correction is
     // Jacobi-like), so its step cost moves with size for a reason of the method; with the
     // count fixed, the cost per particle shows how the implementation itself scales.
-    let fixed = SolverKind::Pcisph { eta: 1e-9, norm: DensityNorm::Max, min_iterations: FIXED_ITERATIONS, max_iterations: FIXED_ITERATIONS, warm_start: 0.0 };
-    for (name, solver) in [("wcsph", SolverKind::Wcsph), ("pcisph", pcisph), ("pcisph_fixed", fixed)] {
+    let fixed = SolverKind::Pcisph {
+        eta: 1e-9,
+        norm: DensityNorm::Max,
+        min_iterations: FIXED_ITERATIONS,
+        max_iterations: FIXED_ITERATIONS,
+        warm_start: 0.0,
+    };
+    for (name, solver) in [
+        ("wcsph", SolverKind::Wcsph),
+        ("pcisph", pcisph),
+        ("pcisph_fixed", fixed),
+    ] {
         let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
         for &n in sizes {
             let warm = scene::<D>(n, solver, false);
-            time_steps(&mut group, BenchmarkId::from_parameter(warm.fluid().len()), &warm);
+            time_steps(
+                &mut group,
+                BenchmarkId::from_parameter(warm.fluid().len()),
+                &warm,
+            );
         }
         group.finish();
     }

@@ -11,10 +11,21 @@ fn main() -> Result<(), splashdown::core::SphError> {
         .boundary_model(BoundaryModel::Single)
         .sound_speed(25.0)
         .viscosity(0.05)
-        .fluid_block(Vector::<f64, 2>::new(0.0, 0.0), Vector::<f64, 2>::new(0.4, 0.3))
-        .container(Vector::<f64, 2>::new(0.0, 0.0), Vector::<f64, 2>::new(1.0, 0.6), false)
+        .fluid_block(
+            Vector::<f64, 2>::new(0.0, 0.0),
+            Vector::<f64, 2>::new(0.4, 0.3),
+        )
+        .container(
+            Vector::<f64, 2>::new(0.0, 0.0),
+            Vector::<f64, 2>::new(1.0, 0.6),
+            false,
+        )
         .build()?;
-    println!("{} fluid and {} boundary particles", sim.fluid().len(), sim.boundary().len());
+    println!(
+        "{} fluid and {} boundary particles",
+        sim.fluid().len(),
+        sim.boundary().len()
+    );
     while sim.time() < 0.3 {
         let s = sim.step()?;
         if s.step % 50 == 0 {
@@ -24,8 +35,16 @@ fn main() -> Result<(), splashdown::core::SphError> {
             );
         }
     }
-    let front = sim.fluid().positions.iter().map(|x| x[0]).fold(f64::MIN, f64::max);
+    let front = sim
+        .fluid()
+        .positions
+        .iter()
+        .map(|x| x[0])
+        .fold(f64::MIN, f64::max);
     let mean_p = sim.fluid().pressures.iter().sum::<f64>() / sim.fluid().len() as f64;
-    println!("after {:.2} s the front is at x = {front:.3} m; mean pressure {mean_p:.1} Pa", sim.time());
+    println!(
+        "after {:.2} s the front is at x = {front:.3} m; mean pressure {mean_p:.1} Pa",
+        sim.time()
+    );
     Ok(())
 }

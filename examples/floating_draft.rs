@@ -12,15 +12,28 @@ use splashdown::{study, Scene};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: floating_draft N [f64|f32] [wcsph|pcisph] [END_TIME]";
-    let n: f64 = args.first().ok_or(usage)?.parse().map_err(|e| format!("N: {e}; {usage}"))?;
+    let n: f64 = args
+        .first()
+        .ok_or(usage)?
+        .parse()
+        .map_err(|e| format!("N: {e}; {usage}"))?;
     if !(n >= 4.0) {
         return Err(format!("N = {n}: needs at least 4 particles across; {usage}").into());
     }
-    let end: f64 = args.get(3).map_or(Ok(6.0), |t| t.parse()).map_err(|e| format!("END_TIME: {e}; {usage}"))?;
+    let end: f64 = args
+        .get(3)
+        .map_or(Ok(6.0), |t| t.parse())
+        .map_err(|e| format!("END_TIME: {e}; {usage}"))?;
     if !(end >= 0.1) {
-        return Err(format!("END_TIME = {end}: needs at least 0.1 s to sample its second half; {usage}").into());
+        return Err(format!(
+            "END_TIME = {end}: needs at least 0.1 s to sample its second half; {usage}"
+        )
+        .into());
     }
-    let mut scene = Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/floating_box_2d.toml"))?;
+    let mut scene = Scene::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/floating_box_2d.toml"
+    ))?;
     scene.spacing = 0.5 / n;
     scene.precision = args.get(1).cloned().unwrap_or_else(|| "f64".into());
     scene.solver = args.get(2).cloned().unwrap_or_else(|| "wcsph".into());

@@ -67,15 +67,24 @@ pub(crate) struct BodyCheck<'a> {
 
 impl<'a> BodyCheck<'a> {
     pub(crate) fn new(scene: &'a Scene, k: usize) -> Self {
-        BodyCheck { scene, k, body: &scene.body[k] }
+        BodyCheck {
+            scene,
+            k,
+            body: &scene.body[k],
+        }
     }
 
     pub(crate) fn name(&self) -> String {
-        if self.body.name.is_empty() { format!("body {}", self.k) } else { self.body.name.clone() }
+        if self.body.name.is_empty() {
+            format!("body {}", self.k)
+        } else {
+            self.body.name.clone()
+        }
     }
 
     pub(crate) fn err(&self, key: &str, message: impl Into<String>) -> SceneError {
-        self.scene.invalid(format!("body[{}].{key}", self.k), message)
+        self.scene
+            .invalid(format!("body[{}].{key}", self.k), message)
     }
 
     /// A required positive length.
@@ -99,17 +108,39 @@ impl<'a> BodyCheck<'a> {
     }
 
     /// An optional vector, zero when absent.
-    pub(crate) fn vector_or_zero(&self, key: &str, v: &Option<Vec<f64>>, n: usize) -> Result<Vec<f32>, SceneError> {
-        v.as_deref().map(|v| self.vector(key, v, n)).unwrap_or_else(|| Ok(vec![0.0; n]))
+    pub(crate) fn vector_or_zero(
+        &self,
+        key: &str,
+        v: &Option<Vec<f64>>,
+        n: usize,
+    ) -> Result<Vec<f32>, SceneError> {
+        v.as_deref()
+            .map(|v| self.vector(key, v, n))
+            .unwrap_or_else(|| Ok(vec![0.0; n]))
     }
 
     /// Vertices with `n` components each, at least `min` of them.
     pub(crate) fn points(&self, n: usize, min: usize) -> Result<Vec<Vec<f32>>, SceneError> {
-        let pts = self.body.points.as_ref().ok_or_else(|| self.err("points", format!("missing: a {} needs vertices", self.body.shape)))?;
+        let pts = self.body.points.as_ref().ok_or_else(|| {
+            self.err(
+                "points",
+                format!("missing: a {} needs vertices", self.body.shape),
+            )
+        })?;
         if pts.len() < min {
-            return Err(self.err("points", format!("a {} needs at least {min} vertices, got {}", self.body.shape, pts.len())));
+            return Err(self.err(
+                "points",
+                format!(
+                    "a {} needs at least {min} vertices, got {}",
+                    self.body.shape,
+                    pts.len()
+                ),
+            ));
         }
-        pts.iter().enumerate().map(|(i, p)| self.vector(&format!("points[{i}]"), p, n)).collect()
+        pts.iter()
+            .enumerate()
+            .map(|(i, p)| self.vector(&format!("points[{i}]"), p, n))
+            .collect()
     }
 
     pub(crate) fn density(&self) -> Result<f32, SceneError> {
@@ -130,11 +161,19 @@ impl<'a> BodyCheck<'a> {
 
     pub(crate) fn kind(&self) -> Result<sph_coupling::BodyKind, SceneError> {
         let s = self.body.kind.as_deref().unwrap_or("dynamic");
-        sph_coupling::BodyKind::from_name(s).ok_or_else(|| self.err("kind", format!("`{s}` is not one of \"dynamic\", \"fixed\", \"kinematic\"")))
+        sph_coupling::BodyKind::from_name(s).ok_or_else(|| {
+            self.err(
+                "kind",
+                format!("`{s}` is not one of \"dynamic\", \"fixed\", \"kinematic\""),
+            )
+        })
     }
 
     /// The prescribed motion of a kinematic body (velocities, or a path).
-    pub(crate) fn motion<const D: usize>(&self, ang: usize) -> Result<Option<sph_coupling::Motion<D>>, SceneError> {
+    pub(crate) fn motion<const D: usize>(
+        &self,
+        ang: usize,
+    ) -> Result<Option<sph_coupling::Motion<D>>, SceneError> {
         if self.kind()? != sph_coupling::BodyKind::Kinematic {
             if self.body.path.is_some() {
                 return Err(self.err("path", "only kinematic bodies follow a path"));
@@ -145,7 +184,17 @@ impl<'a> BodyCheck<'a> {
         let w = self.vector_or_zero("angular_velocity", &self.body.angular_velocity, ang)?;
         let mut motion = sph_coupling::Motion::<D> {
             linear_velocity: nalgebra::SVector::<f64, D>::from_fn(|a, _| lin[a] as f64),
-            angular_velocity: nalgebra::Vector3::from_fn(|a, _| if ang == 1 { if a == 2 { w[0] as f64 } else { 0.0 } } else { w[a] as f64 }),
+            angular_velocity: nalgebra::Vector3::from_fn(|a, _| {
+                if ang == 1 {
+                    if a == 2 {
+                        w[0] as f64
+                    } else {
+                        0.0
+                    }
+                } else {
+                    w[a] as f64
+                }
+            }),
             path: Vec::new(),
         };
         if let Some(path) = &self.body.path {
@@ -154,10 +203,15 @@ impl<'a> BodyCheck<'a> {
                 let v = self.vector(&format!("path[{i}]"), row, D + 1)?;
                 let t = row[0];
                 if t <= last {
-                    return Err(self.err(&format!("path[{i}]"), format!("time {t} does not increase")));
+                    return Err(
+                        self.err(&format!("path[{i}]"), format!("time {t} does not increase"))
+                    );
                 }
                 last = t;
-                motion.path.push((t, nalgebra::SVector::<f64, D>::from_fn(|a, _| v[a + 1] as f64)));
+                motion.path.push((
+                    t,
+                    nalgebra::SVector::<f64, D>::from_fn(|a, _| v[a + 1] as f64),
+                ));
             }
         }
         Ok(Some(motion))
@@ -173,7 +227,9 @@ impl<'a> BodyCheck<'a> {
 macro_rules! insert_bodies {
     ($fn_name:ident, $world:ty, $D:literal, $ang:literal) => {
         /// Inserts the scene's bodies into a new world; returns it with their specs.
-        pub(crate) fn $fn_name(scene: &Scene) -> Result<($world, Vec<sph_coupling::BodySpec<RigidBodyHandle, $D>>), SceneError> {
+        pub(crate) fn $fn_name(
+            scene: &Scene,
+        ) -> Result<($world, Vec<sph_coupling::BodySpec<RigidBodyHandle, $D>>), SceneError> {
             let mut world = <$world>::new();
             let mut specs = Vec::new();
             for k in 0..scene.body.len() {
@@ -185,21 +241,39 @@ macro_rules! insert_bodies {
                 let mut rb = match kind {
                     sph_coupling::BodyKind::Dynamic => RigidBodyBuilder::dynamic(),
                     sph_coupling::BodyKind::Fixed => RigidBodyBuilder::fixed(),
-                    sph_coupling::BodyKind::Kinematic => RigidBodyBuilder::kinematic_velocity_based(),
+                    sph_coupling::BodyKind::Kinematic => {
+                        RigidBodyBuilder::kinematic_velocity_based()
+                    }
                 };
                 rb = rb.translation(vec(c.vector("position", &b.position, $D)?));
                 let rot = c.vector_or_zero("rotation", &b.rotation, $ang)?;
                 rb = rb.rotation(angular(&rot));
                 if kind == sph_coupling::BodyKind::Dynamic {
                     rb = rb
-                        .linvel(vec(c.vector_or_zero("linear_velocity", &b.linear_velocity, $D)?))
-                        .angvel(angular(&c.vector_or_zero("angular_velocity", &b.angular_velocity, $ang)?));
+                        .linvel(vec(c.vector_or_zero(
+                            "linear_velocity",
+                            &b.linear_velocity,
+                            $D,
+                        )?))
+                        .angvel(angular(&c.vector_or_zero(
+                            "angular_velocity",
+                            &b.angular_velocity,
+                            $ang,
+                        )?));
                 }
                 let motion = c.motion::<$D>($ang)?;
                 let handle = world.physics.insert_body(rb);
-                let collider = ColliderBuilder::new(shape).density(c.density()?).friction(c.friction()?).build();
+                let collider = ColliderBuilder::new(shape)
+                    .density(c.density()?)
+                    .friction(c.friction()?)
+                    .build();
                 world.physics.insert_collider(collider, Some(handle));
-                specs.push(sph_coupling::BodySpec { handle, name: c.name(), carve: b.carve, motion });
+                specs.push(sph_coupling::BodySpec {
+                    handle,
+                    name: c.name(),
+                    carve: b.carve,
+                    motion,
+                });
             }
             Ok((world, specs))
         }
@@ -226,9 +300,16 @@ pub(crate) mod dim2 {
                 }
                 SharedShape::cuboid(h[0], h[1])
             }
-            "capsule" => SharedShape::capsule_y(c.length("half_height", b.half_height)?, c.length("radius", b.radius)?),
-            "convex" => SharedShape::convex_hull(&c.points(2, 3)?.iter().map(v).collect::<Vec<_>>())
-                .ok_or_else(|| c.err("points", "the convex hull is degenerate (collinear points)"))?,
+            "capsule" => SharedShape::capsule_y(
+                c.length("half_height", b.half_height)?,
+                c.length("radius", b.radius)?,
+            ),
+            "convex" => {
+                SharedShape::convex_hull(&c.points(2, 3)?.iter().map(v).collect::<Vec<_>>())
+                    .ok_or_else(|| {
+                        c.err("points", "the convex hull is degenerate (collinear points)")
+                    })?
+            }
             "segment" => {
                 let p = c.points(2, 2)?;
                 if p.len() != 2 || (v(&p[0]) - v(&p[1])).length() == 0.0 {
@@ -237,7 +318,14 @@ pub(crate) mod dim2 {
                 SharedShape::segment(v(&p[0]), v(&p[1]))
             }
             "polyline" => SharedShape::polyline(c.points(2, 2)?.iter().map(v).collect(), None),
-            s => return Err(c.err("shape", format!("`{s}` is not a 2D shape (ball, cuboid, capsule, convex, segment, polyline)"))),
+            s => {
+                return Err(c.err(
+                    "shape",
+                    format!(
+                    "`{s}` is not a 2D shape (ball, cuboid, capsule, convex, segment, polyline)"
+                ),
+                ))
+            }
         })
     }
 
@@ -264,20 +352,50 @@ pub(crate) mod dim3 {
                 }
                 SharedShape::cuboid(h[0], h[1], h[2])
             }
-            "capsule" => SharedShape::capsule_y(c.length("half_height", b.half_height)?, c.length("radius", b.radius)?),
-            "cylinder" => SharedShape::cylinder(c.length("half_height", b.half_height)?, c.length("radius", b.radius)?),
-            "convex" => SharedShape::convex_hull(&c.points(3, 4)?.iter().map(v).collect::<Vec<_>>())
-                .ok_or_else(|| c.err("points", "the convex hull is degenerate (coplanar points)"))?,
+            "capsule" => SharedShape::capsule_y(
+                c.length("half_height", b.half_height)?,
+                c.length("radius", b.radius)?,
+            ),
+            "cylinder" => SharedShape::cylinder(
+                c.length("half_height", b.half_height)?,
+                c.length("radius", b.radius)?,
+            ),
+            "convex" => {
+                SharedShape::convex_hull(&c.points(3, 4)?.iter().map(v).collect::<Vec<_>>())
+                    .ok_or_else(|| {
+                        c.err("points", "the convex hull is degenerate (coplanar points)")
+                    })?
+            }
             "trimesh" => {
                 let pts: Vec<Vector> = c.points(3, 3)?.iter().map(v).collect();
-                let tris = b.triangles.clone().ok_or_else(|| c.err("triangles", "missing: a trimesh needs triangles"))?;
-                if let Some(t) = tris.iter().find(|t| t.iter().any(|&i| i as usize >= pts.len())) {
-                    return Err(c.err("triangles", format!("{t:?} refers to a vertex beyond the {} given", pts.len())));
+                let tris = b
+                    .triangles
+                    .clone()
+                    .ok_or_else(|| c.err("triangles", "missing: a trimesh needs triangles"))?;
+                if let Some(t) = tris
+                    .iter()
+                    .find(|t| t.iter().any(|&i| i as usize >= pts.len()))
+                {
+                    return Err(c.err(
+                        "triangles",
+                        format!("{t:?} refers to a vertex beyond the {} given", pts.len()),
+                    ));
                 }
-                SharedShape::trimesh_with_flags(pts, tris, TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES)
-                    .map_err(|e| c.err("triangles", e.to_string()))?
+                SharedShape::trimesh_with_flags(
+                    pts,
+                    tris,
+                    TriMeshFlags::ORIENTED | TriMeshFlags::MERGE_DUPLICATE_VERTICES,
+                )
+                .map_err(|e| c.err("triangles", e.to_string()))?
             }
-            s => return Err(c.err("shape", format!("`{s}` is not a 3D shape (ball, cuboid, capsule, cylinder, convex, trimesh)"))),
+            s => {
+                return Err(c.err(
+                    "shape",
+                    format!(
+                    "`{s}` is not a 3D shape (ball, cuboid, capsule, cylinder, convex, trimesh)"
+                ),
+                ))
+            }
         })
     }
 

@@ -7,7 +7,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "splashdown", version, about = "SPH fluids with volume-corrected single-layer boundaries")]
+#[command(
+    name = "splashdown",
+    version,
+    about = "SPH fluids with volume-corrected single-layer boundaries"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -108,7 +112,14 @@ fn fail(message: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run { scene, steps, time, solver, boundary, log } => {
+        Command::Run {
+            scene,
+            steps,
+            time,
+            solver,
+            boundary,
+            log,
+        } => {
             let mut sc = match Scene::load(&scene) {
                 Ok(s) => s,
                 Err(e) => return fail(e),
@@ -121,7 +132,12 @@ fn main() -> ExitCode {
             }
             execute(sc, steps, time, None, log, &scene.display().to_string())
         }
-        Command::Resume { log_file, steps, time, log } => {
+        Command::Resume {
+            log_file,
+            steps,
+            time,
+            log,
+        } => {
             let label = log_file.display().to_string();
             let (sc, checkpoint) = match splashdown::SceneSimulation::resume_point(&log_file) {
                 Ok(x) => x,
@@ -132,7 +148,14 @@ fn main() -> ExitCode {
             }
             execute(sc, steps, time, Some(checkpoint), log, &label)
         }
-        Command::Replay { log_file, render, axis, width, plot, compare } => {
+        Command::Replay {
+            log_file,
+            render,
+            axis,
+            width,
+            plot,
+            compare,
+        } => {
             if render.is_none() && plot.is_none() {
                 return fail("replay needs --render DIR and/or --plot FILE.png");
             }
@@ -142,8 +165,14 @@ fn main() -> ExitCode {
                 Err(e) => return fail(e),
             };
             if let Some(dir) = render {
-                let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(0));
-                let opts = splashdown::mcap::render::RenderOptions { width, axis, max_speed: None };
+                let bar = std::io::stderr()
+                    .is_terminal()
+                    .then(|| indicatif::ProgressBar::new(0));
+                let opts = splashdown::mcap::render::RenderOptions {
+                    width,
+                    axis,
+                    max_speed: None,
+                };
                 let done = splashdown::mcap::render::render_frames(&reader, &dir, &opts, |k, n| {
                     if let Some(b) = &bar {
                         b.set_length(n as u64);
@@ -166,7 +195,8 @@ fn main() -> ExitCode {
                         Err(e) => return fail(e),
                     }
                 }
-                let logs: Vec<&splashdown::mcap::LogReader> = std::iter::once(&reader).chain(others.iter()).collect();
+                let logs: Vec<&splashdown::mcap::LogReader> =
+                    std::iter::once(&reader).chain(others.iter()).collect();
                 if let Err(e) = splashdown::mcap::render::plot_pairs(&logs, &png, 800, 400) {
                     return fail(e);
                 }
@@ -174,31 +204,52 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Info { log_file } => match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {
-            Ok(i) => {
-                println!("file       {} ({:.2} MB{})", log_file.display(), i.size as f64 / 1e6, if i.truncated { ", truncated: read up to its last complete chunk" } else { "" });
-                println!("written by splashdown {}", i.version);
-                println!("duration   {:.4} s simulated", i.duration);
-                println!("frames     {}", i.frames);
-                println!("particles  {}", i.particles);
-                println!("bodies     {}", i.bodies);
-                for (topic, n) in &i.topics {
-                    println!("topic      {topic:<18} {n} messages");
+        Command::Info { log_file } => {
+            match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {
+                Ok(i) => {
+                    println!(
+                        "file       {} ({:.2} MB{})",
+                        log_file.display(),
+                        i.size as f64 / 1e6,
+                        if i.truncated {
+                            ", truncated: read up to its last complete chunk"
+                        } else {
+                            ""
+                        }
+                    );
+                    println!("written by splashdown {}", i.version);
+                    println!("duration   {:.4} s simulated", i.duration);
+                    println!("frames     {}", i.frames);
+                    println!("particles  {}", i.particles);
+                    println!("bodies     {}", i.bodies);
+                    for (topic, n) in &i.topics {
+                        println!("topic      {topic:<18} {n} messages");
+                    }
+                    ExitCode::SUCCESS
                 }
-                ExitCode::SUCCESS
+                Err(e) => fail(e),
             }
-            Err(e) => fail(e),
-        },
+        }
     }
 }
 
 /// Runs `sc` (resumed from `checkpoint` if given) and reports as `run` does.
-fn execute(mut sc: Scene, steps: Option<u64>, time: Option<f64>, checkpoint: Option<Vec<u8>>, log: LogArgs, label: &str) -> ExitCode {
+fn execute(
+    mut sc: Scene,
+    steps: Option<u64>,
+    time: Option<f64>,
+    checkpoint: Option<Vec<u8>>,
+    log: LogArgs,
+    label: &str,
+) -> ExitCode {
     if let Some(n) = log.threads {
         if n == 0 {
             return fail("--threads must be >= 1");
         }
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
             return fail(format!("cannot start {n} threads: {e}"));
         }
     }
@@ -219,7 +270,13 @@ fn execute(mut sc: Scene, steps: Option<u64>, time: Option<f64>, checkpoint: Opt
     if let Some(f) = log.fields {
         sc.output.fields = f.into_iter().filter(|s| !s.is_empty()).collect();
     }
-    let opts = RunOptions { steps, time, progress: std::io::stderr().is_terminal(), out: log.out, resume: checkpoint };
+    let opts = RunOptions {
+        steps,
+        time,
+        progress: std::io::stderr().is_terminal(),
+        out: log.out,
+        resume: checkpoint,
+    };
     match splashdown::run(&sc, &opts) {
         Ok(summary) => {
             if log.json {

@@ -179,7 +179,9 @@ pub trait Stepper<T: Real, const D: usize> {
     }
     /// Prescribes the velocities of a kinematic body.
     fn set_motion(&mut self, body: usize, _linear: &[f64], _angular: &[f64]) -> Result<(), String> {
-        Err(format!("no such body: the scene has none (asked for body {body})"))
+        Err(format!(
+            "no such body: the scene has none (asked for body {body})"
+        ))
     }
     /// Body poses for a log frame.
     fn poses(&self) -> Vec<BodyPose> {
@@ -223,12 +225,20 @@ fn pose_of<const D: usize>(name: &str, s: &sph_coupling::BodyState<D>) -> BodyPo
             m[(r, c)] = s.rotation[(r, c)];
         }
     }
-    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m));
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(m),
+    );
     let t = sph_coupling::world::lift(&s.translation);
-    BodyPose { name: name.into(), translation: [t.x, t.y, t.z], rotation: [q.i, q.j, q.k, q.w] }
+    BodyPose {
+        name: name.into(),
+        translation: [t.x, t.y, t.z],
+        rotation: [q.i, q.j, q.k, q.w],
+    }
 }
 
-impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for sph_coupling::Coupled<T, W, D> {
+impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D>
+    for sph_coupling::Coupled<T, W, D>
+{
     fn advance(&mut self) -> Result<&StepStats, SphError> {
         match self.step() {
             Ok(s) => Ok(&s.fluid),
@@ -243,7 +253,13 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
         self.fluid_mut()
     }
     fn bodies(&self) -> Vec<crate::simulation::BodyReport> {
-        let angular = |w: &nalgebra::Vector3<f64>| if D == 2 { vec![w.z] } else { w.iter().copied().collect() };
+        let angular = |w: &nalgebra::Vector3<f64>| {
+            if D == 2 {
+                vec![w.z]
+            } else {
+                w.iter().copied().collect()
+            }
+        };
         self.bodies()
             .iter()
             .map(|b| {
@@ -252,7 +268,11 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
                     vec![s.rotation[(1, 0)].atan2(s.rotation[(0, 0)])]
                 } else {
                     let m = nalgebra::Matrix3::from_fn(|r, c| s.rotation[(r, c)]);
-                    nalgebra::Rotation3::from_matrix_unchecked(m).scaled_axis().iter().copied().collect()
+                    nalgebra::Rotation3::from_matrix_unchecked(m)
+                        .scaled_axis()
+                        .iter()
+                        .copied()
+                        .collect()
                 };
                 crate::simulation::BodyReport {
                     name: b.name.clone(),
@@ -271,7 +291,11 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
     fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String> {
         let spin = if D == 2 { 1 } else { 3 };
         if linear.len() != D || angular.len() != spin {
-            return Err(format!("linear_velocity needs {D} components and angular_velocity {spin}, got {} and {}", linear.len(), angular.len()));
+            return Err(format!(
+                "linear_velocity needs {D} components and angular_velocity {spin}, got {} and {}",
+                linear.len(),
+                angular.len()
+            ));
         }
         let mut w = nalgebra::Vector3::zeros();
         if D == 2 {
@@ -279,19 +303,34 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
         } else {
             w.copy_from_slice(angular);
         }
-        let motion = sph_coupling::Motion { linear_velocity: nalgebra::SVector::<f64, D>::from_fn(|a, _| linear[a]), angular_velocity: w, path: Vec::new() };
+        let motion = sph_coupling::Motion {
+            linear_velocity: nalgebra::SVector::<f64, D>::from_fn(|a, _| linear[a]),
+            angular_velocity: w,
+            path: Vec::new(),
+        };
         self.set_motion(body, motion).map_err(|e| e.to_string())
     }
     fn poses(&self) -> Vec<BodyPose> {
-        self.bodies().iter().map(|b| pose_of(&b.name, &self.world().state(b.handle))).collect()
+        self.bodies()
+            .iter()
+            .map(|b| pose_of(&b.name, &self.world().state(b.handle)))
+            .collect()
     }
     fn shapes(&self) -> Vec<BodyShape> {
         let size = to_f64(self.fluid().params().spacing);
         self.bodies()
             .iter()
             .map(|b| {
-                let samples = b.local_samples.iter().map(|p| sph_coupling::world::lift(p).into()).collect();
-                BodyShape { name: b.name.clone(), samples, size }
+                let samples = b
+                    .local_samples
+                    .iter()
+                    .map(|p| sph_coupling::world::lift(p).into())
+                    .collect();
+                BodyShape {
+                    name: b.name.clone(),
+                    samples,
+                    size,
+                }
             })
             .collect()
     }
@@ -316,12 +355,19 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
         let c = sph_mcap::checkpoint::decode::<T, D>(bytes)?;
         if c.bodies.len() != self.bodies().len() {
-            return Err(format!("checkpoint has {} bodies, the scene {}", c.bodies.len(), self.bodies().len()));
+            return Err(format!(
+                "checkpoint has {} bodies, the scene {}",
+                c.bodies.len(),
+                self.bodies().len()
+            ));
         }
         for (k, bc) in c.bodies.iter().enumerate() {
             let b = &self.bodies()[k];
             if bc.name != b.name || bc.translation.len() != D || bc.rotation.len() != D * D {
-                return Err(format!("checkpoint body {k} (`{}`) does not match the scene's `{}`", bc.name, b.name));
+                return Err(format!(
+                    "checkpoint body {k} (`{}`) does not match the scene's `{}`",
+                    bc.name, b.name
+                ));
             }
             let handle = b.handle;
             let mut s = self.world().state(handle);
@@ -331,7 +377,9 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D> for 
             s.angular_velocity = nalgebra::Vector3::from_fn(|a, _| bc.angular_velocity[a]);
             self.world_mut().set_state(handle, &s);
         }
-        self.fluid_mut().restore(&c.state).map_err(|e| e.to_string())
+        self.fluid_mut()
+            .restore(&c.state)
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -344,17 +392,27 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
     if let Some(bytes) = &opts.resume {
         sim.restore(bytes)?;
     }
-    if let Some(path) = opts.out.clone().or_else(|| scene.output.path.clone().map(Into::into)) {
+    if let Some(path) = opts
+        .out
+        .clone()
+        .or_else(|| scene.output.path.clone().map(Into::into))
+    {
         sim.record(path, None)?;
     }
     // Durations count from the start state (the checkpoint's, when resuming).
     let start = sim.start();
     let bar = opts.progress.then(|| {
-        let unit = if matches!(span, Span::Steps(_)) { "steps" } else { "ms" };
+        let unit = if matches!(span, Span::Steps(_)) {
+            "steps"
+        } else {
+            "ms"
+        };
         let b = indicatif::ProgressBar::new(span.progress(&sim, start).1);
         b.set_style(
-            indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed_precise}} eta {{eta}} {{msg}}"))
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(&format!(
+                "{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed_precise}} eta {{eta}} {{msg}}"
+            ))
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     });

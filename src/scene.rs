@@ -70,7 +70,13 @@ pub struct PcisphConfig {
 
 impl Default for PcisphConfig {
     fn default() -> Self {
-        PcisphConfig { eta: 0.01, norm: "max".into(), min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
+        PcisphConfig {
+            eta: 0.01,
+            norm: "max".into(),
+            min_iterations: 2,
+            max_iterations: 100,
+            warm_start: 0.0,
+        }
     }
 }
 
@@ -90,7 +96,12 @@ pub struct TimeStepConfig {
 
 impl Default for TimeStepConfig {
     fn default() -> Self {
-        TimeStepConfig { cfl: 0.4, viscous: 0.4, force: 0.25, max_dt: 0.005 }
+        TimeStepConfig {
+            cfl: 0.4,
+            viscous: 0.4,
+            force: 0.25,
+            max_dt: 0.005,
+        }
     }
 }
 
@@ -159,10 +170,14 @@ pub struct PeriodicConfig {
 impl PeriodicConfig {
     /// `(axis, key, [min, max])` of each periodic axis.
     fn axes(&self) -> impl Iterator<Item = (usize, &'static str, &Vec<f64>)> {
-        [("periodic.x", &self.x), ("periodic.y", &self.y), ("periodic.z", &self.z)]
-            .into_iter()
-            .enumerate()
-            .filter_map(|(a, (k, v))| v.as_ref().map(|v| (a, k, v)))
+        [
+            ("periodic.x", &self.x),
+            ("periodic.y", &self.y),
+            ("periodic.z", &self.z),
+        ]
+        .into_iter()
+        .enumerate()
+        .filter_map(|(a, (k, v))| v.as_ref().map(|v| (a, k, v)))
     }
 }
 
@@ -317,45 +332,88 @@ impl Scene {
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
         let p = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: p.clone(), source })?;
-        let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        let mut scene = if json { Scene::from_json_str(&text, &p)? } else { Scene::from_toml_str(&text, &p)? };
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: p.clone(),
+            source,
+        })?;
+        let json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let mut scene = if json {
+            Scene::from_json_str(&text, &p)?
+        } else {
+            Scene::from_toml_str(&text, &p)?
+        };
         if scene.name.is_empty() {
-            scene.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            scene.name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
         }
         Ok(scene)
     }
 
     /// Parses TOML text; `origin` names the source in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
-        toml::from_str(text).map_err(|e| SceneError::Parse { path: origin.into(), message: e.to_string().trim().replace('\n', " ") })
+        toml::from_str(text).map_err(|e| SceneError::Parse {
+            path: origin.into(),
+            message: e.to_string().trim().replace('\n', " "),
+        })
     }
 
     /// Parses JSON text; `origin` names the source in errors.
     pub fn from_json_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
-        serde_json::from_str(text).map_err(|e| SceneError::Parse { path: origin.into(), message: e.to_string() })
+        serde_json::from_str(text).map_err(|e| SceneError::Parse {
+            path: origin.into(),
+            message: e.to_string(),
+        })
     }
 
     pub(crate) fn invalid(&self, key: impl Into<String>, message: impl Into<String>) -> SceneError {
-        SceneError::Invalid { path: self.origin(), key: key.into(), message: message.into() }
+        SceneError::Invalid {
+            path: self.origin(),
+            key: key.into(),
+            message: message.into(),
+        }
     }
 
     pub(crate) fn origin(&self) -> String {
-        if self.name.is_empty() { "<scene>".into() } else { format!("scene `{}`", self.name) }
+        if self.name.is_empty() {
+            "<scene>".into()
+        } else {
+            format!("scene `{}`", self.name)
+        }
     }
 
     /// The log options of `[output]`, checked.
     pub fn log_options(&self) -> Result<sph_mcap::LogOptions, SceneError> {
         let o = &self.output;
-        for (key, v) in [("output.frame_interval", o.frame_interval), ("output.checkpoint_interval", o.checkpoint_interval)] {
+        for (key, v) in [
+            ("output.frame_interval", o.frame_interval),
+            ("output.checkpoint_interval", o.checkpoint_interval),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(self.invalid(key, format!("{v} must be finite and > 0")));
             }
         }
-        let compression = sph_mcap::Compression::from_name(&o.compression)
-            .ok_or_else(|| self.invalid("output.compression", format!("`{}` is not one of \"lz4\", \"zstd\", \"none\"", o.compression)))?;
-        if let Some(f) = o.fields.iter().find(|f| f.as_str() != "velocity" && f.as_str() != "density") {
-            return Err(self.invalid("output.fields", format!("`{f}` is not one of \"velocity\", \"density\"")));
+        let compression = sph_mcap::Compression::from_name(&o.compression).ok_or_else(|| {
+            self.invalid(
+                "output.compression",
+                format!(
+                    "`{}` is not one of \"lz4\", \"zstd\", \"none\"",
+                    o.compression
+                ),
+            )
+        })?;
+        if let Some(f) = o
+            .fields
+            .iter()
+            .find(|f| f.as_str() != "velocity" && f.as_str() != "density")
+        {
+            return Err(self.invalid(
+                "output.fields",
+                format!("`{f}` is not one of \"velocity\", \"density\""),
+            ));
         }
         Ok(sph_mcap::LogOptions {
             frame_interval: o.frame_interval,
@@ -372,20 +430,33 @@ impl Scene {
             "wcsph" => Ok(SolverKind::Wcsph),
             "pcisph" => Ok(SolverKind::Pcisph {
                 eta: self.pcisph.eta,
-                norm: DensityNorm::from_name(&self.pcisph.norm)
-                    .ok_or_else(|| self.invalid("pcisph.norm", format!("`{}` is not one of \"max\", \"mean\"", self.pcisph.norm)))?,
+                norm: DensityNorm::from_name(&self.pcisph.norm).ok_or_else(|| {
+                    self.invalid(
+                        "pcisph.norm",
+                        format!("`{}` is not one of \"max\", \"mean\"", self.pcisph.norm),
+                    )
+                })?,
                 min_iterations: self.pcisph.min_iterations,
                 max_iterations: self.pcisph.max_iterations,
                 warm_start: self.pcisph.warm_start,
             }),
-            s => Err(self.invalid("solver", format!("`{s}` is not one of \"wcsph\", \"pcisph\""))),
+            s => Err(self.invalid(
+                "solver",
+                format!("`{s}` is not one of \"wcsph\", \"pcisph\""),
+            )),
         }
     }
 
     /// The boundary model.
     pub fn boundary_model(&self) -> Result<BoundaryModel, SceneError> {
         BoundaryModel::from_name(&self.boundary).ok_or_else(|| {
-            self.invalid("boundary", format!("`{}` is not one of \"single\", \"single-uncorrected\", \"multi\"", self.boundary))
+            self.invalid(
+                "boundary",
+                format!(
+                    "`{}` is not one of \"single\", \"single-uncorrected\", \"multi\"",
+                    self.boundary
+                ),
+            )
         })
     }
 
@@ -395,7 +466,10 @@ impl Scene {
             return Err(self.invalid("dimension", format!("{} is not 2 or 3", self.dimension)));
         }
         if self.precision != "f64" && self.precision != "f32" {
-            return Err(self.invalid("precision", format!("`{}` is not \"f64\" or \"f32\"", self.precision)));
+            return Err(self.invalid(
+                "precision",
+                format!("`{}` is not \"f64\" or \"f32\"", self.precision),
+            ));
         }
         self.solver_kind()?;
         self.boundary_model()?;
@@ -423,7 +497,10 @@ impl Scene {
             }
             if let Some(u) = b.taylor_green_speed {
                 if d != 2 || !u.is_finite() {
-                    return Err(self.invalid(format!("fluid[{k}].taylor_green_speed"), format!("{u}: the vortex is 2D and its speed must be finite")));
+                    return Err(self.invalid(
+                        format!("fluid[{k}].taylor_green_speed"),
+                        format!("{u}: the vortex is 2D and its speed must be finite"),
+                    ));
                 }
             }
             match b.lattice.as_str() {
@@ -441,7 +518,12 @@ impl Scene {
                         }
                     }
                 }
-                other => return Err(self.invalid(format!("fluid[{k}].lattice"), format!("{other:?}: expected \"square\", or \"turned\" in 2D"))),
+                other => {
+                    return Err(self.invalid(
+                        format!("fluid[{k}].lattice"),
+                        format!("{other:?}: expected \"square\", or \"turned\" in 2D"),
+                    ))
+                }
             }
         }
         for (k, c) in self.container.iter().enumerate() {
@@ -450,7 +532,10 @@ impl Scene {
             if let Some(v) = &c.lid_velocity {
                 check_vec(format!("container[{k}].lid_velocity"), v)?;
                 if c.open_top {
-                    return Err(self.invalid(format!("container[{k}].lid_velocity"), "an open-topped container has no lid"));
+                    return Err(self.invalid(
+                        format!("container[{k}].lid_velocity"),
+                        "an open-topped container has no lid",
+                    ));
                 }
             }
         }
@@ -458,8 +543,11 @@ impl Scene {
             if axis >= d {
                 return Err(self.invalid(key, format!("the scene is {d}D")));
             }
-            if range.len() != 2 || range[0].partial_cmp(&range[1]) != Some(std::cmp::Ordering::Less) {
-                return Err(self.invalid(key, format!("{range:?} is not [min, max] with min < max")));
+            if range.len() != 2 || range[0].partial_cmp(&range[1]) != Some(std::cmp::Ordering::Less)
+            {
+                return Err(
+                    self.invalid(key, format!("{range:?} is not [min, max] with min < max"))
+                );
             }
         }
         if let Some(t) = self.run.end_time {
@@ -468,23 +556,37 @@ impl Scene {
             }
         }
         if !(self.reorder_interval >= 1.0 && self.reorder_interval.fract() == 0.0) {
-            return Err(self.invalid("reorder_interval", format!("{} must be a whole number >= 1", self.reorder_interval)));
+            return Err(self.invalid(
+                "reorder_interval",
+                format!("{} must be a whole number >= 1", self.reorder_interval),
+            ));
         }
         // The solver's own range checks (spacing, densities, sound speed, CFL factors, ...).
         let params = match self.dimension {
             2 => self.builder_unchecked::<f64, 2>()?.params_mut().validate(),
             _ => self.builder_unchecked::<f64, 3>()?.params_mut().validate(),
         };
-        params.map_err(|source| SceneError::Solver { path: self.origin(), source })
+        params.map_err(|source| SceneError::Solver {
+            path: self.origin(),
+            source,
+        })
     }
 
     /// Builds the simulation in precision `T` and dimension `D` (which must match
     /// `dimension`), without bodies (see [`Self::build_coupled_2d`] for scenes with bodies).
     pub fn build<T: Real, const D: usize>(&self) -> Result<sph_core::Simulation<T, D>, SceneError> {
         if !self.body.is_empty() {
-            return Err(self.invalid("body", "this scene has bodies: build it with build_coupled_2d / build_coupled_3d"));
+            return Err(self.invalid(
+                "body",
+                "this scene has bodies: build it with build_coupled_2d / build_coupled_3d",
+            ));
         }
-        self.builder::<T, D>()?.build().map_err(|source| SceneError::Solver { path: self.origin(), source })
+        self.builder::<T, D>()?
+            .build()
+            .map_err(|source| SceneError::Solver {
+                path: self.origin(),
+                source,
+            })
     }
 
     /// Builds a 2D scene with its bodies coupled through rapier2d.
@@ -503,8 +605,14 @@ impl Scene {
 
     fn coupling_error(&self, e: sph_coupling::CouplingError) -> SceneError {
         match e {
-            sph_coupling::CouplingError::Fluid(source) => SceneError::Solver { path: self.origin(), source },
-            source => SceneError::Coupling { path: self.origin(), source },
+            sph_coupling::CouplingError::Fluid(source) => SceneError::Solver {
+                path: self.origin(),
+                source,
+            },
+            source => SceneError::Coupling {
+                path: self.origin(),
+                source,
+            },
         }
     }
 
@@ -515,9 +623,14 @@ impl Scene {
     }
 
     /// [`Self::builder`] after the structural checks of [`Self::check`].
-    fn builder_unchecked<T: Real, const D: usize>(&self) -> Result<SimulationBuilder<T, D>, SceneError> {
+    fn builder_unchecked<T: Real, const D: usize>(
+        &self,
+    ) -> Result<SimulationBuilder<T, D>, SceneError> {
         if D != self.dimension {
-            return Err(self.invalid("dimension", format!("scene is {}D, built as {D}D", self.dimension)));
+            return Err(self.invalid(
+                "dimension",
+                format!("scene is {}D, built as {D}D", self.dimension),
+            ));
         }
         let v = |x: &[f64]| Vector::<T, D>::from_fn(|a, _| sph_core::real(x[a]));
         let r = sph_core::real::<T>;
@@ -540,7 +653,10 @@ impl Scene {
             p.max_dt = r(self.time_step.max_dt);
             p.reorder_interval = self.reorder_interval as u32;
             p.neighbor_skin = self.neighbor_skin.map(r);
-            p.memory_limit_bytes = self.memory_limit_mib.map(|m| m << 20).or_else(available_memory);
+            p.memory_limit_bytes = self
+                .memory_limit_mib
+                .map(|m| m << 20)
+                .or_else(available_memory);
             p.density_error_limit = r(self.density_error_limit);
         }
         {
@@ -551,13 +667,23 @@ impl Scene {
             p.particle_shifting = r(self.particle_shifting);
         }
         for f in &self.fluid {
-            let vel = f.velocity.as_deref().map(v).unwrap_or_else(Vector::<T, D>::zeros);
+            let vel = f
+                .velocity
+                .as_deref()
+                .map(v)
+                .unwrap_or_else(Vector::<T, D>::zeros);
             let (lo, hi) = (v(&f.min), v(&f.max));
             match (f.taylor_green_speed, f.lattice.as_str()) {
                 (None, "square") => b = b.fluid_block_with_velocity(lo, hi, vel),
                 (u, lattice) => {
-                    let points = if lattice == "turned" { turned_lattice(&lo, &hi, self.spacing) } else { sph_core::sampling::lattice_block(&lo, &hi, r(self.spacing)) };
-                    let swirl = |x: &Vector<T, D>| u.map_or_else(Vector::<T, D>::zeros, |u| taylor_green(x, &lo, &hi, u));
+                    let points = if lattice == "turned" {
+                        turned_lattice(&lo, &hi, self.spacing)
+                    } else {
+                        sph_core::sampling::lattice_block(&lo, &hi, r(self.spacing))
+                    };
+                    let swirl = |x: &Vector<T, D>| {
+                        u.map_or_else(Vector::<T, D>::zeros, |u| taylor_green(x, &lo, &hi, u))
+                    };
                     b = b.fluid_particles(points.into_iter().map(|x| (x, vel + swirl(&x))));
                 }
             }
@@ -577,8 +703,13 @@ impl Scene {
 
 /// `sampling::turned_lattice_block` over `[lo, hi]` (2D; the caller has checked the
 /// dimension).
-fn turned_lattice<T: Real, const D: usize>(lo: &Vector<T, D>, hi: &Vector<T, D>, d: f64) -> Vec<Vector<T, D>> {
-    let flat = |x: &Vector<T, D>| Vector::<f64, 2>::new(sph_core::to_f64(x[0]), sph_core::to_f64(x[1]));
+fn turned_lattice<T: Real, const D: usize>(
+    lo: &Vector<T, D>,
+    hi: &Vector<T, D>,
+    d: f64,
+) -> Vec<Vector<T, D>> {
+    let flat =
+        |x: &Vector<T, D>| Vector::<f64, 2>::new(sph_core::to_f64(x[0]), sph_core::to_f64(x[1]));
     sph_core::sampling::turned_lattice_block(&flat(lo), &flat(hi), d)
         .into_iter()
         .map(|p| Vector::<T, D>::from_fn(|a, _| sph_core::real(p[a])))
@@ -587,8 +718,14 @@ fn turned_lattice<T: Real, const D: usize>(lo: &Vector<T, D>, hi: &Vector<T, D>,
 
 /// Velocity of the Taylor-Green vortex of speed `u` with period `[lo, hi]` at `x` (2D; the
 /// caller has checked the dimension): `(−U cos kx sin ky, U sin kx cos ky)`.
-fn taylor_green<T: Real, const D: usize>(x: &Vector<T, D>, lo: &Vector<T, D>, hi: &Vector<T, D>, u: f64) -> Vector<T, D> {
-    let phase = |a: usize| 2.0 * std::f64::consts::PI * sph_core::to_f64((x[a] - lo[a]) / (hi[a] - lo[a]));
+fn taylor_green<T: Real, const D: usize>(
+    x: &Vector<T, D>,
+    lo: &Vector<T, D>,
+    hi: &Vector<T, D>,
+    u: f64,
+) -> Vector<T, D> {
+    let phase =
+        |a: usize| 2.0 * std::f64::consts::PI * sph_core::to_f64((x[a] - lo[a]) / (hi[a] - lo[a]));
     let (kx, ky) = (phase(0), phase(1));
     let mut out = Vector::<T, D>::zeros();
     out[0] = sph_core::real(-u * kx.cos() * ky.sin());

@@ -75,7 +75,11 @@ impl Span {
     /// table (`steps` before `end_time`).
     pub fn resolve(steps: Option<u64>, time: Option<f64>, scene: &Scene) -> Result<Span, RunError> {
         let span = match (steps, time) {
-            (Some(_), Some(_)) => return Err(RunError::BadDuration("give a number of steps or a time, not both".into())),
+            (Some(_), Some(_)) => {
+                return Err(RunError::BadDuration(
+                    "give a number of steps or a time, not both".into(),
+                ))
+            }
             (Some(n), None) => Span::Steps(n),
             (None, Some(t)) => Span::Time(t),
             (None, None) => match (scene.run.steps, scene.run.end_time) {
@@ -86,7 +90,9 @@ impl Span {
         };
         if let Span::Time(t) = span {
             if !(t.is_finite() && t > 0.0) {
-                return Err(RunError::BadDuration(format!("time {t} must be finite and > 0")));
+                return Err(RunError::BadDuration(format!(
+                    "time {t} must be finite and > 0"
+                )));
             }
         }
         Ok(span)
@@ -104,7 +110,10 @@ impl Span {
     pub fn progress(&self, sim: &SceneSimulation, start: (u64, f64)) -> (u64, u64) {
         match *self {
             Span::Steps(n) => (sim.steps() - start.0, n),
-            Span::Time(t) => (((sim.time() - start.1) * 1000.0) as u64, (t * 1000.0).ceil() as u64),
+            Span::Time(t) => (
+                ((sim.time() - start.1) * 1000.0) as u64,
+                (t * 1000.0).ceil() as u64,
+            ),
         }
     }
 }
@@ -168,7 +177,12 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
     fn field(&self, field: Field) -> Vec<f64> {
         let f = self.0.simulation().fluid();
         let order = id_order(&f.ids);
-        let vectors = |v: &[Vector<T, D>]| order.iter().flat_map(|&i| v[i].iter().map(|&c| to_f64(c))).collect();
+        let vectors = |v: &[Vector<T, D>]| {
+            order
+                .iter()
+                .flat_map(|&i| v[i].iter().map(|&c| to_f64(c)))
+                .collect()
+        };
         let scalars = |s: &[T]| order.iter().map(|&i| to_f64(s[i])).collect();
         match field {
             Field::Positions => vectors(&f.positions),
@@ -179,17 +193,29 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
     }
     fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>) {
         let b = self.0.simulation().boundary();
-        let flat = |v: &[Vector<T, D>]| v.iter().flat_map(|x| x.iter().map(|&c| to_f64(c))).collect();
+        let flat = |v: &[Vector<T, D>]| {
+            v.iter()
+                .flat_map(|x| x.iter().map(|&c| to_f64(c)))
+                .collect()
+        };
         (flat(&b.positions), flat(&b.forces))
     }
     fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
         let sim = self.0.simulation_mut();
         let n = sim.fluid().len();
         if values.len() != n * D {
-            return Err(SphError::param(field.name(), values.len() / D.max(1), format!("rows given; need {n} rows of {D}")));
+            return Err(SphError::param(
+                field.name(),
+                values.len() / D.max(1),
+                format!("rows given; need {n} rows of {D}"),
+            ));
         }
         if let Some(k) = values.iter().position(|x| !x.is_finite()) {
-            return Err(SphError::param(field.name(), format!("{:?}", &values[k - k % D..][..D]), format!("row {} is not finite", k / D)));
+            return Err(SphError::param(
+                field.name(),
+                format!("{:?}", &values[k - k % D..][..D]),
+                format!("row {} is not finite", k / D),
+            ));
         }
         let order = id_order(&sim.fluid().ids);
         let mut rows = vec![Vector::<T, D>::zeros(); n];
@@ -199,7 +225,11 @@ impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D>
         match field {
             Field::Positions => sim.set_fluid_positions(&rows),
             Field::Velocities => sim.set_fluid_velocities(&rows),
-            _ => Err(SphError::param(field.name(), "", "is computed by the solver and cannot be set")),
+            _ => Err(SphError::param(
+                field.name(),
+                "",
+                "is computed by the solver and cannot be set",
+            )),
         }
     }
     fn bodies(&self) -> Vec<BodyReport> {
@@ -248,7 +278,13 @@ pub struct SceneSimulation {
 
 impl std::fmt::Debug for SceneSimulation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "SceneSimulation {{ scene: {:?}, fluid: {}, steps: {} }}", self.scene.name, self.inner.fluid_len(), self.steps())
+        write!(
+            f,
+            "SceneSimulation {{ scene: {:?}, fluid: {}, steps: {} }}",
+            self.scene.name,
+            self.inner.fluid_len(),
+            self.steps()
+        )
     }
 }
 
@@ -267,7 +303,15 @@ impl SceneSimulation {
             (3, "f32", true) => erase::<f32, 3, _>(scene.build_coupled_3d::<f32>()?),
             (_, _, _) => erase::<f64, 3, _>(scene.build_coupled_3d::<f64>()?),
         };
-        Ok(SceneSimulation { inner, scene: scene.clone(), recording: None, acc: Accumulator::default(), wall: Duration::ZERO, start: (0, 0.0), nan_detected: false })
+        Ok(SceneSimulation {
+            inner,
+            scene: scene.clone(),
+            recording: None,
+            acc: Accumulator::default(),
+            wall: Duration::ZERO,
+            start: (0, 0.0),
+            nan_detected: false,
+        })
     }
 
     /// The scene and last checkpoint a log was written from, to continue it.
@@ -275,8 +319,11 @@ impl SceneSimulation {
         let reader = LogReader::open(&log)?;
         let (_, text) = reader.metadata()?;
         let label = log.as_ref().display().to_string();
-        let scene = serde_json::from_str::<Scene>(&text)
-            .map_err(|e| sph_mcap::LogError::Content { path: label, message: format!("scene metadata: {e}") })?;
+        let scene =
+            serde_json::from_str::<Scene>(&text).map_err(|e| sph_mcap::LogError::Content {
+                path: label,
+                message: format!("scene metadata: {e}"),
+            })?;
         Ok((scene, reader.last_checkpoint()?))
     }
 
@@ -290,7 +337,9 @@ impl SceneSimulation {
 
     /// Restores an encoded checkpoint; the summary counts from there.
     pub fn restore(&mut self, checkpoint: &[u8]) -> Result<(), RunError> {
-        self.inner.restore(checkpoint).map_err(|message| RunError::Resume { message })?;
+        self.inner
+            .restore(checkpoint)
+            .map_err(|message| RunError::Resume { message })?;
         self.start = (self.steps(), self.time());
         self.acc = Accumulator::default();
         self.wall = Duration::ZERO;
@@ -300,7 +349,11 @@ impl SceneSimulation {
     /// Starts logging to `path` with the scene's `[output]` settings, or with `output` in
     /// their place: the scene as metadata, the body shapes, and a frame (and checkpoint)
     /// now and whenever due after a step. A log already open is finished first.
-    pub fn record(&mut self, path: impl AsRef<Path>, output: Option<crate::scene::OutputConfig>) -> Result<(), RunError> {
+    pub fn record(
+        &mut self,
+        path: impl AsRef<Path>,
+        output: Option<crate::scene::OutputConfig>,
+    ) -> Result<(), RunError> {
         self.stop_recording()?;
         if let Some(o) = output {
             let mut scene = self.scene.clone();
@@ -308,10 +361,21 @@ impl SceneSimulation {
             scene.log_options()?;
             self.scene = scene;
         }
-        let scene_json = serde_json::to_string(&self.scene).map_err(|e| RunError::Resume { message: e.to_string() })?;
-        let writer = LogWriter::create(path, self.scene.log_options()?, &scene_json, env!("CARGO_PKG_VERSION"))?;
+        let scene_json = serde_json::to_string(&self.scene).map_err(|e| RunError::Resume {
+            message: e.to_string(),
+        })?;
+        let writer = LogWriter::create(
+            path,
+            self.scene.log_options()?,
+            &scene_json,
+            env!("CARGO_PKG_VERSION"),
+        )?;
         self.inner.shapes(&writer);
-        self.recording = Some(Recording { writer, frame_step: None, checkpoint_step: None });
+        self.recording = Some(Recording {
+            writer,
+            frame_step: None,
+            checkpoint_step: None,
+        });
         self.write_log(false)
     }
 
@@ -332,7 +396,9 @@ impl SceneSimulation {
 
     fn write_log(&mut self, last: bool) -> Result<(), RunError> {
         let (t, step) = (self.inner.time(), self.inner.steps());
-        let Some(r) = self.recording.as_mut() else { return Ok(()) };
+        let Some(r) = self.recording.as_mut() else {
+            return Ok(());
+        };
         if r.frame_step != Some(step) && (last || r.writer.frame_due(t)) {
             self.inner.frame(&mut r.writer)?;
             r.frame_step = Some(step);
@@ -362,7 +428,10 @@ impl SceneSimulation {
                 }
                 self.nan_detected = matches!(source, SphError::NonFinite { .. });
                 self.wall += started.elapsed();
-                return Err(RunError::BlowUp { source, summary: Box::new(self.summary()) });
+                return Err(RunError::BlowUp {
+                    source,
+                    summary: Box::new(self.summary()),
+                });
             }
         }
         self.write_log(false)?;
@@ -437,8 +506,15 @@ impl SceneSimulation {
     /// Prescribes the velocities of kinematic body `body` (scene order) from the next step
     /// on, replacing any path: `linear` of `dimension` values, `angular` one value in 2D,
     /// three in 3D.
-    pub fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), SceneError> {
-        self.inner.set_motion(body, linear, angular).map_err(|m| self.scene.invalid(format!("body[{body}]"), m))
+    pub fn set_motion(
+        &mut self,
+        body: usize,
+        linear: &[f64],
+        angular: &[f64],
+    ) -> Result<(), SceneError> {
+        self.inner
+            .set_motion(body, linear, angular)
+            .map_err(|m| self.scene.invalid(format!("body[{body}]"), m))
     }
 
     /// The summary of the steps since the build (or the restored checkpoint): the keys of
@@ -460,8 +536,13 @@ impl SceneSimulation {
         self.acc.finish(&mut s);
         s.sim_time = self.time() - self.start.1;
         s.wall_time_s = self.wall.as_secs_f64();
-        s.ns_per_particle_step = s.wall_time_s * 1e9 / (s.steps.max(1) as f64 * s.fluid_particles.max(1) as f64);
-        s.wall_time_per_sim_second = if s.sim_time > 0.0 { s.wall_time_s / s.sim_time } else { 0.0 };
+        s.ns_per_particle_step =
+            s.wall_time_s * 1e9 / (s.steps.max(1) as f64 * s.fluid_particles.max(1) as f64);
+        s.wall_time_per_sim_second = if s.sim_time > 0.0 {
+            s.wall_time_s / s.sim_time
+        } else {
+            0.0
+        };
         s
     }
 

@@ -38,10 +38,30 @@ pub struct SolverSetting {
 
 /// The solver settings every scene runs with.
 pub const SOLVERS: [SolverSetting; 4] = [
-    SolverSetting { label: "wcsph-c1", solver: "wcsph", sound_speed_factor: 1.0, eta: 0.01 },
-    SolverSetting { label: "wcsph-c2", solver: "wcsph", sound_speed_factor: 2.0, eta: 0.01 },
-    SolverSetting { label: "pcisph-1%", solver: "pcisph", sound_speed_factor: 1.0, eta: 0.01 },
-    SolverSetting { label: "pcisph-0.1%", solver: "pcisph", sound_speed_factor: 1.0, eta: 0.001 },
+    SolverSetting {
+        label: "wcsph-c1",
+        solver: "wcsph",
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "wcsph-c2",
+        solver: "wcsph",
+        sound_speed_factor: 2.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "pcisph-1%",
+        solver: "pcisph",
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "pcisph-0.1%",
+        solver: "pcisph",
+        sound_speed_factor: 1.0,
+        eta: 0.001,
+    },
 ];
 
 /// Boundary models (scenes without walls run only the first).
@@ -49,7 +69,6 @@ pub const BOUNDARIES: [&str; 3] = ["single", "single-uncorrected", "multi"];
 
 /// Precisions (f32 is run with the `single` model only, see [`configurations`]).
 pub const PRECISIONS: [&str; 2] = ["f64", "f32"];
-
 
 /// One run of the study.
 #[derive(Clone, Debug, PartialEq)]
@@ -112,12 +131,84 @@ fn no_probe(_: &SceneSimulation, _: &Scene) -> f64 {
 }
 
 const CASES: [Case; 6] = [
-    Case { scene: "hydrostatic_2d", quick: &[6, 12], full: &[10, 20, 40], reference_length: 0.5, quick_time: 0.5, full_time: 1.0, walls: true, metric: "mean floor pressure error / (rho0 g H)", probe_times: floor_pressure_times, probe: floor_pressure, score: hydrostatic_error },
-    Case { scene: "poiseuille_2d", quick: &[10, 20], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / u_max", probe_times: no_probes, probe: no_probe, score: channel_error },
-    Case { scene: "couette_2d", quick: &[10], full: &[10, 20, 30], reference_length: 1e-3, quick_time: 0.0225, full_time: 0.5, walls: true, metric: "velocity L2 / V0", probe_times: no_probes, probe: no_probe, score: channel_error },
-    Case { scene: "taylor_green_2d", quick: &[10], full: &[25, 50, 100], reference_length: 1.0, quick_time: 0.1, full_time: 1.0, walls: false, metric: "kinetic energy error at the end time", probe_times: no_probes, probe: no_probe, score: taylor_green_error },
-    Case { scene: "dam_break_2d", quick: &[8], full: &[10, 20, 40], reference_length: 0.05715, quick_time: 0.09, full_time: 0.1835, walls: true, metric: "front RMS error (T >= 1.4; experiment lag fitted)", probe_times: dam_break_times, probe: dam_break_front, score: dam_break_error },
-    Case { scene: "floating_box_2d", quick: &[16], full: &[16, 24, 32], reference_length: 0.5, quick_time: 0.1, full_time: 6.0, walls: true, metric: "mean draft error vs Archimedes", probe_times: draft_times, probe: draft, score: draft_error },
+    Case {
+        scene: "hydrostatic_2d",
+        quick: &[6, 12],
+        full: &[10, 20, 40],
+        reference_length: 0.5,
+        quick_time: 0.5,
+        full_time: 1.0,
+        walls: true,
+        metric: "mean floor pressure error / (rho0 g H)",
+        probe_times: floor_pressure_times,
+        probe: floor_pressure,
+        score: hydrostatic_error,
+    },
+    Case {
+        scene: "poiseuille_2d",
+        quick: &[10, 20],
+        full: &[10, 20, 30],
+        reference_length: 1e-3,
+        quick_time: 0.0225,
+        full_time: 0.5,
+        walls: true,
+        metric: "velocity L2 / u_max",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: channel_error,
+    },
+    Case {
+        scene: "couette_2d",
+        quick: &[10],
+        full: &[10, 20, 30],
+        reference_length: 1e-3,
+        quick_time: 0.0225,
+        full_time: 0.5,
+        walls: true,
+        metric: "velocity L2 / V0",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: channel_error,
+    },
+    Case {
+        scene: "taylor_green_2d",
+        quick: &[10],
+        full: &[25, 50, 100],
+        reference_length: 1.0,
+        quick_time: 0.1,
+        full_time: 1.0,
+        walls: false,
+        metric: "kinetic energy error at the end time",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: taylor_green_error,
+    },
+    Case {
+        scene: "dam_break_2d",
+        quick: &[8],
+        full: &[10, 20, 40],
+        reference_length: 0.05715,
+        quick_time: 0.09,
+        full_time: 0.1835,
+        walls: true,
+        metric: "front RMS error (T >= 1.4; experiment lag fitted)",
+        probe_times: dam_break_times,
+        probe: dam_break_front,
+        score: dam_break_error,
+    },
+    Case {
+        scene: "floating_box_2d",
+        quick: &[16],
+        full: &[16, 24, 32],
+        reference_length: 0.5,
+        quick_time: 0.1,
+        full_time: 6.0,
+        walls: true,
+        metric: "mean draft error vs Archimedes",
+        probe_times: draft_times,
+        probe: draft,
+        score: draft_error,
+    },
 ];
 
 /// The configurations of one resolution: every solver setting and boundary model in f64,
@@ -138,11 +229,19 @@ pub fn configurations(walls: bool) -> Vec<(SolverSetting, &'static str, &'static
 }
 
 /// Runs the study in `mode` on the scenes in `scenes_dir`, calling `progress` after each run.
-pub fn run(mode: Mode, scenes_dir: &Path, mut progress: impl FnMut(&Row)) -> Result<Vec<Row>, SceneError> {
+pub fn run(
+    mode: Mode,
+    scenes_dir: &Path,
+    mut progress: impl FnMut(&Row),
+) -> Result<Vec<Row>, SceneError> {
     let mut rows = Vec::new();
     for case in &CASES {
         let base = Scene::load(scenes_dir.join(format!("{}.toml", case.scene)))?;
-        let resolutions = if mode == Mode::Quick { case.quick } else { case.full };
+        let resolutions = if mode == Mode::Quick {
+            case.quick
+        } else {
+            case.full
+        };
         for &n in resolutions {
             for (setting, boundary, precision) in configurations(case.walls) {
                 let mut scene = base.clone();
@@ -152,7 +251,11 @@ pub fn run(mode: Mode, scenes_dir: &Path, mut progress: impl FnMut(&Row)) -> Res
                 scene.pcisph.eta = setting.eta;
                 scene.boundary = boundary.into();
                 scene.precision = precision.into();
-                scene.run.end_time = Some(if mode == Mode::Quick { case.quick_time } else { case.full_time });
+                scene.run.end_time = Some(if mode == Mode::Quick {
+                    case.quick_time
+                } else {
+                    case.full_time
+                });
                 let row = run_one(case, &scene, n, setting.label);
                 progress(&row);
                 rows.push(row);
@@ -206,7 +309,10 @@ fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
     row.wall_time_s = started.elapsed().as_secs_f64();
     row.steps = sim.steps();
     row.sim_time = sim.time();
-    match result.map_err(|e| e.to_string()).and_then(|_| (case.score)(&sim, scene, &probes)) {
+    match result
+        .map_err(|e| e.to_string())
+        .and_then(|_| (case.score)(&sim, scene, &probes))
+    {
         Ok(e) if e.is_finite() => row.error = e,
         Ok(e) => row.failure = format!("error metric is {e}"),
         Err(message) => row.failure = message,
@@ -217,10 +323,19 @@ fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
 /// Marks, per scene, the runs on the Pareto front: no other successful run of the scene has
 /// both a smaller wall time and a smaller error.
 pub fn pareto(rows: &mut [Row]) {
-    let snapshot: Vec<(String, f64, f64)> = rows.iter().map(|r| (r.scene.clone(), r.wall_time_s, r.error)).collect();
+    let snapshot: Vec<(String, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.scene.clone(), r.wall_time_s, r.error))
+        .collect();
     for r in rows.iter_mut() {
         r.pareto = r.error.is_finite()
-            && !snapshot.iter().any(|(s, t, e)| *s == r.scene && e.is_finite() && *t <= r.wall_time_s && *e <= r.error && (*t < r.wall_time_s || *e < r.error));
+            && !snapshot.iter().any(|(s, t, e)| {
+                *s == r.scene
+                    && e.is_finite()
+                    && *t <= r.wall_time_s
+                    && *e <= r.error
+                    && (*t < r.wall_time_s || *e < r.error)
+            });
     }
 }
 
@@ -228,8 +343,17 @@ pub fn pareto(rows: &mut [Row]) {
 /// the least-squares slope of `ln error` against `ln spacing` over its successful runs, when
 /// it has at least two resolutions.
 pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, f64)> {
-    let mut keys: Vec<(String, String, String, String)> =
-        rows.iter().map(|r| (r.scene.clone(), r.solver.clone(), r.boundary.clone(), r.precision.clone())).collect();
+    let mut keys: Vec<(String, String, String, String)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.scene.clone(),
+                r.solver.clone(),
+                r.boundary.clone(),
+                r.precision.clone(),
+            )
+        })
+        .collect();
     keys.dedup();
     keys.sort();
     keys.dedup();
@@ -237,14 +361,20 @@ pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, 
         .filter_map(|k| {
             let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| (&r.scene, &r.solver, &r.boundary, &r.precision) == (&k.0, &k.1, &k.2, &k.3) && r.error > 0.0)
+                .filter(|r| {
+                    (&r.scene, &r.solver, &r.boundary, &r.precision) == (&k.0, &k.1, &k.2, &k.3)
+                        && r.error > 0.0
+                })
                 .map(|r| (r.spacing.ln(), r.error.ln()))
                 .collect();
             if pts.len() < 2 {
                 return None;
             }
             let n = pts.len() as f64;
-            let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+            let (mx, my) = (
+                pts.iter().map(|p| p.0).sum::<f64>() / n,
+                pts.iter().map(|p| p.1).sum::<f64>() / n,
+            );
             let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
             let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
             Some((k.0, k.1, k.2, k.3, sxy / sxx))
@@ -259,10 +389,27 @@ pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, 
 pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
     let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure\n");
     for r in rows {
-        let error = if r.error.is_finite() { format!("{:.6e}", r.error) } else { String::new() };
+        let error = if r.error.is_finite() {
+            format!("{:.6e}", r.error)
+        } else {
+            String::new()
+        };
         out += &format!(
             "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},\"{}\",{},{},\"{}\"\n",
-            r.scene, r.resolution, r.spacing, r.solver, r.boundary, r.precision, r.particles, r.steps, r.sim_time, r.wall_time_s, r.metric, error, r.pareto as u8, r.failure.replace('"', "'")
+            r.scene,
+            r.resolution,
+            r.spacing,
+            r.solver,
+            r.boundary,
+            r.precision,
+            r.particles,
+            r.steps,
+            r.sim_time,
+            r.wall_time_s,
+            r.metric,
+            error,
+            r.pareto as u8,
+            r.failure.replace('"', "'")
         );
     }
     std::fs::write(path, out)
@@ -282,7 +429,9 @@ fn floor_pressure_times(scene: &Scene) -> Vec<f64> {
 /// 40 evenly spaced sample times over the run's end from the fraction `from` of it on.
 fn tail_times(scene: &Scene, from: f64) -> Vec<f64> {
     let end = scene.run.end_time.unwrap_or(1.0);
-    (1..=40).map(|k| end * (from + (1.0 - from) * k as f64 / 40.0)).collect()
+    (1..=40)
+        .map(|k| end * (from + (1.0 - from) * k as f64 / 40.0))
+        .collect()
 }
 
 /// Mean of the probes (NaN without any).
@@ -296,7 +445,11 @@ fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
     let (lo, hi) = (block.min[0], block.max[0]);
     let (a, b) = (lo + 0.25 * (hi - lo), hi - 0.25 * (hi - lo));
     let (mut load, mut top_row, mut top_y) = (0.0, 0usize, f64::MIN);
-    for (x, f) in x.chunks(2).zip(f.chunks(2)).filter(|(x, _)| x[1] < block.min[1] && x[0] >= a && x[0] < b) {
+    for (x, f) in x
+        .chunks(2)
+        .zip(f.chunks(2))
+        .filter(|(x, _)| x[1] < block.min[1] && x[0] >= a && x[0] < b)
+    {
         load -= f[1];
         if x[1] > top_y + 1e-9 {
             (top_y, top_row) = (x[1], 0);
@@ -351,25 +504,48 @@ impl Channel {
         let (nu, force, lid) = (self.nu, self.force, self.lid);
         let decay = |k: f64| (-k * k * PI * PI * nu * t / (l * l)).exp();
         if self.couette {
-            let u = lid * y / l + (1..400).map(|n| 2.0 * lid / (n as f64 * PI) * (-1f64).powi(n) * (n as f64 * PI * y / l).sin() * decay(n as f64)).sum::<f64>();
+            let u = lid * y / l
+                + (1..400)
+                    .map(|n| {
+                        2.0 * lid / (n as f64 * PI)
+                            * (-1f64).powi(n)
+                            * (n as f64 * PI * y / l).sin()
+                            * decay(n as f64)
+                    })
+                    .sum::<f64>();
             (u, lid)
         } else {
             let series: f64 = (0..200)
                 .map(|n| {
                     let k = (2 * n + 1) as f64;
-                    4.0 * force * l * l / (nu * PI.powi(3) * k.powi(3)) * (k * PI * y / l).sin() * decay(k)
+                    4.0 * force * l * l / (nu * PI.powi(3) * k.powi(3))
+                        * (k * PI * y / l).sin()
+                        * decay(k)
                 })
                 .sum();
-            (force / (2.0 * nu) * y * (l - y) - series, force * self.height * self.height / (8.0 * nu))
+            (
+                force / (2.0 * nu) * y * (l - y) - series,
+                force * self.height * self.height / (8.0 * nu),
+            )
         }
     }
 
     /// The channel of a scene: its first container's height, its body force and lid.
     pub fn of(scene: &Scene) -> Result<Channel, String> {
-        let c = scene.container.first().ok_or("the scene has no container")?;
+        let c = scene
+            .container
+            .first()
+            .ok_or("the scene has no container")?;
         let lid = c.lid_velocity.as_ref().map_or(0.0, |v| v[0]);
         let force = scene.gravity.as_ref().map_or(0.0, |g| g[0]);
-        Ok(Channel { couette: lid != 0.0, height: c.max[1] - c.min[1], spacing: scene.spacing, nu: scene.kinematic_viscosity, force, lid })
+        Ok(Channel {
+            couette: lid != 0.0,
+            height: c.max[1] - c.min[1],
+            spacing: scene.spacing,
+            nu: scene.kinematic_viscosity,
+            force,
+            lid,
+        })
     }
 }
 
@@ -397,8 +573,12 @@ pub fn channel_profile_error(sim: &SceneSimulation, scene: &Scene) -> Result<f64
 /// Taylor-Green vortex: `|E/E_exact − 1|` for the kinetic energy, `E_exact = E0 e^{−4νk²t}`.
 fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
     let k = 2.0 * PI / (scene.fluid[0].max[0] - scene.fluid[0].min[0]);
-    let u = scene.fluid[0].taylor_green_speed.ok_or("the scene has no Taylor-Green vortex")?;
-    let area: f64 = (0..2).map(|a| scene.fluid[0].max[a] - scene.fluid[0].min[a]).product();
+    let u = scene.fluid[0]
+        .taylor_green_speed
+        .ok_or("the scene has no Taylor-Green vortex")?;
+    let area: f64 = (0..2)
+        .map(|a| scene.fluid[0].max[a] - scene.fluid[0].min[a])
+        .product();
     let e0 = 0.25 * scene.rest_density * u * u * area;
     let exact = e0 * (-4.0 * scene.kinematic_viscosity * k * k * sim.time()).exp();
     Ok((sim.stats().kinetic_energy / exact - 1.0).abs())
@@ -432,13 +612,19 @@ pub const FRONT_SAMPLE_DT: f64 = 0.02;
 fn dam_break_times(scene: &Scene) -> Vec<f64> {
     let (_, scale) = dam_break_scale(scene);
     let end = martin_moyce().last().map_or(0.0, |&(t, _)| t);
-    (1..=(end / FRONT_SAMPLE_DT).ceil() as usize).map(|k| k as f64 * FRONT_SAMPLE_DT / scale).collect()
+    (1..=(end / FRONT_SAMPLE_DT).ceil() as usize)
+        .map(|k| k as f64 * FRONT_SAMPLE_DT / scale)
+        .collect()
 }
 
 /// `Z`: the leading particle's outer edge (half a spacing past its centre) over `a`.
 fn dam_break_front(sim: &SceneSimulation, scene: &Scene) -> f64 {
     let (a, _) = dam_break_scale(scene);
-    let front = field(sim, Field::Positions).iter().map(|x| x[0]).fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
+    let front = field(sim, Field::Positions)
+        .iter()
+        .map(|x| x[0])
+        .fold(f64::MIN, f64::max)
+        + 0.5 * scene.spacing;
     (front - scene.fluid[0].min[0]) / a
 }
 
@@ -481,19 +667,40 @@ pub fn front_error(history: &[(f64, f64)]) -> Result<FrontFit, String> {
     // The tabulated times the history covers (a shorter run scores fewer of them).
     let end = history.last().map_or(f64::MIN, |&(t, _)| t) + 1e-9;
     let rms = |lag: f64| -> Option<f64> {
-        let late: Vec<f64> = data.iter().filter(|&&(t, _)| t >= 1.4 && t <= end).map(|&(t, z)| at(t - lag).map(|zs| zs / z - 1.0)).collect::<Option<_>>()?;
-        (!late.is_empty()).then(|| (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
+        let late: Vec<f64> = data
+            .iter()
+            .filter(|&&(t, _)| t >= 1.4 && t <= end)
+            .map(|&(t, z)| at(t - lag).map(|zs| zs / z - 1.0))
+            .collect::<Option<_>>()?;
+        (!late.is_empty())
+            .then(|| (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
     };
     let rms_unshifted = rms(0.0).ok_or("the front was not sampled to T = 1.4")?;
-    let (lag, best) = (0..=500).map(|k| k as f64 * 1e-3).filter_map(|lag| rms(lag).map(|r| (lag, r))).fold((0.0, rms_unshifted), |a, b| if b.1 < a.1 { b } else { a });
+    let (lag, best) = (0..=500)
+        .map(|k| k as f64 * 1e-3)
+        .filter_map(|lag| rms(lag).map(|r| (lag, r)))
+        .fold((0.0, rms_unshifted), |a, b| if b.1 < a.1 { b } else { a });
     let (t2, z2) = data[1];
-    let reached = history.iter().find(|&&(_, z)| z >= z2).map(|&(t, _)| t).ok_or("the front never reached the experiment's second sample")?;
-    Ok(FrontFit { rms: best, lag, early_lag: t2 - reached, rms_unshifted })
+    let reached = history
+        .iter()
+        .find(|&&(_, z)| z >= z2)
+        .map(|&(t, _)| t)
+        .ok_or("the front never reached the experiment's second sample")?;
+    Ok(FrontFit {
+        rms: best,
+        lag,
+        early_lag: t2 - reached,
+        rms_unshifted,
+    })
 }
 
 fn dam_break_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
     let (_, scale) = dam_break_scale(scene);
-    let history: Vec<(f64, f64)> = dam_break_times(scene).iter().map(|t| t * scale).zip(probes.iter().copied()).collect();
+    let history: Vec<(f64, f64)> = dam_break_times(scene)
+        .iter()
+        .map(|t| t * scale)
+        .zip(probes.iter().copied())
+        .collect();
     Ok(front_error(&history)?.rms)
 }
 
@@ -533,13 +740,21 @@ pub struct FreeSurface {
 /// The free surface of the scene's first container beside its first body, a cuboid (2D);
 /// `None` without them.
 pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface> {
-    let (body, spec, c) = (sim.bodies().into_iter().next()?, scene.body.first()?, scene.container.first()?);
+    let (body, spec, c) = (
+        sim.bodies().into_iter().next()?,
+        scene.body.first()?,
+        scene.container.first()?,
+    );
     let half = spec.half_extents.as_ref()?;
     let d = scene.spacing;
     let reach = 2.0 * scene.smoothing_ratio * d;
     let positions = field(sim, Field::Positions);
     let (width, bottom) = (c.max[0] - c.min[0], body.position[1] - half[1] - c.min[1]);
-    let volume: f64 = sim.field(Field::Densities).iter().map(|rho| d * d * scene.rest_density / rho.max(scene.rest_density)).sum();
+    let volume: f64 = sim
+        .field(Field::Densities)
+        .iter()
+        .map(|rho| d * d * scene.rest_density / rho.max(scene.rest_density))
+        .sum();
     let filled = c.min[1] + (volume - 2.0 * half[0] * bottom) / (width - 2.0 * half[0]);
     let columns = (width / d).round().max(1.0) as usize;
     let column = |x: f64| (((x - c.min[0]) / d) as usize).min(columns - 1);
@@ -548,13 +763,31 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
     for p in &positions {
         top[column(p[0])] = top[column(p[0])].max(p[1]);
     }
-    let tops: Vec<f64> = top.iter().enumerate().filter(|&(k, &y)| clear(c.min[0] + (k as f64 + 0.5) * d, 4.0 * d) && y > f64::MIN).map(|(_, y)| y + 0.5 * d).collect();
+    let tops: Vec<f64> = top
+        .iter()
+        .enumerate()
+        .filter(|&(k, &y)| clear(c.min[0] + (k as f64 + 0.5) * d, 4.0 * d) && y > f64::MIN)
+        .map(|(_, y)| y + 0.5 * d)
+        .collect();
     let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
     let deep = |p: &[f64; 2]| {
-        clear(p[0], reach) && p[0] > c.min[0] + reach && p[0] < c.max[0] - reach && p[1] > c.min[1] + reach && p[1] < top[column(p[0])] - reach
+        clear(p[0], reach)
+            && p[0] > c.min[0] + reach
+            && p[0] < c.max[0] - reach
+            && p[1] > c.min[1] + reach
+            && p[1] < top[column(p[0])] - reach
     };
-    let heads: Vec<f64> = positions.iter().zip(sim.field(Field::Pressures).iter()).filter(|(p, _)| deep(p)).map(|(p, pressure)| p[1] + pressure / (scene.rest_density * g)).collect();
-    (!heads.is_empty() && !tops.is_empty()).then(|| FreeSurface { filled, zero_pressure: mean(&heads), top: mean(&tops) })
+    let heads: Vec<f64> = positions
+        .iter()
+        .zip(sim.field(Field::Pressures).iter())
+        .filter(|(p, _)| deep(p))
+        .map(|(p, pressure)| p[1] + pressure / (scene.rest_density * g))
+        .collect();
+    (!heads.is_empty() && !tops.is_empty()).then(|| FreeSurface {
+        filled,
+        zero_pressure: mean(&heads),
+        top: mean(&tops),
+    })
 }
 
 /// The draft of the scene's first body, a cuboid: from the level its fluid's volume fills
@@ -563,7 +796,11 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
 /// own readings are off it by a fraction of `d` ([`FreeSurface`]), and it does not heave
 /// with the tank's sloshing.
 pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
-    let (Some(surface), Some(body), Some(half)) = (free_surface(sim, scene), sim.bodies().into_iter().next(), scene.body.first().and_then(|b| b.half_extents.as_ref())) else {
+    let (Some(surface), Some(body), Some(half)) = (
+        free_surface(sim, scene),
+        sim.bodies().into_iter().next(),
+        scene.body.first().and_then(|b| b.half_extents.as_ref()),
+    ) else {
         return f64::NAN;
     };
     surface.filled - (body.position[1] - half[1])
@@ -573,7 +810,10 @@ pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
 /// density.
 pub fn archimedes_draft(scene: &Scene) -> Result<f64, String> {
     let spec = scene.body.first().ok_or("the scene has no body")?;
-    let half_height = spec.half_extents.as_ref().ok_or("the body is not a cuboid")?[1];
+    let half_height = spec
+        .half_extents
+        .as_ref()
+        .ok_or("the body is not a cuboid")?[1];
     Ok(2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density)
 }
 

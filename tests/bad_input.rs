@@ -32,7 +32,10 @@ fn build_err(text: &str) -> String {
 
 #[test]
 fn good_scene_builds() {
-    Scene::from_toml_str(GOOD, "test.toml").unwrap().build::<f64, 2>().unwrap();
+    Scene::from_toml_str(GOOD, "test.toml")
+        .unwrap()
+        .build::<f64, 2>()
+        .unwrap();
 }
 
 #[test]
@@ -42,30 +45,81 @@ fn invalid_numbers_are_named() {
         ("spacing = 0.02", "spacing = 0.0", "spacing"),
         ("spacing = 0.02", "spacing = nan", "spacing"),
         ("sound_speed = 20.0", "sound_speed = -1.0", "sound_speed"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nrest_density = 0.0", "rest_density"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nviscosity = -0.1", "`viscosity`"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"sph\"", "solver"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nboundary = \"double\"", "boundary"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\n[time_step]\ncfl = 1.5", "time_step.cfl"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0", "pcisph.eta"),
-        ("sound_speed = 20.0", "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"median\"", "pcisph.norm"),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nrest_density = 0.0",
+            "rest_density",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nviscosity = -0.1",
+            "`viscosity`",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"sph\"",
+            "solver",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nboundary = \"double\"",
+            "boundary",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\n[time_step]\ncfl = 1.5",
+            "time_step.cfl",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0",
+            "pcisph.eta",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"median\"",
+            "pcisph.norm",
+        ),
         ("max = [0.2, 0.2]", "max = [0.2]", "fluid[0].max"),
         ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
-        ("max = [0.2, 0.2]", "max = [0.9, 0.2]", "outside every container"),
+        (
+            "max = [0.2, 0.2]",
+            "max = [0.9, 0.2]",
+            "outside every container",
+        ),
         ("dimension = 2", "dimension = 4", "dimension"),
         // Periodic axes: a period shorter than twice the search radius, one that holds no
         // whole number of spacings, a container that does not span it, an axis the scene
         // does not have, and a lid on an open container.
-        ("[run]", "[periodic]\nx = [0.0, 0.05]\n[run]", "twice the search radius"),
-        ("[run]", "[periodic]\nx = [0.0, 0.41]\n[run]", "whole number of spacings"),
-        ("[run]", "[periodic]\nx = [0.0, 0.2]\n[run]", "must span the period"),
+        (
+            "[run]",
+            "[periodic]\nx = [0.0, 0.05]\n[run]",
+            "twice the search radius",
+        ),
+        (
+            "[run]",
+            "[periodic]\nx = [0.0, 0.41]\n[run]",
+            "whole number of spacings",
+        ),
+        (
+            "[run]",
+            "[periodic]\nx = [0.0, 0.2]\n[run]",
+            "must span the period",
+        ),
         ("[run]", "[periodic]\nz = [0.0, 0.2]\n[run]", "periodic.z"),
-        ("max = [0.4, 0.4]", "max = [0.4, 0.4]\nopen_top = true\nlid_velocity = [1.0, 0.0]", "container[0].lid_velocity"),
+        (
+            "max = [0.4, 0.4]",
+            "max = [0.4, 0.4]\nopen_top = true\nlid_velocity = [1.0, 0.0]",
+            "container[0].lid_velocity",
+        ),
     ] {
         let text = GOOD.replacen(key, bad, 1);
         let err = build_err(&text);
         println!("{bad:?} -> {err}");
-        assert!(err.contains(needle), "error for {bad:?} does not name {needle:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "error for {bad:?} does not name {needle:?}: {err}"
+        );
     }
 }
 
@@ -74,27 +128,43 @@ fn unknown_keys_and_wrong_types_are_rejected() {
     let err = build_err(&GOOD.replacen("spacing = 0.02", "spacing = 0.02\nspacng = 0.01", 1));
     assert!(err.contains("spacng") && err.contains("test.toml"), "{err}");
     let err = build_err(&GOOD.replacen("spacing = 0.02", "spacing = \"fine\"", 1));
-    assert!(err.contains("spacing") || err.contains("invalid type"), "{err}");
+    assert!(
+        err.contains("spacing") || err.contains("invalid type"),
+        "{err}"
+    );
     let err = build_err(&GOOD.replacen("[run]", "[run]\nfps = 3", 1));
     assert!(err.contains("fps"), "{err}");
     let err = build_err("dimension = 2\nspacing = [");
     assert!(err.contains("test.toml"), "{err}");
     // JSON scenes: malformed (the position is named), an unknown key, a wrong type.
-    let json = |text: &str| Scene::from_json_str(text, "scene.json").unwrap_err().to_string();
+    let json = |text: &str| {
+        Scene::from_json_str(text, "scene.json")
+            .unwrap_err()
+            .to_string()
+    };
     let err = json("{\"dimension\": 2,\n \"spacing\": }");
-    assert!(err.contains("scene.json") && err.contains("line 2"), "{err}");
+    assert!(
+        err.contains("scene.json") && err.contains("line 2"),
+        "{err}"
+    );
     let err = json(r#"{"dimension": 2, "spacing": 0.02, "sound_sped": 20}"#);
     assert!(err.contains("sound_sped"), "{err}");
     let err = json(r#"{"dimension": "two", "spacing": 0.02}"#);
-    assert!(err.contains("dimension") || err.contains("invalid type"), "{err}");
+    assert!(
+        err.contains("dimension") || err.contains("invalid type"),
+        "{err}"
+    );
 }
 
 #[test]
 fn empty_fluid_is_an_error() {
-    let text = GOOD.split("[[fluid]]").next().unwrap().to_string() + "[[container]]\nmin = [0.0, 0.0]\nmax = [0.4, 0.4]\n";
+    let text = GOOD.split("[[fluid]]").next().unwrap().to_string()
+        + "[[container]]\nmin = [0.0, 0.0]\nmax = [0.4, 0.4]\n";
     let err = build_err(&text);
     assert!(err.contains("fluid"), "{err}");
-    let lib = SimulationBuilder::<f64, 2>::new(0.02, 1000.0).build().unwrap_err();
+    let lib = SimulationBuilder::<f64, 2>::new(0.02, 1000.0)
+        .build()
+        .unwrap_err();
     assert_eq!(lib, SphError::EmptyFluid);
     // A block smaller than one spacing holds no particle.
     let lib = SimulationBuilder::<f64, 2>::new(0.02, 1000.0)
@@ -107,20 +177,40 @@ fn empty_fluid_is_an_error() {
 #[test]
 fn a_scene_beyond_memory_is_refused_before_allocating() {
     // 4 m x 3 m at 10 µm spacing: 1.2e11 particles, terabytes.
-    let text = GOOD.replacen("spacing = 0.02", "spacing = 0.00001", 1).replace("[0.2, 0.2]", "[4.0, 3.0]").replace("[0.4, 0.4]", "[4.0, 3.0]");
+    let text = GOOD
+        .replacen("spacing = 0.02", "spacing = 0.00001", 1)
+        .replace("[0.2, 0.2]", "[4.0, 3.0]")
+        .replace("[0.4, 0.4]", "[4.0, 3.0]");
     let err = build_err(&text);
     println!("{err}");
-    assert!(err.contains("particles exceed") || err.contains("MiB"), "{err}");
+    assert!(
+        err.contains("particles exceed") || err.contains("MiB"),
+        "{err}"
+    );
     // Within the index range but over an explicit memory bound: the estimate is shown.
-    let text = GOOD.replacen("spacing = 0.02", "spacing = 0.0005\nmemory_limit_mib = 64", 1).replace("[0.2, 0.2]", "[4.0, 3.0]").replace("[0.4, 0.4]", "[4.0, 3.0]");
+    let text = GOOD
+        .replacen(
+            "spacing = 0.02",
+            "spacing = 0.0005\nmemory_limit_mib = 64",
+            1,
+        )
+        .replace("[0.2, 0.2]", "[4.0, 3.0]")
+        .replace("[0.4, 0.4]", "[4.0, 3.0]");
     let err = build_err(&text);
     println!("{err}");
     assert!(err.contains("MiB") && err.contains("64 MiB"), "{err}");
 }
 
 fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_splashdown")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_splashdown"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -132,11 +222,18 @@ fn cli_reports_errors_in_one_line() {
     let (code, _, err) = cli(&["run", bad.to_str().unwrap()]);
     assert_ne!(code, 0);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.starts_with("error:") && err.contains("spacing") && err.contains("bad.toml"), "{err}");
+    assert!(
+        err.starts_with("error:") && err.contains("spacing") && err.contains("bad.toml"),
+        "{err}"
+    );
     // A refused scene leaves no log behind: the file is created only once the scene built.
     let log = dir.join("bad.mcap");
     let (code, _, _) = cli(&["run", bad.to_str().unwrap(), "--out", log.to_str().unwrap()]);
-    assert!(code != 0 && !log.exists(), "a refused run wrote {}", log.display());
+    assert!(
+        code != 0 && !log.exists(),
+        "a refused run wrote {}",
+        log.display()
+    );
 
     let (code, _, err) = cli(&["run", dir.join("missing.toml").to_str().unwrap()]);
     assert_ne!(code, 0);
@@ -144,14 +241,37 @@ fn cli_reports_errors_in_one_line() {
 
     let good = dir.join("good.toml");
     std::fs::write(&good, GOOD).unwrap();
-    let (code, out, err) = cli(&["run", good.to_str().unwrap(), "--json", "--steps", "3", "--threads", "1"]);
+    let (code, out, err) = cli(&[
+        "run",
+        good.to_str().unwrap(),
+        "--json",
+        "--steps",
+        "3",
+        "--threads",
+        "1",
+    ]);
     assert_eq!(code, 0, "{err}");
     let last = out.trim().lines().last().unwrap();
     let v: serde_json::Value = serde_json::from_str(last).unwrap();
     for key in [
-        "dimension", "solver", "boundary", "fluid_particles", "boundary_particles", "steps", "sim_time", "wall_time_s",
-        "ns_per_particle_step", "mean_dt", "mean_iterations", "mean_fluid_fluid_pairs", "mean_fluid_boundary_pairs",
-        "mean_active_boundary", "max_density_error", "mean_density_error", "escaped_particles", "penetrating_particles",
+        "dimension",
+        "solver",
+        "boundary",
+        "fluid_particles",
+        "boundary_particles",
+        "steps",
+        "sim_time",
+        "wall_time_s",
+        "ns_per_particle_step",
+        "mean_dt",
+        "mean_iterations",
+        "mean_fluid_fluid_pairs",
+        "mean_fluid_boundary_pairs",
+        "mean_active_boundary",
+        "max_density_error",
+        "mean_density_error",
+        "escaped_particles",
+        "penetrating_particles",
         "nan_detected",
     ] {
         assert!(v.get(key).is_some(), "JSON summary lacks {key}: {last}");
@@ -159,7 +279,17 @@ fn cli_reports_errors_in_one_line() {
     assert_eq!(v["steps"], 3);
     assert_eq!(v["fluid_particles"], 100);
     // Flags override the scene.
-    let (code, out, err) = cli(&["run", good.to_str().unwrap(), "--json", "--steps", "2", "--solver", "pcisph", "--boundary", "multi"]);
+    let (code, out, err) = cli(&[
+        "run",
+        good.to_str().unwrap(),
+        "--json",
+        "--steps",
+        "2",
+        "--solver",
+        "pcisph",
+        "--boundary",
+        "multi",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim().lines().last().unwrap()).unwrap();
     assert_eq!(v["solver"], "pcisph");
@@ -177,7 +307,8 @@ fn cli_reports_errors_in_one_line() {
 /// Bodies: every wrong shape key, kind or overlap is named, never a panic.
 #[test]
 fn bad_bodies_are_named() {
-    let body = |extra: &str| format!("{GOOD}\n[[body]]\nname = \"b\"\nposition = [0.3, 0.3]\n{extra}\n");
+    let body =
+        |extra: &str| format!("{GOOD}\n[[body]]\nname = \"b\"\nposition = [0.3, 0.3]\n{extra}\n");
     for (extra, needle) in [
         ("shape = \"ball\"", "body[0].radius"),
         ("shape = \"ball\"\nradius = -0.1", "body[0].radius"),
@@ -205,11 +336,22 @@ fn bad_bodies_are_named() {
         assert!(err.contains(needle), "error for {extra:?} does not name {needle:?}: {err}");
     }
     // A body inside the fluid block without `carve` names the body; with it, it builds.
-    let overlap = GOOD.replace("position = [0.3, 0.3]", "") + "\n[[body]]\nname = \"rock\"\nshape = \"ball\"\nradius = 0.05\nposition = [0.1, 0.1]\n";
-    let err = Scene::from_toml_str(&overlap, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap_err().to_string();
-    assert!(err.contains("body `rock`") && err.contains("carve"), "{err}");
+    let overlap = GOOD.replace("position = [0.3, 0.3]", "")
+        + "\n[[body]]\nname = \"rock\"\nshape = \"ball\"\nradius = 0.05\nposition = [0.1, 0.1]\n";
+    let err = Scene::from_toml_str(&overlap, "t.toml")
+        .unwrap()
+        .build_coupled_2d::<f64>()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("body `rock`") && err.contains("carve"),
+        "{err}"
+    );
     let carved = overlap + "carve = true\n";
-    let c = Scene::from_toml_str(&carved, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap();
+    let c = Scene::from_toml_str(&carved, "t.toml")
+        .unwrap()
+        .build_coupled_2d::<f64>()
+        .unwrap();
     assert!(c.fluid().fluid().len() < 100);
     // A body outside the domain (the tank's wall box plus two support radii, 0.08 m here):
     // beside the tank, above its lid, and a plate reaching through its floor.
@@ -219,11 +361,22 @@ fn bad_bodies_are_named() {
         "shape = \"cuboid\"\nhalf_extents = [0.02, 0.3]\nposition = [0.3, 0.1]",
     ] {
         let text = format!("{GOOD}\n[[body]]\nname = \"stray\"\n{body}\n");
-        let err = Scene::from_toml_str(&text, "t.toml").unwrap().build_coupled_2d::<f64>().unwrap_err().to_string();
+        let err = Scene::from_toml_str(&text, "t.toml")
+            .unwrap()
+            .build_coupled_2d::<f64>()
+            .unwrap_err()
+            .to_string();
         println!("{body:?} -> {err}");
-        assert!(err.contains("body `stray`") && err.contains("outside the domain"), "{err}");
+        assert!(
+            err.contains("body `stray`") && err.contains("outside the domain"),
+            "{err}"
+        );
     }
     // The plain builder refuses scenes with bodies instead of silently dropping them.
-    let err = Scene::from_toml_str(&carved, "t.toml").unwrap().build::<f64, 2>().unwrap_err().to_string();
+    let err = Scene::from_toml_str(&carved, "t.toml")
+        .unwrap()
+        .build::<f64, 2>()
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("body"), "{err}");
 }

@@ -19,12 +19,18 @@ fn paper_tank_single_layer_has_fewer_pairs() {
             pairs += c.step().unwrap().fluid.fluid_boundary_pairs;
         }
         let (nf, nb) = (c.fluid().fluid().len(), c.fluid().boundary().len());
-        println!("{model}: {nf} fluid, {nb} boundary particles, {:.0} fluid-boundary pairs per step", pairs as f64 / 24.0);
+        println!(
+            "{model}: {nf} fluid, {nb} boundary particles, {:.0} fluid-boundary pairs per step",
+            pairs as f64 / 24.0
+        );
         counts.push((nb, pairs));
     }
     // h = d: the multi model has 2 layers, so about twice the particles (corners add a few).
     assert!(counts[1].0 as f64 > 1.8 * counts[0].0 as f64);
-    assert!(counts[0].1 < counts[1].1, "single must have fewer pairs: {counts:?}");
+    assert!(
+        counts[0].1 < counts[1].1,
+        "single must have fewer pairs: {counts:?}"
+    );
 }
 
 /// A box of half the water's density, started at its Archimedes draft (half its height),
@@ -65,7 +71,10 @@ fn floating_box_holds_its_archimedes_draft() {
             levels[0] / n,
             levels[1] / n
         );
-        assert!((draft - 0.05).abs() <= 0.04 * 0.05, "{solver}: mean draft {draft} m");
+        assert!(
+            (draft - 0.05).abs() <= 0.04 * 0.05,
+            "{solver}: mean draft {draft} m"
+        );
         assert_eq!(penetrating, 0);
     }
 }
@@ -77,7 +86,10 @@ fn floating_box_holds_its_archimedes_draft() {
 fn thin_plate_deflects_without_leaking() {
     let s = scene("thin_plate_2d");
     let mut c = s.build_coupled_2d::<f64>().unwrap();
-    let (a, b) = (nalgebra::Vector2::new(0.0, 0.5), nalgebra::Vector2::new(0.6, 0.35));
+    let (a, b) = (
+        nalgebra::Vector2::new(0.0, 0.5),
+        nalgebra::Vector2::new(0.6, 0.35),
+    );
     let t = (b - a).normalize();
     let n = nalgebra::Vector2::new(-t.y, t.x);
     let d = s.spacing;
@@ -99,10 +111,19 @@ fn thin_plate_deflects_without_leaking() {
             last[id as usize] = now;
         }
     }
-    let past_end = c.fluid().fluid().positions.iter().filter(|x| x[0] > 0.6).count();
+    let past_end = c
+        .fluid()
+        .fluid()
+        .positions
+        .iter()
+        .filter(|x| x[0] > 0.6)
+        .count();
     println!("{leaks} crossings; {past_end} particles past the plate's lower end");
     assert_eq!(leaks, 0);
-    assert!(past_end > 100, "the plate must deflect the column down its slope");
+    assert!(
+        past_end > 100,
+        "the plate must deflect the column down its slope"
+    );
 }
 
 /// A kinematic paddle turning about z stirs the fluid: the fluid gains angular momentum
@@ -117,11 +138,23 @@ fn kinematic_stirrer_spins_the_fluid() {
     }
     let f = c.fluid().fluid();
     let centre = nalgebra::Vector3::new(0.25f32, 0.25, 0.0);
-    let lz: f32 = f.positions.iter().zip(&f.velocities).map(|(x, v)| (x - centre).cross(v).z).sum::<f32>() * f.mass;
+    let lz: f32 = f
+        .positions
+        .iter()
+        .zip(&f.velocities)
+        .map(|(x, v)| (x - centre).cross(v).z)
+        .sum::<f32>()
+        * f.mass;
     println!("fluid angular momentum about the tank axis {lz:.4} kg m²/s; max penetrating {max_penetrating}");
-    assert!(lz > 0.0, "the paddle turns counter-clockwise and must drag the fluid with it");
+    assert!(
+        lz > 0.0,
+        "the paddle turns counter-clockwise and must drag the fluid with it"
+    );
     assert_eq!(max_penetrating, 0);
-    assert_eq!(c.world().state(c.bodies()[0].handle).angular_velocity.z, 3.0);
+    assert_eq!(
+        c.world().state(c.bodies()[0].handle).angular_velocity.z,
+        3.0
+    );
 }
 
 /// A kinematic body following a path reaches its keyframes: velocity-driven, it is at the
@@ -153,9 +186,15 @@ path = [[0.0, 0.1, 0.3], [0.1, 0.1, 0.2], [0.2, 0.3, 0.2]]
         max_step = max_step.max(c.step().unwrap().fluid.dt);
     }
     let x = c.world().state(c.bodies()[0].handle).translation;
-    println!("piston at {:.4?} (path end [0.3, 0.2]); largest step {max_step:.2e} s", x.as_slice());
+    println!(
+        "piston at {:.4?} (path end [0.3, 0.2]); largest step {max_step:.2e} s",
+        x.as_slice()
+    );
     // Keyframe crossings fall inside a step: the error is at most |v| Δt per crossing
     // (|v| = 2 m/s on the second leg) plus rapier's f32 position round-off.
     let tol = 2.0 * 2.0 * max_step + 1e-5;
-    assert!((x - nalgebra::Vector2::new(0.3, 0.2)).norm() <= tol, "piston at {x:?}");
+    assert!(
+        (x - nalgebra::Vector2::new(0.3, 0.2)).norm() <= tol,
+        "piston at {x:?}"
+    );
 }

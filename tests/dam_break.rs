@@ -24,7 +24,13 @@ fn front_history<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64)>, u
             penetrating = penetrating.max(s.stats().penetrating_particles);
         });
         // The front is the leading particle's outer edge (half a spacing past its centre).
-        let front = sim.fluid().positions.iter().map(|x| splashdown::core::to_f64(x[0])).fold(f64::MIN, f64::max) + 0.5 * d;
+        let front = sim
+            .fluid()
+            .positions
+            .iter()
+            .map(|x| splashdown::core::to_f64(x[0]))
+            .fold(f64::MIN, f64::max)
+            + 0.5 * d;
         out.push((t, front / a));
     }
     (out, escaped, penetrating)
@@ -35,7 +41,10 @@ fn check(solver: &str) {
     let fit = study::front_error(&hist).unwrap();
     for (t, ze) in study::martin_moyce() {
         let zs = hist.iter().find(|h| h.0 >= t - fit.lag - 1e-9).unwrap().1;
-        println!("{solver}: T = {t:.2}  Z exp {ze:.2}  sim at T - lag {zs:.3}  ({:+.1}%)", 100.0 * (zs / ze - 1.0));
+        println!(
+            "{solver}: T = {t:.2}  Z exp {ze:.2}  sim at T - lag {zs:.3}  ({:+.1}%)",
+            100.0 * (zs / ze - 1.0)
+        );
     }
     println!(
         "{solver}: lag {:.3} (early data: {:.3}), relative RMS front error for T >= 1.4: {:.2}% ({:.2}% without the lag)",
@@ -49,7 +58,12 @@ fn check(solver: &str) {
     // one the early data show (at most their delay at T = 0.84), and with it the front
     // must meet the study's 3% target. The front is read to half a spacing (d/2a = 1.25%
     // of a, 0.3-0.8% of Z over T >= 1.4), well inside that.
-    assert!(fit.lag <= fit.early_lag, "{solver}: fitted lag {} above the early data's {}", fit.lag, fit.early_lag);
+    assert!(
+        fit.lag <= fit.early_lag,
+        "{solver}: fitted lag {} above the early data's {}",
+        fit.lag,
+        fit.early_lag
+    );
     assert!(fit.rms < 0.03, "{solver}: front RMS error {}", fit.rms);
     // The front moves forward monotonically.
     assert!(hist.windows(2).all(|w| w[1].1 >= w[0].1 - 0.02));
@@ -76,7 +90,10 @@ fn dam_break_f32_matches_f64() {
     let (h32, escaped, _) = front_history::<f32>("wcsph");
     for ((t, z64), (_, z32)) in h64.iter().zip(&h32) {
         println!("T = {t:.2}: Z f64 {z64:.3}  f32 {z32:.3}");
-        assert!((z32 - z64).abs() < 0.02 * z64, "T = {t}: f32 {z32} vs f64 {z64}");
+        assert!(
+            (z32 - z64).abs() < 0.02 * z64,
+            "T = {t}: f32 {z32} vs f64 {z64}"
+        );
     }
     assert_eq!(escaped, 0);
 }

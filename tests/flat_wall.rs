@@ -9,20 +9,37 @@ const RHO0: f64 = 1000.0;
 
 /// Density of the central fluid particle at distance `gap` above a flat wall at y = 0 sampled
 /// at `wall_spacing`, with `layers` layers (spacing d) below it.
-fn density_above_wall(model: BoundaryModel, smoothing_ratio: f64, wall_spacing: f64, layers: usize, gap: f64) -> f64 {
+fn density_above_wall(
+    model: BoundaryModel,
+    smoothing_ratio: f64,
+    wall_spacing: f64,
+    layers: usize,
+    gap: f64,
+) -> f64 {
     let d = D_SPACING;
     let width = 1.0;
     let fluid: Vec<_> = (0..8)
         .flat_map(|k| {
             let n = (width / d) as i64;
-            (-n / 2..=n / 2).map(move |i| (Vector::<f64, 2>::new(i as f64 * d, gap + k as f64 * d), Vector::zeros()))
+            (-n / 2..=n / 2).map(move |i| {
+                (
+                    Vector::<f64, 2>::new(i as f64 * d, gap + k as f64 * d),
+                    Vector::zeros(),
+                )
+            })
         })
         .collect();
     let n_wall = (1.2 * width / wall_spacing) as i64;
     let wall: Vec<_> = (0..layers)
-        .flat_map(|l| (-n_wall / 2..=n_wall / 2).map(move |i| Vector::<f64, 2>::new(i as f64 * wall_spacing, -(l as f64) * d)))
+        .flat_map(|l| {
+            (-n_wall / 2..=n_wall / 2)
+                .map(move |i| Vector::<f64, 2>::new(i as f64 * wall_spacing, -(l as f64) * d))
+        })
         .collect();
-    let mut b = SimulationBuilder::<f64, 2>::new(d, RHO0).boundary_model(model).fluid_particles(fluid).static_boundary("wall", wall);
+    let mut b = SimulationBuilder::<f64, 2>::new(d, RHO0)
+        .boundary_model(model)
+        .fluid_particles(fluid)
+        .static_boundary("wall", wall);
     b.params_mut().smoothing_ratio = smoothing_ratio;
     let sim = b.build().unwrap();
     let f = sim.fluid();
@@ -41,15 +58,26 @@ fn density_above_wall(model: BoundaryModel, smoothing_ratio: f64, wall_spacing: 
 fn corrected_single_layer_is_independent_of_wall_sampling() {
     let d = D_SPACING;
     for h in [1.0, 1.3] {
-        let rho: Vec<f64> = [1.0, 0.75, 0.5].iter().map(|s| density_above_wall(BoundaryModel::Single, h, s * d, 1, d)).collect();
-        let spread = (rho.iter().cloned().fold(f64::MIN, f64::max) - rho.iter().cloned().fold(f64::MAX, f64::min)) / rho[0];
-        println!("single, h = {h} d: rho/rho0 at distance d for wall spacing d, 0.75d, 0.5d: {rho:?}");
+        let rho: Vec<f64> = [1.0, 0.75, 0.5]
+            .iter()
+            .map(|s| density_above_wall(BoundaryModel::Single, h, s * d, 1, d))
+            .collect();
+        let spread = (rho.iter().cloned().fold(f64::MIN, f64::max)
+            - rho.iter().cloned().fold(f64::MAX, f64::min))
+            / rho[0];
+        println!(
+            "single, h = {h} d: rho/rho0 at distance d for wall spacing d, 0.75d, 0.5d: {rho:?}"
+        );
         // The paper's claim: the corrected wall does not depend on its sampling density.
         assert!(spread < 0.01, "spread {spread}");
         // And it over-reads at distance d by the amount computed by hand for the cubic
         // spline: +7.5% at h = d, +19% at h = 1.3 d (so fluid rests further out, see rest_gap).
         let expected = if h == 1.0 { 1.075 } else { 1.19 };
-        assert!((rho[0] - expected).abs() < 0.01, "rho {} vs {expected}", rho[0]);
+        assert!(
+            (rho[0] - expected).abs() < 0.01,
+            "rho {} vs {expected}",
+            rho[0]
+        );
     }
 }
 

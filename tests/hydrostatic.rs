@@ -64,7 +64,11 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
     let (lo, hi) = sim.walls()[0];
     let lo: Vec<f64> = (0..D).map(|a| splashdown::core::to_f64(lo[a])).collect();
     let hi: Vec<f64> = (0..D).map(|a| splashdown::core::to_f64(hi[a])).collect();
-    let pos = |i: usize| -> Vec<f64> { (0..D).map(|a| splashdown::core::to_f64(f.positions[i][a])).collect() };
+    let pos = |i: usize| -> Vec<f64> {
+        (0..D)
+            .map(|a| splashdown::core::to_f64(f.positions[i][a]))
+            .collect()
+    };
     let top = (0..n).map(|i| pos(i)[D - 1]).fold(f64::MIN, f64::max) + 0.5 * d;
     let incompressible = matches!(sim.params().solver, SolverKind::Pcisph { .. });
     let (mut err_sum, mut err_n) = (0.0, 0.0);
@@ -80,7 +84,9 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
         let depth = top - x[D - 1];
         let exact = rho0 * G * depth;
         let p_avg = p_sum[f.ids[i] as usize] / samples;
-        let wall_dist = (0..D - 1).map(|a| (x[a] - lo[a]).min(hi[a] - x[a])).fold(x[D - 1] - lo[D - 1], f64::min);
+        let wall_dist = (0..D - 1)
+            .map(|a| (x[a] - lo[a]).min(hi[a] - x[a]))
+            .fold(x[D - 1] - lo[D - 1], f64::min);
         let mut k = 0;
         for a in 0..D {
             nearest[k] = nearest[k].min(x[a] - lo[a]);
@@ -109,7 +115,11 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
         if wall_dist < 2.0 * d {
             // Hydrostatic density at this depth: ρ0 (1 + g depth / c²) for the equation of
             // state (3); ρ0 for PCISPH, which holds ρ at ρ0 within η.
-            let rho_h = if incompressible { rho0 } else { rho0 * (1.0 + G * depth / (c * c)) };
+            let rho_h = if incompressible {
+                rho0
+            } else {
+                rho0 * (1.0 + G * depth / (c * c))
+            };
             let rho = splashdown::core::to_f64(f.densities[i]);
             worst_wall_density = worst_wall_density.max((rho / rho_h - 1.0).abs());
         }
@@ -142,16 +152,42 @@ fn check(name: &str, r: &Report, eta: Option<f64>) {
     );
     // 2% of ρ0 g H: the symmetric SPH pressure gradient at h = d carries a lattice-sum error
     // of about 1.3% (computed for the square lattice), plus the residual of the ring-down.
-    assert!(r.interior_pressure_error < 0.02, "{name}: interior pressure error {}", r.interior_pressure_error);
-    assert!(r.height_error_in_d.abs() < 1.0, "{name}: height error {} d", r.height_error_in_d);
-    assert!(r.worst_wall_density < 0.01, "{name}: near-wall density error {}", r.worst_wall_density);
-    assert!(r.min_gap > 0.5 && r.max_gap < 1.5, "{name}: wall gap {}..{} d", r.min_gap, r.max_gap);
+    assert!(
+        r.interior_pressure_error < 0.02,
+        "{name}: interior pressure error {}",
+        r.interior_pressure_error
+    );
+    assert!(
+        r.height_error_in_d.abs() < 1.0,
+        "{name}: height error {} d",
+        r.height_error_in_d
+    );
+    assert!(
+        r.worst_wall_density < 0.01,
+        "{name}: near-wall density error {}",
+        r.worst_wall_density
+    );
+    assert!(
+        r.min_gap > 0.5 && r.max_gap < 1.5,
+        "{name}: wall gap {}..{} d",
+        r.min_gap,
+        r.max_gap
+    );
     assert_eq!(r.penetrating, 0, "{name}: particles behind a wall");
-    assert!(r.ke_end < 0.2 * r.ke_peak, "{name}: kinetic energy {} did not decay from {}", r.ke_end, r.ke_peak);
+    assert!(
+        r.ke_end < 0.2 * r.ke_peak,
+        "{name}: kinetic energy {} did not decay from {}",
+        r.ke_end,
+        r.ke_peak
+    );
     if let Some(eta) = eta {
         // PCISPH stops iterating once the predicted max density error is below η; the
         // measured densities at the next step then stay below η as well.
-        assert!(r.max_density_error_last < eta, "{name}: max density error {} >= eta {eta}", r.max_density_error_last);
+        assert!(
+            r.max_density_error_last < eta,
+            "{name}: max density error {} >= eta {eta}",
+            r.max_density_error_last
+        );
     }
 }
 
@@ -200,9 +236,17 @@ fn pcisph_realises_the_predicted_compression() {
             let st = s.stats();
             // The statistics measure the densities this step started from: the previous
             // step's result.
-            let measured = if norm == "max" { st.max_density_error } else { st.mean_density_error };
+            let measured = if norm == "max" {
+                st.max_density_error
+            } else {
+                st.mean_density_error
+            };
             if promised {
-                assert!(measured < factor * eta, "{norm}: step {} measures {measured:.3e} >= {factor} eta", st.step);
+                assert!(
+                    measured < factor * eta,
+                    "{norm}: step {} measures {measured:.3e} >= {factor} eta",
+                    st.step
+                );
                 worst = worst.max(measured / eta);
                 steps += 1;
             }
@@ -250,8 +294,19 @@ fn pcisph_converges_on_one_sided_neighbourhoods_3d() {
     let (mut worst_max, mut worst_mean, mut most) = (0.0f64, 0.0f64, 0);
     common::run_until(&mut sim, 1.5, |s| {
         let st = s.stats();
-        assert!(st.iterations < max_iterations, "step {} (t = {:.3} s) hit the cap at error {:.3e}", st.step, st.time, st.solver_density_error);
-        assert!(st.mean_density_error < eta, "step {}: mean compression {:.3e}", st.step, st.mean_density_error);
+        assert!(
+            st.iterations < max_iterations,
+            "step {} (t = {:.3} s) hit the cap at error {:.3e}",
+            st.step,
+            st.time,
+            st.solver_density_error
+        );
+        assert!(
+            st.mean_density_error < eta,
+            "step {}: mean compression {:.3e}",
+            st.step,
+            st.mean_density_error
+        );
         worst_max = worst_max.max(st.max_density_error);
         worst_mean = worst_mean.max(st.mean_density_error);
         most = most.max(st.iterations);

@@ -14,7 +14,10 @@ fn kernel_is_normalised_in_2d_and_3d() {
     let mut s2 = 0.0;
     for i in 0..n {
         for j in 0..n {
-            let r = Vector::<f64, 2>::new(-k2.support() + (i as f64 + 0.5) * dx, -k2.support() + (j as f64 + 0.5) * dx);
+            let r = Vector::<f64, 2>::new(
+                -k2.support() + (i as f64 + 0.5) * dx,
+                -k2.support() + (j as f64 + 0.5) * dx,
+            );
             s2 += k2.w(&r) * dx * dx;
         }
     }
@@ -40,7 +43,11 @@ fn kernel_is_normalised_in_2d_and_3d() {
 #[test]
 fn kernel_symmetry_and_gradient() {
     let k = CubicSpline::<f64, 3>::new(0.1);
-    for r in [Vector::<f64, 3>::new(0.03, -0.05, 0.07), Vector::<f64, 3>::new(0.12, 0.01, 0.0), Vector::<f64, 3>::new(0.0, 0.0, 0.15)] {
+    for r in [
+        Vector::<f64, 3>::new(0.03, -0.05, 0.07),
+        Vector::<f64, 3>::new(0.12, 0.01, 0.0),
+        Vector::<f64, 3>::new(0.0, 0.0, 0.15),
+    ] {
         assert_eq!(k.w(&r), k.w(&-r));
         assert_eq!(k.grad_w(&r), -k.grad_w(&-r));
         let e = 1e-6;
@@ -48,12 +55,19 @@ fn kernel_symmetry_and_gradient() {
             let mut dr = Vector::<f64, 3>::zeros();
             dr[a] = e;
             let fd = (k.w(&(r + dr)) - k.w(&(r - dr))) / (2.0 * e);
-            assert!((fd - k.grad_w(&r)[a]).abs() < 1e-6 * k.w_of_distance(0.0) / 0.1, "axis {a}: {fd} vs {}", k.grad_w(&r)[a]);
+            assert!(
+                (fd - k.grad_w(&r)[a]).abs() < 1e-6 * k.w_of_distance(0.0) / 0.1,
+                "axis {a}: {fd} vs {}",
+                k.grad_w(&r)[a]
+            );
         }
     }
     assert_eq!(k.w_of_distance(k.support()), 0.0);
     assert_eq!(k.w_of_distance(1.5 * k.support()), 0.0);
-    assert_eq!(k.grad_w(&Vector::<f64, 3>::zeros()), Vector::<f64, 3>::zeros());
+    assert_eq!(
+        k.grad_w(&Vector::<f64, 3>::zeros()),
+        Vector::<f64, 3>::zeros()
+    );
 }
 
 /// Inside a full lattice (fluid only, no walls) the interpolant is consistent: e0 (eq. 11)
@@ -64,7 +78,10 @@ fn consistency_inside_a_full_lattice() {
     let d = 0.1;
     let sim = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .gravity(Vector::zeros())
-        .fluid_block(Vector::<f64, 2>::new(0.0, 0.0), Vector::<f64, 2>::new(2.0, 2.0))
+        .fluid_block(
+            Vector::<f64, 2>::new(0.0, 0.0),
+            Vector::<f64, 2>::new(2.0, 2.0),
+        )
         .build()
         .unwrap();
     let (e0, e1) = consistency(&sim);
@@ -83,6 +100,13 @@ fn consistency_inside_a_full_lattice() {
     // (the volumes m_j/ρ_j use the edge's own deficient densities, which renormalises the
     // sum in part, so e0 stays at a few percent: 3.0% measured) and e1 a sizeable fraction of
     // the spacing (0.16 d measured; zero by symmetry inside).
-    let edge = (0..f.len()).find(|&i| f.positions[i][1] < d && (0.9..1.1).contains(&f.positions[i][0])).unwrap();
-    assert!(e0[edge] > 0.02 && e1[edge] > 0.1 * d, "edge e0 {} e1 {}", e0[edge], e1[edge]);
+    let edge = (0..f.len())
+        .find(|&i| f.positions[i][1] < d && (0.9..1.1).contains(&f.positions[i][0]))
+        .unwrap();
+    assert!(
+        e0[edge] > 0.02 && e1[edge] > 0.1 * d,
+        "edge e0 {} e1 {}",
+        e0[edge],
+        e1[edge]
+    );
 }

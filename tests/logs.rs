@@ -30,20 +30,48 @@ fn write_scene(name: &str, text: String) -> PathBuf {
 #[test]
 fn python_reads_the_log() {
     for precision in ["f32", "f64"] {
-        let text = std::fs::read_to_string(common::scene_path("hydrostatic_2d")).unwrap().replacen("dimension = 2", &format!("dimension = 2\nprecision = \"{precision}\""), 1);
+        let text = std::fs::read_to_string(common::scene_path("hydrostatic_2d"))
+            .unwrap()
+            .replacen(
+                "dimension = 2",
+                &format!("dimension = 2\nprecision = \"{precision}\""),
+                1,
+            );
         let sc = write_scene(&format!("h_{precision}.toml"), text);
         let log = tmp(&format!("h_{precision}.mcap"));
-        let st = bin().args(["run", sc.to_str().unwrap(), "--steps", "120", "--frame-interval", "0.004", "--out", log.to_str().unwrap()]).status().unwrap();
+        let st = bin()
+            .args([
+                "run",
+                sc.to_str().unwrap(),
+                "--steps",
+                "120",
+                "--frame-interval",
+                "0.004",
+                "--out",
+                log.to_str().unwrap(),
+            ])
+            .status()
+            .unwrap();
         assert!(st.success());
-        let out = Command::new("python3").arg(format!("{}/tests/read_log.py", env!("CARGO_MANIFEST_DIR"))).arg(&log).output().expect("python3 runs (.ci/run installs mcap and mcap-protobuf-support)");
-        let (so, se) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        let out = Command::new("python3")
+            .arg(format!("{}/tests/read_log.py", env!("CARGO_MANIFEST_DIR")))
+            .arg(&log)
+            .output()
+            .expect("python3 runs (.ci/run installs mcap and mcap-protobuf-support)");
+        let (so, se) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
         println!("{precision}: {so}{se}");
         assert!(out.status.success(), "Python could not read the log: {se}");
         assert!(so.contains(precision));
     }
 }
 
-fn straight_and_resumed<T: Real, const D: usize>(build: impl Fn() -> Simulation<T, D>, n: usize) -> (Simulation<T, D>, Simulation<T, D>) {
+fn straight_and_resumed<T: Real, const D: usize>(
+    build: impl Fn() -> Simulation<T, D>,
+    n: usize,
+) -> (Simulation<T, D>, Simulation<T, D>) {
     let mut a = build();
     for _ in 0..n {
         a.step().unwrap();
@@ -53,7 +81,8 @@ fn straight_and_resumed<T: Real, const D: usize>(build: impl Fn() -> Simulation<
         a.step().unwrap();
     }
     let mut b = build();
-    b.restore(&checkpoint::decode::<T, D>(&bytes).unwrap().state).unwrap();
+    b.restore(&checkpoint::decode::<T, D>(&bytes).unwrap().state)
+        .unwrap();
     for _ in 0..n {
         b.step().unwrap();
     }
@@ -87,13 +116,35 @@ fn resume_is_bitwise() {
 fn cli_resume_continues_the_run() {
     let sc = common::scene_path("dam_break_2d");
     let (a, b) = (tmp("dam_a.mcap"), tmp("dam_b.mcap"));
-    assert!(bin().args(["run", &sc, "--steps", "100", "--out", a.to_str().unwrap()]).status().unwrap().success());
-    assert!(bin().args(["resume", a.to_str().unwrap(), "--steps", "100", "--out", b.to_str().unwrap()]).status().unwrap().success());
-    let resumed = checkpoint::decode::<f64, 2>(&LogReader::open(&b).unwrap().last_checkpoint().unwrap()).unwrap().state;
+    assert!(bin()
+        .args(["run", &sc, "--steps", "100", "--out", a.to_str().unwrap()])
+        .status()
+        .unwrap()
+        .success());
+    assert!(bin()
+        .args([
+            "resume",
+            a.to_str().unwrap(),
+            "--steps",
+            "100",
+            "--out",
+            b.to_str().unwrap()
+        ])
+        .status()
+        .unwrap()
+        .success());
+    let resumed =
+        checkpoint::decode::<f64, 2>(&LogReader::open(&b).unwrap().last_checkpoint().unwrap())
+            .unwrap()
+            .state;
     let s = scene("dam_break_2d");
     let (straight, _) = straight_and_resumed(|| s.build::<f64, 2>().unwrap(), 100);
     assert_eq!(resumed.steps, 200);
-    assert_eq!(resumed.positions, straight.fluid().positions, "resumed run differs from the straight one");
+    assert_eq!(
+        resumed.positions,
+        straight.fluid().positions,
+        "resumed run differs from the straight one"
+    );
 }
 
 /// A run killed with SIGKILL leaves a log whose frames all read back but for the chunk it
@@ -103,7 +154,16 @@ fn killed_run_keeps_its_frames() {
     let log = tmp("killed.mcap");
     let sc = common::scene_path("dam_break_2d_20k");
     let mut child = bin()
-        .args(["run", &sc, "--steps", "1000000", "--frame-interval", "0.0003", "--out", log.to_str().unwrap()])
+        .args([
+            "run",
+            &sc,
+            "--steps",
+            "1000000",
+            "--frame-interval",
+            "0.0003",
+            "--out",
+            log.to_str().unwrap(),
+        ])
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
@@ -118,7 +178,12 @@ fn killed_run_keeps_its_frames() {
     let r = LogReader::open(&log).unwrap();
     let info = r.info().unwrap();
     let frames = r.frames().unwrap();
-    println!("killed log: {} bytes, {} frames, truncated {}", info.size, frames.len(), info.truncated);
+    println!(
+        "killed log: {} bytes, {} frames, truncated {}",
+        info.size,
+        frames.len(),
+        info.truncated
+    );
     assert!(info.truncated, "a killed run's log has no footer");
     assert!(frames.len() >= 5);
     assert!(frames.iter().all(|f| f.len() == 20_000));
@@ -132,13 +197,27 @@ fn bad_logs_are_refused() {
     let text = tmp("not.mcap");
     std::fs::write(&text, "dimension = 2\n").unwrap();
     let good = tmp("good.mcap");
-    assert!(bin().args(["run", &common::scene_path("hydrostatic_2d"), "--steps", "5", "--out", good.to_str().unwrap()]).status().unwrap().success());
+    assert!(bin()
+        .args([
+            "run",
+            &common::scene_path("hydrostatic_2d"),
+            "--steps",
+            "5",
+            "--out",
+            good.to_str().unwrap()
+        ])
+        .status()
+        .unwrap()
+        .success());
     let bytes = std::fs::read(&good).unwrap();
     let cut = tmp("cut.mcap");
     std::fs::write(&cut, &bytes[..40]).unwrap();
     let empty = tmp("empty.mcap");
     let scene_json = serde_json::to_string(&scene("hydrostatic_2d")).unwrap();
-    LogWriter::create(&empty, LogOptions::default(), &scene_json, "test").unwrap().finish().unwrap();
+    LogWriter::create(&empty, LogOptions::default(), &scene_json, "test")
+        .unwrap()
+        .finish()
+        .unwrap();
     let missing = tmp("missing.mcap");
     for (file, cmd, needle) in [
         (&text, "info", "not a readable MCAP"),
@@ -183,15 +262,47 @@ min = [0.4, 0.0]
 max = [0.5, 0.1]
 "#;
     let sc = write_scene("two_blocks.toml", text.into());
-    let (log, dir, plot) = (tmp("two_blocks.mcap"), tmp("two_blocks_frames"), tmp("two_blocks_pairs.png"));
-    assert!(bin().args(["run", sc.to_str().unwrap(), "--frame-interval", "0.001", "--out", log.to_str().unwrap()]).status().unwrap().success());
-    let st = bin().args(["replay", log.to_str().unwrap(), "--render", dir.to_str().unwrap(), "--width", "400", "--plot", plot.to_str().unwrap()]).status().unwrap();
+    let (log, dir, plot) = (
+        tmp("two_blocks.mcap"),
+        tmp("two_blocks_frames"),
+        tmp("two_blocks_pairs.png"),
+    );
+    assert!(bin()
+        .args([
+            "run",
+            sc.to_str().unwrap(),
+            "--frame-interval",
+            "0.001",
+            "--out",
+            log.to_str().unwrap()
+        ])
+        .status()
+        .unwrap()
+        .success());
+    let st = bin()
+        .args([
+            "replay",
+            log.to_str().unwrap(),
+            "--render",
+            dir.to_str().unwrap(),
+            "--width",
+            "400",
+            "--plot",
+            plot.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
     assert!(st.success());
     let frames = LogReader::open(&log).unwrap().frames().unwrap().len();
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     files.sort();
     assert_eq!(files.len(), frames);
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(files.last().unwrap()).unwrap()));
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(files.last().unwrap()).unwrap(),
+    ));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
@@ -227,15 +338,31 @@ fn bad_output_settings_are_named() {
     for (extra, needle) in [
         ("[output]\ncompression = \"gzip\"", "output.compression"),
         ("[output]\nframe_interval = 0.0", "output.frame_interval"),
-        ("[output]\ncheckpoint_interval = -1.0", "output.checkpoint_interval"),
+        (
+            "[output]\ncheckpoint_interval = -1.0",
+            "output.checkpoint_interval",
+        ),
         ("[output]\nfields = [\"vorticity\"]", "output.fields"),
     ] {
         let sc = write_scene("bad_output.toml", format!("{base}\n{extra}\n"));
         let log = tmp("bad_output.mcap");
         let _ = std::fs::remove_file(&log);
-        let out = bin().args(["run", sc.to_str().unwrap(), "--steps", "2", "--out", log.to_str().unwrap()]).output().unwrap();
+        let out = bin()
+            .args([
+                "run",
+                sc.to_str().unwrap(),
+                "--steps",
+                "2",
+                "--out",
+                log.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains(needle), "{extra}: {err}");
+        assert!(
+            !out.status.success() && err.contains(needle),
+            "{extra}: {err}"
+        );
         assert!(!log.exists(), "no half-written log for a refused run");
     }
 }

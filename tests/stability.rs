@@ -16,20 +16,52 @@ fn density_guard_stops_the_run_and_keeps_the_log() {
     scene.density_error_limit = 0.005;
     scene.output.frame_interval = 0.01;
     let log = std::env::temp_dir().join(format!("splashdown-guard-{}.mcap", std::process::id()));
-    let opts = RunOptions { time: Some(1.0), out: Some(log.clone()), ..Default::default() };
-    let Err(RunError::BlowUp { source, summary }) = run(&scene, &opts) else { panic!("the guard did not stop the run") };
-    let SphError::DensityLimit { step, particle, density_error, limit } = source.clone() else { panic!("stopped by {source}") };
-    println!("{source}; summary: {} steps, max density error {:.5}", summary.steps, summary.max_density_error);
+    let opts = RunOptions {
+        time: Some(1.0),
+        out: Some(log.clone()),
+        ..Default::default()
+    };
+    let Err(RunError::BlowUp { source, summary }) = run(&scene, &opts) else {
+        panic!("the guard did not stop the run")
+    };
+    let SphError::DensityLimit {
+        step,
+        particle,
+        density_error,
+        limit,
+    } = source.clone()
+    else {
+        panic!("stopped by {source}")
+    };
+    println!(
+        "{source}; summary: {} steps, max density error {:.5}",
+        summary.steps, summary.max_density_error
+    );
     assert_eq!(limit, 0.005);
-    assert!(density_error > 0.005 && density_error < 0.0051, "stopped at the first crossing, not later: {density_error}");
+    assert!(
+        density_error > 0.005 && density_error < 0.0051,
+        "stopped at the first crossing, not later: {density_error}"
+    );
     assert_eq!(summary.steps, step, "the failing step is not counted");
-    assert!(summary.max_density_error <= 0.005 && summary.steps > 100, "every completed step was within the limit");
+    assert!(
+        summary.max_density_error <= 0.005 && summary.steps > 100,
+        "every completed step was within the limit"
+    );
     assert!((particle as usize) < 2500);
     let message = source.to_string();
-    assert!(message.contains(&format!("step {step}")) && message.contains(&format!("particle {particle}")) && message.contains("density"), "{message}");
+    assert!(
+        message.contains(&format!("step {step}"))
+            && message.contains(&format!("particle {particle}"))
+            && message.contains("density"),
+        "{message}"
+    );
     let frames = LogReader::open(&log).unwrap().frames().unwrap();
     let last = frames.last().unwrap().time;
-    assert!(frames.len() >= 2 && last <= summary.sim_time + 1e-12, "{} frames, last at {last}", frames.len());
+    assert!(
+        frames.len() >= 2 && last <= summary.sim_time + 1e-12,
+        "{} frames, last at {last}",
+        frames.len()
+    );
     std::fs::remove_file(&log).ok();
 }
 
@@ -42,11 +74,23 @@ fn default_guard_catches_a_head_on_collision() {
     scene.gravity = Some(vec![0.0, 0.0]);
     scene.sound_speed = 2.0;
     scene.viscosity = 0.0;
-    let block = |x0: f64, v: f64| splashdown::scene::FluidBlock { min: vec![x0, 0.1], max: vec![x0 + 0.2, 0.3], velocity: Some(vec![v, 0.0]), taylor_green_speed: None, lattice: "square".into() };
+    let block = |x0: f64, v: f64| splashdown::scene::FluidBlock {
+        min: vec![x0, 0.1],
+        max: vec![x0 + 0.2, 0.3],
+        velocity: Some(vec![v, 0.0]),
+        taylor_green_speed: None,
+        lattice: "square".into(),
+    };
     scene.fluid = vec![block(0.02, 30.0), block(0.28, -30.0)];
-    let opts = RunOptions { time: Some(0.05), ..Default::default() };
+    let opts = RunOptions {
+        time: Some(0.05),
+        ..Default::default()
+    };
     match run(&scene, &opts) {
-        Err(RunError::BlowUp { source: SphError::DensityLimit { density_error, .. }, .. }) => assert!(density_error > 1.0),
+        Err(RunError::BlowUp {
+            source: SphError::DensityLimit { density_error, .. },
+            ..
+        }) => assert!(density_error > 1.0),
         other => panic!("expected the density guard, got {other:?}"),
     }
 }
@@ -119,7 +163,8 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
     let h = scene.spacing * scene.smoothing_ratio;
     let g = 9.81;
     let m = scene.rest_density * scene.spacing.powi(dim as i32);
-    let nu_max = scene.viscosity * h * scene.sound_speed + 2.0 * (dim as f64 + 2.0) * scene.kinematic_viscosity;
+    let nu_max = scene.viscosity * h * scene.sound_speed
+        + 2.0 * (dim as f64 + 2.0) * scene.kinematic_viscosity;
     let pcisph = scene.solver == "pcisph";
     // Kinetic + potential + (WCSPH) internal energy: the equation of state p = c² (ρ − ρ0),
     // zero below ρ0, stores e(ρ) = ∫ p/ρ² dρ = c² (ln(ρ/ρ0) + ρ0/ρ − 1) per unit mass, which
@@ -127,33 +172,68 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
     // lattice released from a slightly compressed start (corners, a column loaded at once)
     // shows its elastic energy as a "rise" of up to 6e-4 of the start.
     let (rho0, c2) = (scene.rest_density, scene.sound_speed * scene.sound_speed);
-    let internal = |r: f64| if r > rho0 { c2 * ((r / rho0).ln() + rho0 / r - 1.0) } else { 0.0 };
+    let internal = |r: f64| {
+        if r > rho0 {
+            c2 * ((r / rho0).ln() + rho0 / r - 1.0)
+        } else {
+            0.0
+        }
+    };
     let energy = |sim: &splashdown::SceneSimulation| {
         let x = sim.field(splashdown::Field::Positions);
-        let elastic = if pcisph { 0.0 } else { sim.field(splashdown::Field::Densities).iter().map(|&r| m * internal(r)).sum::<f64>() };
-        sim.stats().kinetic_energy + m * g * x.chunks(dim).map(|p| p[dim - 1]).sum::<f64>() + elastic
+        let elastic = if pcisph {
+            0.0
+        } else {
+            sim.field(splashdown::Field::Densities)
+                .iter()
+                .map(|&r| m * internal(r))
+                .sum::<f64>()
+        };
+        sim.stats().kinetic_energy
+            + m * g * x.chunks(dim).map(|p| p[dim - 1]).sum::<f64>()
+            + elastic
     };
     let e0 = energy(&sim);
     let mut out = Extremes::default();
     while sim.time() < end {
         let v = sim.field(splashdown::Field::Velocities);
-        let vmax = v.chunks(dim).map(|c| c.iter().map(|x| x * x).sum::<f64>().sqrt()).fold(0.0, f64::max);
+        let vmax = v
+            .chunks(dim)
+            .map(|c| c.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
         out.max_speed = out.max_speed.max(vmax);
         let stats = match sim.step() {
             Ok(s) => s.clone(),
             Err(e) => panic!("{name}: {e}"),
         };
         // (30): the sound speed bounds WCSPH's step; PCISPH's only the flow's speed.
-        let cfl = if pcisph { scene.time_step.cfl * h / vmax.max(1e-300) } else { scene.time_step.cfl * h / (scene.sound_speed + vmax) };
-        assert!(stats.dt > 0.0 && stats.dt.is_finite() && stats.dt <= cfl * (1.0 + 1e-9), "{name}: dt {} above the CFL bound {cfl}", stats.dt);
+        let cfl = if pcisph {
+            scene.time_step.cfl * h / vmax.max(1e-300)
+        } else {
+            scene.time_step.cfl * h / (scene.sound_speed + vmax)
+        };
+        assert!(
+            stats.dt > 0.0 && stats.dt.is_finite() && stats.dt <= cfl * (1.0 + 1e-9),
+            "{name}: dt {} above the CFL bound {cfl}",
+            stats.dt
+        );
         if nu_max > 0.0 {
             let viscous = scene.time_step.viscous * h * h / nu_max;
-            assert!(stats.dt <= viscous * (1.0 + 1e-9), "{name}: dt {} above the viscous bound {viscous}", stats.dt);
+            assert!(
+                stats.dt <= viscous * (1.0 + 1e-9),
+                "{name}: dt {} above the viscous bound {viscous}",
+                stats.dt
+            );
         }
         out.max_density_error = out.max_density_error.max(stats.max_density_error);
         out.capped_steps += (pcisph && stats.iterations >= scene.pcisph.max_iterations) as u64;
-        out.penetrating = out.penetrating.max(sim.bodies().iter().map(|b| b.penetrating).sum());
-        assert_eq!(stats.penetrating_particles, 0, "{name}: fluid behind a container wall or more than d/2 inside a body");
+        out.penetrating = out
+            .penetrating
+            .max(sim.bodies().iter().map(|b| b.penetrating).sum());
+        assert_eq!(
+            stats.penetrating_particles, 0,
+            "{name}: fluid behind a container wall or more than d/2 inside a body"
+        );
         if closed && sim.steps().is_multiple_of(20) {
             out.energy_rise = out.energy_rise.max(energy(&sim) - e0);
         }
@@ -167,21 +247,48 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
         out.max_speed,
         out.penetrating,
         out.steps,
-        if closed { format!("{:+.2e}", rise) } else { "(body input)".into() },
+        if closed {
+            format!("{:+.2e}", rise)
+        } else {
+            "(body input)".into()
+        },
         out.capped_steps
     );
-    assert_eq!(out.penetrating, 0, "{name}: fluid inside a body by more than d/2");
-    let depth = scene.fluid.iter().map(|b| b.max[dim - 1]).fold(f64::MIN, f64::max) - scene.fluid.iter().map(|b| b.min[dim - 1]).fold(f64::MAX, f64::min);
+    assert_eq!(
+        out.penetrating, 0,
+        "{name}: fluid inside a body by more than d/2"
+    );
+    let depth = scene
+        .fluid
+        .iter()
+        .map(|b| b.max[dim - 1])
+        .fold(f64::MIN, f64::max)
+        - scene
+            .fluid
+            .iter()
+            .map(|b| b.min[dim - 1])
+            .fold(f64::MAX, f64::min);
     let bound = match (pcisph, load) {
         (false, _) => 2.0 * out.max_speed / scene.sound_speed + 2.0 * g * depth / c2 + 0.005,
         (true, Load::Rest) => 1.05 * scene.pcisph.eta,
         (true, _) => 0.20,
     };
-    assert!(out.max_density_error < bound, "{name}: density error {} above the water-hammer bound {bound}", out.max_density_error);
-    assert!(out.max_speed < scene.sound_speed, "{name}: speed {} beyond the sound speed", out.max_speed);
+    assert!(
+        out.max_density_error < bound,
+        "{name}: density error {} above the water-hammer bound {bound}",
+        out.max_density_error
+    );
+    assert!(
+        out.max_speed < scene.sound_speed,
+        "{name}: speed {} beyond the sound speed",
+        out.max_speed
+    );
     // Energy: the viscosities only dissipate; 1e-4 of the start allows the integrator's
     // bounded (symplectic) energy error.
-    assert!(rise < 1e-4, "{name}: the fluid's energy rose by {rise:e} of its start");
+    assert!(
+        rise < 1e-4,
+        "{name}: the fluid's energy rose by {rise:e} of its start"
+    );
     out
 }
 
@@ -201,7 +308,13 @@ fn stress_ball_dropped_from_ten_tank_heights() {
     let v = (2.0f64 * 9.81 * 3.6).sqrt();
     let ball = format!("[[body]]\nname = \"ball\"\nshape = \"ball\"\nradius = 0.04\nposition = [0.3, 0.3]\ndensity = 1000.0\nlinear_velocity = [0.0, -{v}]\n");
     for solver in SOLVERS {
-        stress("ball from 10 H", &tank(10.0 * v, &ball), solver, 0.1, Load::Bodies);
+        stress(
+            "ball from 10 H",
+            &tank(10.0 * v, &ball),
+            solver,
+            0.1,
+            Load::Bodies,
+        );
     }
 }
 
@@ -221,7 +334,13 @@ fn stress_ball_dropped_from_ten_tank_heights() {
 fn stress_heavy_and_light_bodies() {
     let heavy = "[[body]]\nname = \"heavy\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.15, 0.2]\ndensity = 10000.0\n";
     let light = "[[body]]\nname = \"light\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.45, 0.07]\ndensity = 100.0\ncarve = true\n";
-    stress("heavy (10) and light (0.1) boxes", &tank(30.0, &format!("{heavy}{light}")), "wcsph", 0.4, Load::Bodies);
+    stress(
+        "heavy (10) and light (0.1) boxes",
+        &tank(30.0, &format!("{heavy}{light}")),
+        "wcsph",
+        0.4,
+        Load::Bodies,
+    );
 }
 
 /// A kinematic paddle spinning at 20 rad/s (tip speed 1.4 m/s) in the water.
@@ -229,7 +348,13 @@ fn stress_heavy_and_light_bodies() {
 fn stress_fast_kinematic_stirrer() {
     let paddle = "[[body]]\nname = \"paddle\"\nkind = \"kinematic\"\nshape = \"cuboid\"\nhalf_extents = [0.07, 0.01]\nposition = [0.3, 0.08]\nangular_velocity = [20.0]\ncarve = true\n";
     for solver in SOLVERS {
-        stress("stirrer at 20 rad/s", &tank(30.0, paddle), solver, 0.3, Load::Bodies);
+        stress(
+            "stirrer at 20 rad/s",
+            &tank(30.0, paddle),
+            solver,
+            0.3,
+            Load::Bodies,
+        );
     }
 }
 
@@ -240,7 +365,13 @@ fn stress_stacked_bodies_under_water() {
     let stack = "[[body]]\nname = \"lower\"\nshape = \"cuboid\"\nhalf_extents = [0.05, 0.02]\nposition = [0.3, 0.025]\ndensity = 2500.0\ncarve = true\n\
                  [[body]]\nname = \"upper\"\nshape = \"cuboid\"\nhalf_extents = [0.05, 0.02]\nposition = [0.3, 0.075]\ndensity = 2500.0\ncarve = true\n";
     for solver in SOLVERS {
-        stress("stacked boxes under water", &tank(20.0, stack), solver, 0.4, Load::Bodies);
+        stress(
+            "stacked boxes under water",
+            &tank(20.0, stack),
+            solver,
+            0.4,
+            Load::Bodies,
+        );
     }
 }
 
@@ -250,7 +381,13 @@ fn stress_stacked_bodies_under_water() {
 fn stress_thin_plate_under_a_column() {
     let text = std::fs::read_to_string(common::scene_path("thin_plate_2d")).unwrap();
     for solver in SOLVERS {
-        stress("thin plate under a column", &text, solver, 0.3, Load::ClosedImpact);
+        stress(
+            "thin plate under a column",
+            &text,
+            solver,
+            0.3,
+            Load::ClosedImpact,
+        );
     }
 }
 
@@ -267,7 +404,13 @@ fn stress_tank_sizes_and_resolutions() {
             1.6 * size
         );
         for solver in SOLVERS {
-            stress(&format!("hydrostatic {size} m at d = {d}"), &text, solver, 0.4, Load::Rest);
+            stress(
+                &format!("hydrostatic {size} m at d = {d}"),
+                &text,
+                solver,
+                0.4,
+                Load::Rest,
+            );
         }
     }
 }
@@ -288,7 +431,10 @@ fn stress_long_hydrostatic_rest() {
         }
     }
     println!("| hydrostatic rest, {steps} steps | {:.2}% | - | 0 | 0 | no | {steps} | (KE peak {peak:.3e} J, last fifth {late:.3e} J)", 100.0 * sim.stats().max_density_error);
-    assert!(late < 0.5 * peak, "kinetic energy does not decay: peak {peak}, last fifth {late}");
+    assert!(
+        late < 0.5 * peak,
+        "kinetic energy does not decay: peak {peak}, last fifth {late}"
+    );
 }
 
 /// The escape guard: a particle shot through a wall at 500 m/s (far beyond anything the
@@ -304,11 +450,20 @@ fn escape_guard_names_the_particle() {
         .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false)
         .build()
         .unwrap();
-    let bullet = sim.fluid().ids[sim.fluid().positions.iter().position(|x| x[0] > 0.3).unwrap()];
+    let bullet = sim.fluid().ids[sim
+        .fluid()
+        .positions
+        .iter()
+        .position(|x| x[0] > 0.3)
+        .unwrap()];
     for _ in 0..1000 {
         match sim.step() {
             Ok(_) => continue,
-            Err(SphError::Escaped { step, particle, position }) => {
+            Err(SphError::Escaped {
+                step,
+                particle,
+                position,
+            }) => {
                 assert_eq!(particle, bullet);
                 assert!(position[0] > 0.4 && step > 0, "{position:?} at step {step}");
                 return;
@@ -361,7 +516,15 @@ struct RandomScene {
 
 impl RandomScene {
     fn text(&self, solver: &str) -> String {
-        let RandomScene { width, across, block, c_factor, alpha, boundary, ref body } = *self;
+        let RandomScene {
+            width,
+            across,
+            block,
+            c_factor,
+            alpha,
+            boundary,
+            ref body,
+        } = *self;
         let height = 0.8 * width;
         let d = width / across as f64;
         let (bw, bh) = (block.0 * width, block.1 * height);
@@ -372,7 +535,11 @@ impl RandomScene {
         );
         if let Some(b) = body {
             let r = b.size * width;
-            let reach = if b.ball { r } else { r * (1.0 + b.aspect * b.aspect).sqrt() };
+            let reach = if b.ball {
+                r
+            } else {
+                r * (1.0 + b.aspect * b.aspect).sqrt()
+            };
             // Keep the body's bounding circle two spacings off the walls.
             let margin = reach + 2.0 * d;
             let x = margin + b.at.0 * (width - 2.0 * margin);
@@ -380,7 +547,11 @@ impl RandomScene {
             let shape = if b.ball {
                 format!("shape = \"ball\"\nradius = {r}")
             } else {
-                format!("shape = \"cuboid\"\nhalf_extents = [{r}, {}]\nrotation = [{}]", b.aspect * r, b.angle)
+                format!(
+                    "shape = \"cuboid\"\nhalf_extents = [{r}, {}]\nrotation = [{}]",
+                    b.aspect * r,
+                    b.angle
+                )
             };
             text += &format!("[[body]]\nname = \"random\"\n{shape}\nposition = [{x}, {y}]\ndensity = {}\ncarve = true\n", 1000.0 * b.density_ratio);
         }
@@ -389,23 +560,67 @@ impl RandomScene {
 }
 
 /// Random scenes with bodies `min_ratio..max_ratio` times the fluid's density.
-fn random_scene(min_ratio: f64, max_ratio: f64) -> impl proptest::strategy::Strategy<Value = RandomScene> {
+fn random_scene(
+    min_ratio: f64,
+    max_ratio: f64,
+) -> impl proptest::strategy::Strategy<Value = RandomScene> {
     use proptest::prelude::*;
     let body = proptest::option::of(
-        (any::<bool>(), 0.05f64..0.12, 0.3f64..1.0, (0.0f64..1.0, 0.0f64..1.0), min_ratio.ln()..max_ratio.ln(), 0.0f64..std::f64::consts::PI)
-            .prop_map(|(ball, size, aspect, at, ln_ratio, angle)| RandomBody { ball, size, aspect, at, density_ratio: ln_ratio.exp(), angle }),
+        (
+            any::<bool>(),
+            0.05f64..0.12,
+            0.3f64..1.0,
+            (0.0f64..1.0, 0.0f64..1.0),
+            min_ratio.ln()..max_ratio.ln(),
+            0.0f64..std::f64::consts::PI,
+        )
+            .prop_map(|(ball, size, aspect, at, ln_ratio, angle)| RandomBody {
+                ball,
+                size,
+                aspect,
+                at,
+                density_ratio: ln_ratio.exp(),
+                angle,
+            }),
     );
     let boundary = proptest::sample::select(vec!["single", "single-uncorrected", "multi"]);
-    (0.2f64..0.6, 15usize..30, (0.3f64..1.0, 0.2f64..0.6), 10.0f64..20.0, 0.02f64..0.2, boundary, body).prop_map(
-        |(width, across, block, c_factor, alpha, boundary, body)| RandomScene { width, across, block, c_factor, alpha, boundary, body },
+    (
+        0.2f64..0.6,
+        15usize..30,
+        (0.3f64..1.0, 0.2f64..0.6),
+        10.0f64..20.0,
+        0.02f64..0.2,
+        boundary,
+        body,
     )
+        .prop_map(
+            |(width, across, block, c_factor, alpha, boundary, body)| RandomScene {
+                width,
+                across,
+                block,
+                c_factor,
+                alpha,
+                boundary,
+                body,
+            },
+        )
 }
 
 fn random_config() -> proptest::test_runner::Config {
     let long = long_mode();
     proptest::test_runner::Config {
-        cases: if long { 64 } else if std::env::var("HUNT").is_ok() { 40 } else { 8 },
-        rng_seed: if long || std::env::var("HUNT").is_ok() { proptest::test_runner::RngSeed::Random } else { proptest::test_runner::RngSeed::Fixed(20261215) },
+        cases: if long {
+            64
+        } else if std::env::var("HUNT").is_ok() {
+            40
+        } else {
+            8
+        },
+        rng_seed: if long || std::env::var("HUNT").is_ok() {
+            proptest::test_runner::RngSeed::Random
+        } else {
+            proptest::test_runner::RngSeed::Fixed(20261215)
+        },
         failure_persistence: None,
         // A failing scene is reported as drawn, with a few shrinking steps at most: each
         // costs a stress run.
@@ -416,10 +631,20 @@ fn random_config() -> proptest::test_runner::Config {
 
 fn random_case(scene: &RandomScene, solver: &str) {
     let text = scene.text(solver);
-    let load = if scene.body.is_some() { Load::Bodies } else if scene.block.0 < 0.999 { Load::ClosedImpact } else { Load::Rest };
+    let load = if scene.body.is_some() {
+        Load::Bodies
+    } else if scene.block.0 < 0.999 {
+        Load::ClosedImpact
+    } else {
+        Load::Rest
+    };
     let result = std::panic::catch_unwind(|| stress("random scene", &text, solver, 0.3, load));
     if let Err(e) = result {
-        let why = e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+        let why = e
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default();
         panic!("random scene failed: {why}\n{text}");
     }
 }

@@ -22,12 +22,19 @@ fn periodic_lattice_is_uniform() {
         .build()
         .unwrap();
     let rho = &sim.fluid().densities;
-    let (lo, hi) = rho.iter().fold((f64::MAX, f64::MIN), |(a, b), &r| (a.min(r), b.max(r)));
+    let (lo, hi) = rho
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &r| (a.min(r), b.max(r)));
     assert!((hi - lo) / lo < 1e-12, "densities {lo}..{hi}");
     for _ in 0..20 {
         sim.step().unwrap();
     }
-    let speed = sim.fluid().velocities.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let speed = sim
+        .fluid()
+        .velocities
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max);
     assert!(speed < 1e-12, "max speed {speed}");
 }
 
@@ -48,14 +55,24 @@ fn particles_cross_the_seam() {
         sim.step().unwrap();
     }
     let x = &sim.fluid().positions;
-    assert!(x.iter().all(|p| (0.0..0.2).contains(&p[0]) && (0.0..0.2).contains(&p[1])));
+    assert!(x
+        .iter()
+        .all(|p| (0.0..0.2).contains(&p[0]) && (0.0..0.2).contains(&p[1])));
     // The block translated by 1.5 periods; a uniform translation changes no density
     // (pair counts may change at exactly 2h, where W = 0, by round-off).
-    let worst = sim.fluid().densities.iter().map(|r| (r / rho0 - 1.0).abs()).fold(0.0, f64::max);
+    let worst = sim
+        .fluid()
+        .densities
+        .iter()
+        .map(|r| (r / rho0 - 1.0).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-12, "density changed by {worst}");
     let p = sim.stats().linear_momentum;
     let m = sim.fluid().mass * sim.fluid().len() as f64;
-    assert!((p[0] / m - u).abs() < 1e-12 && (p[1] / m - 0.3).abs() < 1e-12, "{p:?}");
+    assert!(
+        (p[0] / m - u).abs() < 1e-12 && (p[1] / m - 0.3).abs() < 1e-12,
+        "{p:?}"
+    );
 }
 
 /// A shear wave `u = U sin(ky)` in a periodic box decays as `exp(−ν k² t)` (the viscous
@@ -83,10 +100,17 @@ fn shear_wave_decays_at_the_laminar_rate() {
     }
     let (x, v) = (sim.field(Field::Positions), sim.field(Field::Velocities));
     let n = x.len() / 2;
-    let amplitude = 2.0 * (0..n).map(|i| v[2 * i] * (k * x[2 * i + 1]).sin()).sum::<f64>() / n as f64;
+    let amplitude = 2.0
+        * (0..n)
+            .map(|i| v[2 * i] * (k * x[2 * i + 1]).sin())
+            .sum::<f64>()
+        / n as f64;
     let exact = (-nu * k * k * sim.time()).exp();
     println!("shear wave amplitude {amplitude:.5}, exact {exact:.5}");
-    assert!((amplitude / exact - 1.0).abs() < 0.01, "amplitude {amplitude}, exact {exact}");
+    assert!(
+        (amplitude / exact - 1.0).abs() < 0.01,
+        "amplitude {amplitude}, exact {exact}"
+    );
 }
 
 /// The Taylor-Green vortex fills its box, and its exact pressure
@@ -107,14 +131,20 @@ fn taylor_green_cores_hold_tension_without_free_surface() {
         let mut least = f64::INFINITY;
         while sim.time() < 0.1 {
             sim.step().unwrap();
-            least = sim.field(Field::Densities).into_iter().fold(least, f64::min);
+            least = sim
+                .field(Field::Densities)
+                .into_iter()
+                .fold(least, f64::min);
         }
         least / scene.rest_density
     };
     let (open, closed) = (least_density(false), least_density(true));
     println!("least density over rho0 up to t = 0.1 s: {open:.4} unclamped, {closed:.4} clamped");
     assert!(open > 0.985, "unclamped: least density {open} rho0");
-    assert!(closed < 0.985, "clamped: least density {closed} rho0 (the check cannot see cavitation)");
+    assert!(
+        closed < 0.985,
+        "clamped: least density {closed} rho0 (the check cannot see cavitation)"
+    );
 }
 
 /// The Taylor-Green vortex starts on a lattice turned by 36.87° (`lattice = "turned"`). On
@@ -138,7 +168,10 @@ fn taylor_green_vortex_keeps_its_lattice_at_the_stagnation_points() {
     let e0 = 0.25 * scene.rest_density * 1.0;
     let exact = e0 * (-4.0 * scene.kinematic_viscosity * k * k * sim.time()).exp();
     let ratio = sim.stats().kinetic_energy / exact;
-    println!("max compression {worst:.4}, E/E_exact {ratio:.4} at t = {:.3} s", sim.time());
+    println!(
+        "max compression {worst:.4}, E/E_exact {ratio:.4} at t = {:.3} s",
+        sim.time()
+    );
     assert!(worst < 0.03, "max compression {worst}");
     assert!((ratio - 1.0).abs() < 0.05, "E/E_exact = {ratio}");
 }
@@ -147,10 +180,14 @@ fn taylor_green_vortex_keeps_its_lattice_at_the_stagnation_points() {
 /// profiles (their 4-digit rounding: within 1e-4 in units of 1e-5 m/s).
 #[test]
 fn channel_series_matches_the_tabulated_solution() {
-    let text = std::fs::read_to_string(common::data_path("poiseuille_couette_morris1997.csv")).unwrap();
+    let text =
+        std::fs::read_to_string(common::data_path("poiseuille_couette_morris1997.csv")).unwrap();
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let times: Vec<f64> = header[2..].iter().map(|h| h.trim_start_matches("t=").parse().unwrap_or(f64::INFINITY)).collect();
+    let times: Vec<f64> = header[2..]
+        .iter()
+        .map(|h| h.trim_start_matches("t=").parse().unwrap_or(f64::INFINITY))
+        .collect();
     let mut checked = 0;
     for line in lines {
         let cells: Vec<&str> = line.split(',').collect();
@@ -158,10 +195,23 @@ fn channel_series_matches_the_tabulated_solution() {
         let y: f64 = cells[1].parse::<f64>().unwrap() * 1e-3;
         for (t, cell) in times.iter().zip(&cells[2..]) {
             let t = if t.is_finite() { *t } else { 1e3 };
-            let channel = Channel { couette, height: 1e-3, spacing: 0.0, nu: 1e-6, force: 1e-4, lid: 1.25e-5 };
+            let channel = Channel {
+                couette,
+                height: 1e-3,
+                spacing: 0.0,
+                nu: 1e-6,
+                force: 1e-4,
+                lid: 1.25e-5,
+            };
             let (u, _) = channel.velocity(y, t);
             let table: f64 = cell.parse().unwrap();
-            assert!((u / 1e-5 - table).abs() < 1e-4, "{} y/L = {} t = {t}: {} vs {table}", cells[0], cells[1], u / 1e-5);
+            assert!(
+                (u / 1e-5 - table).abs() < 1e-4,
+                "{} y/L = {} t = {t}: {} vs {table}",
+                cells[0],
+                cells[1],
+                u / 1e-5
+            );
             checked += 1;
         }
     }
@@ -185,7 +235,10 @@ fn channels_follow_the_exact_transients() {
             println!("{name} t = {t}: L2 {:.3}%", 100.0 * l2);
             assert!(l2 < 0.02, "{name} at t = {t}: L2 error {l2}");
         }
-        assert_eq!(sim.stats().escaped_particles + sim.stats().penetrating_particles, 0);
+        assert_eq!(
+            sim.stats().escaped_particles + sim.stats().penetrating_particles,
+            0
+        );
     }
 }
 
@@ -203,13 +256,26 @@ fn quick_study() {
         assert!(r.error.is_finite() && r.failure.is_empty(), "{r:?}");
     }
     assert!(rows.iter().any(|r| r.pareto));
-    let path = std::env::temp_dir().join(format!("splashdown-quick-study-{}.csv", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("splashdown-quick-study-{}.csv", std::process::id()));
     study::write_csv(&rows, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(text.lines().count(), rows.len() + 1);
     // Every line has the header's 14 fields (commas inside quoted fields do not count).
-    let fields = |l: &str| 1 + l.chars().scan(false, |quoted, c| { *quoted ^= c == '"'; Some(c == ',' && !*quoted) }).filter(|&sep| sep).count();
-    assert!(text.lines().all(|l| fields(l) == 14), "a CSV line without 14 fields");
+    let fields = |l: &str| {
+        1 + l
+            .chars()
+            .scan(false, |quoted, c| {
+                *quoted ^= c == '"';
+                Some(c == ',' && !*quoted)
+            })
+            .filter(|&sep| sep)
+            .count()
+    };
+    assert!(
+        text.lines().all(|l| fields(l) == 14),
+        "a CSV line without 14 fields"
+    );
     std::fs::remove_file(&path).ok();
     for scene in ["hydrostatic_2d", "poiseuille_2d"] {
         for (setting, boundary, precision) in study::configurations(true) {
@@ -223,10 +289,19 @@ fn quick_study() {
             }
             let errors: Vec<(u32, f64)> = rows
                 .iter()
-                .filter(|r| r.scene == scene && r.solver == setting.label && r.boundary == boundary && r.precision == precision)
+                .filter(|r| {
+                    r.scene == scene
+                        && r.solver == setting.label
+                        && r.boundary == boundary
+                        && r.precision == precision
+                })
                 .map(|r| (r.resolution, r.error))
                 .collect();
-            assert!(errors.len() >= 2 && errors.windows(2).all(|w| w[1].1 < w[0].1), "{scene} {} {boundary} {precision}: {errors:?}", setting.label);
+            assert!(
+                errors.len() >= 2 && errors.windows(2).all(|w| w[1].1 < w[0].1),
+                "{scene} {} {boundary} {precision}: {errors:?}",
+                setting.label
+            );
         }
     }
     let orders = study::convergence_orders(&rows);

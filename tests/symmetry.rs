@@ -10,7 +10,9 @@ fn fluid_fluid_forces_sum_to_zero() {
     let d = 0.01;
     let mut seed = 12345u64;
     let mut rnd = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     let particles: Vec<_> = (0..40)
@@ -21,13 +23,22 @@ fn fluid_fluid_forces_sum_to_zero() {
         })
         .collect::<Vec<_>>()
         .into_iter()
-        .map(|(x, _)| (x + Vector::<f64, 2>::new(0.1 * d * rnd(), 0.1 * d * rnd()), Vector::<f64, 2>::new(rnd(), rnd())))
+        .map(|(x, _)| {
+            (
+                x + Vector::<f64, 2>::new(0.1 * d * rnd(), 0.1 * d * rnd()),
+                Vector::<f64, 2>::new(rnd(), rnd()),
+            )
+        })
         .collect();
     let sim = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .gravity(Vector::<f64, 2>::zeros())
         .viscosity(0.5)
         .fluid_particles(particles)
-        .container(Vector::<f64, 2>::new(0.0, 0.0), Vector::<f64, 2>::new(0.5, 0.5), false)
+        .container(
+            Vector::<f64, 2>::new(0.0, 0.0),
+            Vector::<f64, 2>::new(0.5, 0.5),
+            false,
+        )
         .build()
         .unwrap();
     let forces = sim.fluid_fluid_forces();
@@ -37,5 +48,10 @@ fn fluid_fluid_forces_sum_to_zero() {
     assert!(scale > 1.0, "forces are non-trivial");
     // Each pair contributes +f and -f computed from the same stored gradient (up to its
     // sign), so the sum is round-off: a few ulps of the largest terms, times sqrt(pairs).
-    assert!(total.norm() < 1e-12 * scale, "net internal force {:e} of {:e}", total.norm(), scale);
+    assert!(
+        total.norm() < 1e-12 * scale,
+        "net internal force {:e} of {:e}",
+        total.norm(),
+        scale
+    );
 }

@@ -8,8 +8,13 @@ use libfuzzer_sys::fuzz_target;
 use splashdown::{Scene, SceneSimulation};
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
-    for parsed in [Scene::from_toml_str(text, "fuzz.toml"), Scene::from_json_str(text, "fuzz.json")] {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    for parsed in [
+        Scene::from_toml_str(text, "fuzz.toml"),
+        Scene::from_json_str(text, "fuzz.json"),
+    ] {
         let Ok(mut scene) = parsed else { continue };
         scene.memory_limit_mib = Some(64);
         scene.output.path = None;

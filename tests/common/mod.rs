@@ -27,14 +27,20 @@ pub fn read_csv2(file: &str) -> Vec<(f64, f64)> {
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         .skip(1)
         .map(|l| {
-            let mut it = l.split(',').map(|v| v.trim().parse::<f64>().expect("number"));
+            let mut it = l
+                .split(',')
+                .map(|v| v.trim().parse::<f64>().expect("number"));
             (it.next().unwrap(), it.next().unwrap())
         })
         .collect()
 }
 
 /// Steps `sim` until `t`, calling `f` after each step.
-pub fn run_until<T: Real, const D: usize>(sim: &mut Simulation<T, D>, t: f64, mut f: impl FnMut(&Simulation<T, D>)) {
+pub fn run_until<T: Real, const D: usize>(
+    sim: &mut Simulation<T, D>,
+    t: f64,
+    mut f: impl FnMut(&Simulation<T, D>),
+) {
     while sim.time() < t {
         sim.step().expect("step succeeds");
         f(sim);

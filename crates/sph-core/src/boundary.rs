@@ -88,31 +88,53 @@ pub struct BoundaryParticles<T: Real, const D: usize> {
 }
 
 fn bounding_box<T: Real, const D: usize>(points: &[Vector<T, D>]) -> (Vector<T, D>, Vector<T, D>) {
-    let first = points.first().copied().unwrap_or_else(Vector::<T, D>::zeros);
-    points.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+    let first = points
+        .first()
+        .copied()
+        .unwrap_or_else(Vector::<T, D>::zeros);
+    points
+        .iter()
+        .fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)))
 }
 
-fn inflate<T: Real, const D: usize>((lo, hi): (Vector<T, D>, Vector<T, D>), r: T) -> (Vector<T, D>, Vector<T, D>) {
+fn inflate<T: Real, const D: usize>(
+    (lo, hi): (Vector<T, D>, Vector<T, D>),
+    r: T,
+) -> (Vector<T, D>, Vector<T, D>) {
     (lo.map(|v| v - r), hi.map(|v| v + r))
 }
 
-fn inside<T: Real, const D: usize>(x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)) -> bool {
+fn inside<T: Real, const D: usize>(
+    x: &Vector<T, D>,
+    (lo, hi): &(Vector<T, D>, Vector<T, D>),
+) -> bool {
     (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a])
 }
 
 impl<T: Real, const D: usize> BoundaryParticles<T, D> {
     /// Appends a set of particles at world positions `points`; returns its index.
-    pub fn add_set(&mut self, name: impl Into<String>, points: Vec<Vector<T, D>>, is_static: bool) -> usize {
+    pub fn add_set(
+        &mut self,
+        name: impl Into<String>,
+        points: Vec<Vector<T, D>>,
+        is_static: bool,
+    ) -> usize {
         let start = self.positions.len();
         let n = points.len();
         self.positions.extend(points);
-        self.velocities.extend(std::iter::repeat_n(Vector::<T, D>::zeros(), n));
+        self.velocities
+            .extend(std::iter::repeat_n(Vector::<T, D>::zeros(), n));
         self.volumes.extend(std::iter::repeat_n(T::zero(), n));
         self.masses.extend(std::iter::repeat_n(T::zero(), n));
-        self.forces.extend(std::iter::repeat_n(Vector::<T, D>::zeros(), n));
+        self.forces
+            .extend(std::iter::repeat_n(Vector::<T, D>::zeros(), n));
         self.active.extend(std::iter::repeat_n(false, n));
         self.bounds.push(bounding_box(&self.positions[start..]));
-        self.sets.push(BoundarySetInfo { name: name.into(), range: start..start + n, is_static });
+        self.sets.push(BoundarySetInfo {
+            name: name.into(),
+            range: start..start + n,
+            is_static,
+        });
         self.sets.len() - 1
     }
 
@@ -188,7 +210,12 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
 
     /// Places the particles of set `set` at `positions` with `velocities` (same length as the
     /// set, checked by the caller) and updates its bounding box.
-    pub(crate) fn move_set(&mut self, set: usize, positions: &[Vector<T, D>], velocities: &[Vector<T, D>]) {
+    pub(crate) fn move_set(
+        &mut self,
+        set: usize,
+        positions: &[Vector<T, D>],
+        velocities: &[Vector<T, D>],
+    ) {
         let r = self.sets[set].range.clone();
         self.positions[r.clone()].copy_from_slice(positions);
         self.velocities[r].copy_from_slice(velocities);
@@ -224,14 +251,23 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
             let near_a = inflate(self.bounds[a], r);
             for (b, info) in self.sets.iter().enumerate() {
                 let near_b = inflate(self.bounds[b], r);
-                if b == a || !(0..D).all(|k| near_b.0[k] <= self.bounds[a].1[k] && near_b.1[k] >= self.bounds[a].0[k]) {
+                if b == a
+                    || !(0..D).all(|k| {
+                        near_b.0[k] <= self.bounds[a].1[k] && near_b.1[k] >= self.bounds[a].0[k]
+                    })
+                {
                     continue;
                 }
                 let ra = self.sets[a].range.clone();
-                candidates.extend(ra.filter(|&p| inside(&self.positions[p], &near_b)).map(|p| p as u32));
+                candidates.extend(
+                    ra.filter(|&p| inside(&self.positions[p], &near_b))
+                        .map(|p| p as u32),
+                );
                 let query = inflate(near_a, slack);
                 grid.for_each_point_near_box(&query.0, &query.1, |p| {
-                    if info.range.contains(&(p as usize)) && inside(&self.positions[p as usize], &near_a) {
+                    if info.range.contains(&(p as usize))
+                        && inside(&self.positions[p as usize], &near_a)
+                    {
                         candidates.push(p);
                     }
                 });
@@ -243,7 +279,15 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
         candidates.extend_from_slice(&fresh);
         candidates.sort_unstable();
         candidates.dedup();
-        self.compute_volumes(&candidates, model, grid, periodic, kernel, rest_density, spacing);
+        self.compute_volumes(
+            &candidates,
+            model,
+            grid,
+            periodic,
+            kernel,
+            rest_density,
+            spacing,
+        );
         self.contacts = fresh;
     }
 
@@ -260,7 +304,9 @@ impl<T: Real, const D: usize> BoundaryParticles<T, D> {
     /// Active particles of set `set` (eq. 26), a sub-slice of [`Self::active`].
     pub fn active_in(&self, set: usize) -> &[u32] {
         let r = &self.sets[set].range;
-        let lo = self.active_list.partition_point(|&b| (b as usize) < r.start);
+        let lo = self
+            .active_list
+            .partition_point(|&b| (b as usize) < r.start);
         let hi = self.active_list.partition_point(|&b| (b as usize) < r.end);
         &self.active_list[lo..hi]
     }

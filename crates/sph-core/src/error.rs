@@ -95,7 +95,15 @@ pub enum SphError {
 
 impl SphError {
     /// An [`SphError::InvalidParameter`].
-    pub fn param(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
-        SphError::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
+    pub fn param(
+        name: &'static str,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
+        SphError::InvalidParameter {
+            name,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
     }
 }

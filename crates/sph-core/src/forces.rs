@@ -8,7 +8,7 @@
 use crate::boundary::BoundaryParticles;
 use crate::fluid::FluidParticles;
 use crate::kernel::CubicSpline;
-use crate::neighbors::{Neighbors, NeighborSearch};
+use crate::neighbors::{NeighborSearch, Neighbors};
 use crate::{real, Real, Vector};
 
 /// Density of every fluid particle, eq. (15):
@@ -26,9 +26,17 @@ pub fn densities<T: Real, const D: usize>(
 
 /// Eq. (15) for one particle given its neighbours.
 #[inline]
-pub fn density_of<T: Real, const D: usize>(n: &Neighbors<'_, T, D>, mass: T, self_w: T, boundary_mass: &[T]) -> T {
+pub fn density_of<T: Real, const D: usize>(
+    n: &Neighbors<'_, T, D>,
+    mass: T,
+    self_w: T,
+    boundary_mass: &[T],
+) -> T {
     let fluid: T = n.fluid.w.iter().fold(self_w, |s, &w| s + w);
-    let wall = n.boundary.iter().fold(T::zero(), |s, (b, w, _)| s + boundary_mass[b] * w);
+    let wall = n
+        .boundary
+        .iter()
+        .fold(T::zero(), |s, (b, w, _)| s + boundary_mass[b] * w);
     mass * fluid + wall
 }
 
@@ -97,7 +105,14 @@ impl<T: Real> Viscosity<T> {
     /// Each term takes one division (their latency, not the multiplications, sets the cost
     /// of the pass).
     #[inline(always)]
-    pub fn pair<const D: usize>(&self, v_ij: &Vector<T, D>, x_ij: &Vector<T, D>, grad: &Vector<T, D>, rho_i: T, rho_j: T) -> Vector<T, D> {
+    pub fn pair<const D: usize>(
+        &self,
+        v_ij: &Vector<T, D>,
+        x_ij: &Vector<T, D>,
+        grad: &Vector<T, D>,
+        rho_i: T,
+        rho_j: T,
+    ) -> Vector<T, D> {
         let vx = v_ij.dot(x_ij);
         let r2 = x_ij.norm_squared() + self.eps_h2;
         let mut a = Vector::<T, D>::zeros();
@@ -124,11 +139,23 @@ impl<T: Real> Viscosity<T> {
         let mut a = Vector::<T, D>::zeros();
         for (j, _, g) in n.fluid.iter() {
             let x_ij = n.separation(&xi, &fluid.positions[j]);
-            a += self.pair(&(vi - fluid.velocities[j]), &x_ij, g, ri, fluid.densities[j]) * fluid.mass;
+            a += self.pair(
+                &(vi - fluid.velocities[j]),
+                &x_ij,
+                g,
+                ri,
+                fluid.densities[j],
+            ) * fluid.mass;
         }
         for (b, _, g) in n.boundary.iter() {
             let x_ib = n.separation(&xi, &boundary.positions[b]);
-            a += self.pair(&(vi - boundary.velocities[b]), &x_ib, g, ri, self.rest_density) * boundary.masses[b];
+            a += self.pair(
+                &(vi - boundary.velocities[b]),
+                &x_ib,
+                g,
+                ri,
+                self.rest_density,
+            ) * boundary.masses[b];
         }
         a
     }

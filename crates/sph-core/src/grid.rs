@@ -73,10 +73,21 @@ mod tests {
             }
             key
         }
-        for c in [[0i64, 0], [1, 2], [-5, 7], [123456, -98765], [-(1 << 29), (1 << 29) - 1]] {
+        for c in [
+            [0i64, 0],
+            [1, 2],
+            [-5, 7],
+            [123456, -98765],
+            [-(1 << 29), (1 << 29) - 1],
+        ] {
             assert_eq!(morton_key(c), slow(c));
         }
-        for c in [[0i64, 0, 0], [1, -2, 3], [-500, 7000, 12], [(1 << 19) - 1, -(1 << 19), 5]] {
+        for c in [
+            [0i64, 0, 0],
+            [1, -2, 3],
+            [-500, 7000, 12],
+            [(1 << 19) - 1, -(1 << 19), 5],
+        ] {
             assert_eq!(morton_key(c), slow(c));
         }
     }
@@ -86,14 +97,19 @@ mod tests {
     #[test]
     fn cell_lookup_finds_exactly_the_occupied_cells() {
         use crate::Vector;
-        let compact: Vec<Vector<f64, 2>> = (0..200).map(|k| Vector::<f64, 2>::new((k % 20) as f64 * 0.37 - 1.1, (k / 20) as f64 * 0.53 - 2.0)).collect();
+        let compact: Vec<Vector<f64, 2>> = (0..200)
+            .map(|k| {
+                Vector::<f64, 2>::new((k % 20) as f64 * 0.37 - 1.1, (k / 20) as f64 * 0.53 - 2.0)
+            })
+            .collect();
         let mut scattered = compact.clone();
         scattered.push(Vector::<f64, 2>::new(1.0e6, -3.0e5));
         for (points, dense) in [(&compact, true), (&scattered, false)] {
             let mut grid = CellGrid::<2>::default();
             grid.rebuild(points, 0.5);
             assert_eq!(matches!(grid.lookup, CellLookup::Dense { .. }), dense);
-            let occupied: std::collections::HashSet<[i64; 2]> = points.iter().map(|x| cell_coord(x, 2.0)).collect();
+            let occupied: std::collections::HashSet<[i64; 2]> =
+                points.iter().map(|x| cell_coord(x, 2.0)).collect();
             for_each_coord([-8, -10], [20, 12], |c| {
                 let found = grid.find(&c);
                 assert_eq!(found.is_some(), occupied.contains(&c), "{c:?}");
@@ -108,7 +124,10 @@ mod tests {
     /// The truncating floor agrees with `f64::floor` on both sides of zero and at integers.
     #[test]
     fn floor_to_int_matches_floor() {
-        for v in [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.999, -2.999, 1e-300, -1e-300, 123456.0, -123456.0, -3.0000001] {
+        for v in [
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.999, -2.999, 1e-300, -1e-300, 123456.0, -123456.0,
+            -3.0000001,
+        ] {
             assert_eq!(floor_to_int(v), v.floor() as i64, "{v}");
         }
     }
@@ -146,7 +165,11 @@ pub struct CellGrid<const D: usize> {
 #[derive(Clone, Debug)]
 enum CellLookup<const D: usize> {
     /// Cell indices (or `u32::MAX`) over the box `origin .. origin + dims`, first axis fastest.
-    Dense { origin: [i64; D], dims: [i64; D], slots: Vec<u32> },
+    Dense {
+        origin: [i64; D],
+        dims: [i64; D],
+        slots: Vec<u32>,
+    },
     Hashed(FxHashMap<[i64; D], u32>),
 }
 
@@ -172,8 +195,11 @@ impl<const D: usize> CellLookup<D> {
                 hi[a] = hi[a].max(c.coord[a]);
             }
         }
-        let dims: [i64; D] = std::array::from_fn(|a| hi[a].saturating_sub(lo[a]).saturating_add(1).max(0));
-        let volume = dims.iter().try_fold(1usize, |v, &n| v.checked_mul(usize::try_from(n).ok()?));
+        let dims: [i64; D] =
+            std::array::from_fn(|a| hi[a].saturating_sub(lo[a]).saturating_add(1).max(0));
+        let volume = dims
+            .iter()
+            .try_fold(1usize, |v, &n| v.checked_mul(usize::try_from(n).ok()?));
         let limit = (DENSE_SLOTS_PER_CELL * cells.len()).max(DENSE_SLOTS);
         match volume {
             Some(volume) if volume <= limit => {
@@ -186,7 +212,11 @@ impl<const D: usize> CellLookup<D> {
                 for (k, c) in cells.iter().enumerate() {
                     slots[dense_slot(&lo, &dims, &c.coord).expect("inside the box")] = k as u32;
                 }
-                *self = CellLookup::Dense { origin: lo, dims, slots };
+                *self = CellLookup::Dense {
+                    origin: lo,
+                    dims,
+                    slots,
+                };
             }
             _ => {
                 let mut map = match std::mem::take(self) {
@@ -203,7 +233,11 @@ impl<const D: usize> CellLookup<D> {
     #[inline]
     fn find(&self, coord: &[i64; D]) -> Option<u32> {
         match self {
-            CellLookup::Dense { origin, dims, slots } => {
+            CellLookup::Dense {
+                origin,
+                dims,
+                slots,
+            } => {
                 let k = dense_slot(origin, dims, coord)?;
                 Some(slots[k]).filter(|&c| c != EMPTY)
             }
@@ -214,7 +248,11 @@ impl<const D: usize> CellLookup<D> {
 
 /// Slot of `coord` in a dense table over `origin .. origin + dims`, if inside.
 #[inline]
-fn dense_slot<const D: usize>(origin: &[i64; D], dims: &[i64; D], coord: &[i64; D]) -> Option<usize> {
+fn dense_slot<const D: usize>(
+    origin: &[i64; D],
+    dims: &[i64; D],
+    coord: &[i64; D],
+) -> Option<usize> {
     let mut k = 0usize;
     for a in (0..D).rev() {
         let u = coord[a].checked_sub(origin[a])?;
@@ -228,7 +266,11 @@ fn dense_slot<const D: usize>(origin: &[i64; D], dims: &[i64; D], coord: &[i64; 
 
 /// Calls `f` with every integer coordinate in the box `[first, last]` (inclusive), first
 /// axis fastest.
-pub fn for_each_coord<const D: usize>(first: [i64; D], last: [i64; D], mut f: impl FnMut([i64; D])) {
+pub fn for_each_coord<const D: usize>(
+    first: [i64; D],
+    last: [i64; D],
+    mut f: impl FnMut([i64; D]),
+) {
     if (0..D).any(|k| last[k] < first[k]) {
         return;
     }
@@ -276,8 +318,12 @@ impl<const D: usize> CellGrid<D> {
         self.cell_size = cell_size;
         let inv = 1.0 / cell_size;
         self.keys.clear();
-        self.keys
-            .par_extend(points.par_iter().enumerate().map(|(i, x)| (morton_key(cell_coord(x, inv)), i as u32)));
+        self.keys.par_extend(
+            points
+                .par_iter()
+                .enumerate()
+                .map(|(i, x)| (morton_key(cell_coord(x, inv)), i as u32)),
+        );
         self.keys.par_sort_unstable();
         self.order.clear();
         self.order.extend(self.keys.iter().map(|k| k.1));
@@ -292,7 +338,11 @@ impl<const D: usize> CellGrid<D> {
             }
             let coord = cell_coord(&points[self.keys[start].1 as usize], inv);
             let c = self.cells.len() as u32;
-            self.cells.push(Cell { coord, start: start as u32, end: end as u32 });
+            self.cells.push(Cell {
+                coord,
+                start: start as u32,
+                end: end as u32,
+            });
             for k in &self.keys[start..end] {
                 self.cell_of[k.1 as usize] = c;
             }
@@ -326,7 +376,12 @@ impl<const D: usize> CellGrid<D> {
 
     /// Calls `f` with every point index in the cells overlapping the box `[lo, hi]`
     /// (a superset of the points inside it; callers test distances).
-    pub fn for_each_point_near_box<T: Real>(&self, lo: &Vector<T, D>, hi: &Vector<T, D>, mut f: impl FnMut(u32)) {
+    pub fn for_each_point_near_box<T: Real>(
+        &self,
+        lo: &Vector<T, D>,
+        hi: &Vector<T, D>,
+        mut f: impl FnMut(u32),
+    ) {
         if self.cells.is_empty() {
             return;
         }

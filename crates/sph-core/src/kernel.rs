@@ -27,7 +27,13 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
             _ => T::one() / (pi * h * h * h),
         };
         let support = h + h;
-        CubicSpline { h, inv_h: T::one() / h, sigma, support, support_sq: support * support }
+        CubicSpline {
+            h,
+            inv_h: T::one() / h,
+            sigma,
+            support,
+            support_sq: support * support,
+        }
     }
 
     /// Smoothing length `h`.

@@ -54,7 +54,9 @@ pub use state::SimulationState;
 pub use stats::StepStats;
 
 /// Floating-point type the solver runs in: `f32` or `f64`.
-pub trait Real: nalgebra::RealField + Copy + Default + Send + Sync + std::fmt::Debug + 'static {
+pub trait Real:
+    nalgebra::RealField + Copy + Default + Send + Sync + std::fmt::Debug + 'static
+{
     /// Size of the type in bytes (for memory estimates).
     const BYTES: usize;
 }

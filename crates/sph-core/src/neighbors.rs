@@ -58,7 +58,11 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
         let start = self.w.len();
         self.w.resize(start + near.len(), T::zero());
         self.grad.resize(start + near.len(), Vector::zeros());
-        for ((w, g), (r, r2, _)) in self.w[start..].iter_mut().zip(&mut self.grad[start..]).zip(near) {
+        for ((w, g), (r, r2, _)) in self.w[start..]
+            .iter_mut()
+            .zip(&mut self.grad[start..])
+            .zip(near)
+        {
             (*w, *g) = kernel.w_and_grad(r, *r2);
         }
         self.close_row();
@@ -67,7 +71,11 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
     #[inline]
     fn row(&self, li: usize) -> PairSlice<'_, T, D> {
         let (a, b) = (self.offsets[li] as usize, self.offsets[li + 1] as usize);
-        PairSlice { index: &self.index[a..b], w: &self.w[a..b], grad: &self.grad[a..b] }
+        PairSlice {
+            index: &self.index[a..b],
+            w: &self.w[a..b],
+            grad: &self.grad[a..b],
+        }
     }
 
     /// Number of pairs in the block.
@@ -96,7 +104,11 @@ impl<T: Real, const D: usize> PairSlice<'_, T, D> {
     /// Iterates `(j, W_ij, ∇W_ij)`.
     #[inline]
     pub fn iter(&self) -> impl Iterator<Item = (usize, T, &Vector<T, D>)> + '_ {
-        self.index.iter().zip(self.w).zip(self.grad).map(|((&j, &w), g)| (j as usize, w, g))
+        self.index
+            .iter()
+            .zip(self.w)
+            .zip(self.grad)
+            .map(|((&j, &w), g)| (j as usize, w, g))
     }
 
     /// Number of neighbours.
@@ -211,8 +223,14 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
 
     /// Indexes the boundary particles at positions `boundary` (once for static walls; moving
     /// sets are re-indexed by [`Self::update`] when they moved far enough).
-    pub fn index_boundary(&mut self, boundary: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
-        self.boundary_grid.rebuild(boundary, crate::to_f64(kernel.support() + skin));
+    pub fn index_boundary(
+        &mut self,
+        boundary: &[Vector<T, D>],
+        kernel: &CubicSpline<T, D>,
+        skin: T,
+    ) {
+        self.boundary_grid
+            .rebuild(boundary, crate::to_f64(kernel.support() + skin));
         self.boundary_built_at.clear();
         self.boundary_built_at.extend_from_slice(boundary);
         self.lists_stale = true;
@@ -252,7 +270,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let limit = skin * skin * crate::real::<T>(0.25);
         let p = &self.periodic;
         let moved = |now: &[Vector<T, D>], then: &[Vector<T, D>]| {
-            now.par_iter().zip(then.par_iter()).any(|(a, b)| p.image(a - b).norm_squared() > limit)
+            now.par_iter()
+                .zip(then.par_iter())
+                .any(|(a, b)| p.image(a - b).norm_squared() > limit)
         };
         moved(x, &self.built_at) || (self.boundary_moving && moved(xb, &self.boundary_built_at))
     }
@@ -272,7 +292,13 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     ///
     /// Without a skin the lists would serve one step only, so the grid sweep evaluates the
     /// pairs itself and keeps no candidate lists.
-    pub fn update(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], kernel: &CubicSpline<T, D>, skin: T) {
+    pub fn update(
+        &mut self,
+        x: &[Vector<T, D>],
+        xb: &[Vector<T, D>],
+        kernel: &CubicSpline<T, D>,
+        skin: T,
+    ) {
         if self.rebuild_due(x, xb, skin) {
             if self.boundary_moving {
                 self.index_boundary(xb, kernel, skin);
@@ -291,8 +317,17 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let periodic = &self.periodic;
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
         // appends its pairs with their kernel values as one row of `out`.
-        let row = |xi: &Vector<T, D>, js: &[u32], xs: &[Vector<T, D>], near: &mut Vec<Near<T, D>>, out: &mut PairBlock<T, D>| {
-            let m = compact_within(near, r2max, NONE, js.iter().map(|&j| (periodic.image(xi - xs[j as usize]), j)));
+        let row = |xi: &Vector<T, D>,
+                   js: &[u32],
+                   xs: &[Vector<T, D>],
+                   near: &mut Vec<Near<T, D>>,
+                   out: &mut PairBlock<T, D>| {
+            let m = compact_within(
+                near,
+                r2max,
+                NONE,
+                js.iter().map(|&j| (periodic.image(xi - xs[j as usize]), j)),
+            );
             out.push_row(kernel, &near[..m]);
         };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
@@ -301,8 +336,20 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for (li, i) in (ci * CHUNK..end).enumerate() {
-                row(&x[i], ch.fluid_candidates.row(li), x, &mut near, &mut ch.fluid);
-                row(&x[i], ch.boundary_candidates.row(li), xb, &mut near, &mut ch.boundary);
+                row(
+                    &x[i],
+                    ch.fluid_candidates.row(li),
+                    x,
+                    &mut near,
+                    &mut ch.fluid,
+                );
+                row(
+                    &x[i],
+                    ch.boundary_candidates.row(li),
+                    xb,
+                    &mut near,
+                    &mut ch.boundary,
+                );
             }
         });
     }
@@ -310,7 +357,13 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     /// Rebuilds the fluid grid (cells `radius` wide) and finds every particle's neighbours
     /// within `radius`, fluid (self excluded) and boundary: as candidate lists, or, given
     /// the `kernel` (`radius` its support), as this step's pairs.
-    fn sweep(&mut self, x: &[Vector<T, D>], xb: &[Vector<T, D>], radius: T, kernel: Option<&CubicSpline<T, D>>) {
+    fn sweep(
+        &mut self,
+        x: &[Vector<T, D>],
+        xb: &[Vector<T, D>],
+        radius: T,
+        kernel: Option<&CubicSpline<T, D>>,
+    ) {
         let cell = crate::to_f64(radius);
         self.fluid_grid.rebuild(x, cell);
         self.n_fluid = x.len();
@@ -344,21 +397,33 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
         let periodic = &self.periodic;
         // Points of `grid` at `xs` that may lie within `radius` of the box `[lo, hi]` across
         // a periodic seam, at their image positions `x_j + s`.
-        let images = |grid: &CellGrid<D>, xs: &[Vector<T, D>], lo: &Vector<T, D>, hi: &Vector<T, D>, f: &mut dyn FnMut(Vector<T, D>, u32)| {
+        let images = |grid: &CellGrid<D>,
+                      xs: &[Vector<T, D>],
+                      lo: &Vector<T, D>,
+                      hi: &Vector<T, D>,
+                      f: &mut dyn FnMut(Vector<T, D>, u32)| {
             periodic.for_each_shift(lo, hi, radius, |s| {
-                let (qlo, qhi) = (lo - s - Vector::repeat(radius), hi - s + Vector::repeat(radius));
+                let (qlo, qhi) = (
+                    lo - s - Vector::repeat(radius),
+                    hi - s + Vector::repeat(radius),
+                );
                 grid.for_each_point_near_box(&qlo, &qhi, |j| f(xs[j as usize] + s, j));
             });
         };
         // Keeps a neighbour `j` at separation `r` (`r2 = |r|²` within `radius`).
-        let keep = |candidates: &mut CandidateBlock, pairs: &mut PairBlock<T, D>, j: u32, r: Vector<T, D>, r2: T| match kernel {
+        let keep = |candidates: &mut CandidateBlock,
+                    pairs: &mut PairBlock<T, D>,
+                    j: u32,
+                    r: Vector<T, D>,
+                    r2: T| match kernel {
             Some(k) => {
                 let (w, g) = k.w_and_grad(&r, r2);
                 pairs.push(j, w, g);
             }
             None => candidates.index.push(j),
         };
-        let close_rows = |candidates: &mut CandidateBlock, pairs: &mut PairBlock<T, D>| match kernel {
+        let close_rows = |candidates: &mut CandidateBlock, pairs: &mut PairBlock<T, D>| match kernel
+        {
             Some(_) => pairs.close_row(),
             None => candidates.close_row(),
         };
@@ -388,7 +453,8 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     }
                     if periodic.is_periodic() {
                         let coord = fg.cells[c].coord;
-                        let lo = Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell));
+                        let lo =
+                            Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell));
                         let hi = lo.add_scalar(radius);
                         images(fg, x, &lo, &hi, &mut |xj, j| {
                             cand_x.push(xj);
@@ -402,7 +468,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 match kernel {
                     Some(k) => ch.fluid.push_row(k, &near[..m]),
                     None => {
-                        ch.fluid_candidates.index.extend(near[..m].iter().map(|p| p.2));
+                        ch.fluid_candidates
+                            .index
+                            .extend(near[..m].iter().map(|p| p.2));
                         ch.fluid_candidates.close_row();
                     }
                 }
@@ -433,16 +501,34 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
     pub fn of(&self, i: usize) -> Neighbors<'_, T, D> {
         let ch = &self.chunks[i / CHUNK];
         let li = i % CHUNK;
-        Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li), periodic: &self.periodic }
+        Neighbors {
+            fluid: ch.fluid.row(li),
+            boundary: ch.boundary.row(li),
+            periodic: &self.periodic,
+        }
     }
 
     /// Fills `out[i] = f(i, neighbours of i)` for every fluid particle, in parallel.
-    pub fn par_map<R: Send>(&self, out: &mut [R], f: impl Fn(usize, Neighbors<'_, T, D>) -> R + Sync) {
-        out.par_chunks_mut(CHUNK).zip(self.chunks.par_iter()).enumerate().for_each(|(ci, (o, ch))| {
-            for (li, oi) in o.iter_mut().enumerate() {
-                *oi = f(ci * CHUNK + li, Neighbors { fluid: ch.fluid.row(li), boundary: ch.boundary.row(li), periodic: &self.periodic });
-            }
-        });
+    pub fn par_map<R: Send>(
+        &self,
+        out: &mut [R],
+        f: impl Fn(usize, Neighbors<'_, T, D>) -> R + Sync,
+    ) {
+        out.par_chunks_mut(CHUNK)
+            .zip(self.chunks.par_iter())
+            .enumerate()
+            .for_each(|(ci, (o, ch))| {
+                for (li, oi) in o.iter_mut().enumerate() {
+                    *oi = f(
+                        ci * CHUNK + li,
+                        Neighbors {
+                            fluid: ch.fluid.row(li),
+                            boundary: ch.boundary.row(li),
+                            periodic: &self.periodic,
+                        },
+                    );
+                }
+            });
     }
 
     /// Number of fluid-fluid pairs (ordered: each unordered pair counts twice, as each
@@ -501,11 +587,17 @@ mod tests {
         let kernel = CubicSpline::<f64, 2>::new(0.01);
         let mut seed = 7u64;
         let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        let mut x: Vec<Vector<f64, 2>> = (0..3000).map(|_| Vector::<f64, 2>::new(rnd() * 0.5, rnd() * 0.5)).collect();
-        let xb: Vec<Vector<f64, 2>> = (0..100).map(|k| Vector::<f64, 2>::new(k as f64 * 0.005, -0.005)).collect();
+        let mut x: Vec<Vector<f64, 2>> = (0..3000)
+            .map(|_| Vector::<f64, 2>::new(rnd() * 0.5, rnd() * 0.5))
+            .collect();
+        let xb: Vec<Vector<f64, 2>> = (0..100)
+            .map(|k| Vector::<f64, 2>::new(k as f64 * 0.005, -0.005))
+            .collect();
         let skin = 0.003;
         let mut lists = NeighborSearch::<f64, 2>::default();
         lists.set_periodic(periodic);
@@ -522,7 +614,11 @@ mod tests {
             fresh.set_periodic(periodic);
             fresh.index_boundary(&xb, &kernel, 0.0);
             fresh.update(&x, &xb, &kernel, 0.0);
-            assert_eq!(sorted_pairs(&lists, x.len()), sorted_pairs(&fresh, x.len()), "round {round}, rebuilt: {due}");
+            assert_eq!(
+                sorted_pairs(&lists, x.len()),
+                sorted_pairs(&fresh, x.len()),
+                "round {round}, rebuilt: {due}"
+            );
         }
         // Moving one particle beyond half the skin forces a rebuild.
         x[0] += Vector::<f64, 2>::new(0.6 * skin, 0.0);

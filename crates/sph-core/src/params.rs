@@ -52,7 +52,13 @@ impl SolverKind {
     /// PCISPH with target `eta` on the max norm, the default iteration bounds (2..=100)
     /// and a cold start.
     pub fn pcisph(eta: f64) -> Self {
-        SolverKind::Pcisph { eta, norm: DensityNorm::Max, min_iterations: 2, max_iterations: 100, warm_start: 0.0 }
+        SolverKind::Pcisph {
+            eta,
+            norm: DensityNorm::Max,
+            min_iterations: 2,
+            max_iterations: 100,
+            warm_start: 0.0,
+        }
     }
 
     /// Name used in scenes and on the command line.
@@ -218,13 +224,22 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         positive("sound_speed", self.sound_speed)?;
         positive("max_dt", self.max_dt)?;
         positive("density_error_limit", self.density_error_limit)?;
-        for (name, v) in [("viscosity", self.viscosity_alpha), ("kinematic_viscosity", self.kinematic_viscosity), ("background_pressure", self.background_pressure), ("particle_shifting", self.particle_shifting)] {
+        for (name, v) in [
+            ("viscosity", self.viscosity_alpha),
+            ("kinematic_viscosity", self.kinematic_viscosity),
+            ("background_pressure", self.background_pressure),
+            ("particle_shifting", self.particle_shifting),
+        ] {
             let v = to_f64(v);
             if !v.is_finite() || v < 0.0 {
                 return Err(SphError::param(name, v, "must be finite and >= 0"));
             }
         }
-        for (name, v) in [("time_step.cfl", self.cfl), ("time_step.viscous", self.viscous_cfl), ("time_step.force", self.force_cfl)] {
+        for (name, v) in [
+            ("time_step.cfl", self.cfl),
+            ("time_step.viscous", self.viscous_cfl),
+            ("time_step.force", self.force_cfl),
+        ] {
             let v = to_f64(v);
             if !(v > 0.0 && v < 1.0) {
                 return Err(SphError::param(name, v, "must lie in (0, 1)"));
@@ -232,14 +247,33 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         }
         let ramp = to_f64(self.gravity_ramp);
         if !(ramp.is_finite() && ramp >= 0.0) {
-            return Err(SphError::param("gravity_ramp", ramp, "must be finite and >= 0"));
+            return Err(SphError::param(
+                "gravity_ramp",
+                ramp,
+                "must be finite and >= 0",
+            ));
         }
         if self.gravity.iter().any(|g| !to_f64(*g).is_finite()) {
-            return Err(SphError::param("gravity", format!("{:?}", self.gravity.as_slice()), "must be finite"));
+            return Err(SphError::param(
+                "gravity",
+                format!("{:?}", self.gravity.as_slice()),
+                "must be finite",
+            ));
         }
-        if let SolverKind::Pcisph { eta, min_iterations, max_iterations, warm_start, .. } = self.solver {
+        if let SolverKind::Pcisph {
+            eta,
+            min_iterations,
+            max_iterations,
+            warm_start,
+            ..
+        } = self.solver
+        {
             if !(0.0..1.0).contains(&warm_start) {
-                return Err(SphError::param("pcisph.warm_start", warm_start, "must lie in [0, 1)"));
+                return Err(SphError::param(
+                    "pcisph.warm_start",
+                    warm_start,
+                    "must lie in [0, 1)",
+                ));
             }
             if !(eta > 0.0 && eta < 1.0) {
                 return Err(SphError::param("pcisph.eta", eta, "must lie in (0, 1)"));
@@ -254,7 +288,11 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         }
         let skin = to_f64(self.skin());
         if !(skin.is_finite() && skin >= 0.0) {
-            return Err(SphError::param("neighbor_skin", skin, "must be finite and >= 0"));
+            return Err(SphError::param(
+                "neighbor_skin",
+                skin,
+                "must be finite and >= 0",
+            ));
         }
         if self.reorder_interval == 0 {
             return Err(SphError::param("reorder_interval", 0, "must be >= 1"));

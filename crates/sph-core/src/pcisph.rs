@@ -94,7 +94,11 @@ pub fn delta<T: Real>(sum: T, mass: T, rest_density: T, dt: T) -> T {
 /// is a Jacobi step relaxed by ½ on the prototype's diagonal, and the diagonal of a
 /// particle with a one-sided neighbourhood can be 3x larger (its `|Σ ∇W|²` no longer
 /// cancels), where the prototype's step over-corrects.
-pub fn diagonal_sum<T: Real, const D: usize>(nbr: &Neighbors<'_, T, D>, mass: T, boundary_masses: &[T]) -> T {
+pub fn diagonal_sum<T: Real, const D: usize>(
+    nbr: &Neighbors<'_, T, D>,
+    mass: T,
+    boundary_masses: &[T],
+) -> T {
     let mut sum = Vector::<T, D>::zeros();
     let mut sum_sq = T::zero();
     for (_, _, g) in nbr.fluid.iter() {
@@ -186,23 +190,32 @@ impl<T: Real> PcisphState<T> {
         // the 20k dam break) but feeds energy into a column at rest. γ = 1 would also
         // integrate the lattice's rest-density offset (+0.08% at h = d in 2D) without bound.
         let gamma = pb.warm_start;
-        p_over_rho2.par_iter_mut().zip(pressures.par_iter()).for_each(|(q, p)| {
-            *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
-        });
+        p_over_rho2
+            .par_iter_mut()
+            .zip(pressures.par_iter())
+            .for_each(|(q, p)| {
+                *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
+            });
         let accelerate = |accelerations: &mut [Vector<T, D>], q: &[T]| {
-            pb.nb.par_map(accelerations, |i, nbr| pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses));
+            pb.nb.par_map(accelerations, |i, nbr| {
+                pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses)
+            });
         };
         if gamma == T::zero() && pb.background_pressure == T::zero() {
             // A cold start without background pressure: every `P_i` is zero, and so are
             // the pressure accelerations; no pass over the pairs needed.
-            accelerations.par_iter_mut().zip(pb.non_pressure.par_iter()).for_each(|(a, np)| *a = *np);
+            accelerations
+                .par_iter_mut()
+                .zip(pb.non_pressure.par_iter())
+                .for_each(|(a, np)| *a = *np);
         } else {
             accelerate(accelerations, p_over_rho2);
         }
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
         self.gain.resize(n, T::zero());
         pb.nb.par_map(&mut self.gain, |_, nbr| {
-            let own = diagonal_sum(&nbr, pb.mass, pb.boundary_masses) / real::<T>(2.0 * MAX_RELAXATION);
+            let own =
+                diagonal_sum(&nbr, pb.mass, pb.boundary_masses) / real::<T>(2.0 * MAX_RELAXATION);
             let sum = own.max(pb.prototype_sum);
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
@@ -225,14 +238,19 @@ impl<T: Real> PcisphState<T> {
                 pb.densities[i] + dt * div - pb.target_density
             });
             // Pressure correction and the norm of the compressions `max(ρ*_i/ρ0 − 1, 0)`.
-            let corrections = p_over_rho2.par_iter_mut().zip(self.density_error.par_iter()).zip(self.gain.par_iter());
+            let corrections = p_over_rho2
+                .par_iter_mut()
+                .zip(self.density_error.par_iter())
+                .zip(self.gain.par_iter());
             let compressions = corrections.map(|((q, &e), &gain)| {
                 *q = (*q + gain * e).max(least);
                 (e + offset).max(T::zero())
             });
             err = match pb.norm {
                 DensityNorm::Max => compressions.reduce(T::zero, T::max),
-                DensityNorm::Mean => compressions.reduce(T::zero, |a, b| a + b) / real::<T>(n.max(1) as f64),
+                DensityNorm::Mean => {
+                    compressions.reduce(T::zero, |a, b| a + b) / real::<T>(n.max(1) as f64)
+                }
             } / pb.rest_density;
             iterations += 1;
             accelerate(accelerations, p_over_rho2);
@@ -240,7 +258,13 @@ impl<T: Real> PcisphState<T> {
                 break;
             }
         }
-        pressures.par_iter_mut().zip(p_over_rho2.par_iter()).for_each(|(p, q)| *p = *q * rho0_sq - pb.background_pressure);
-        Solve { iterations, density_error: err }
+        pressures
+            .par_iter_mut()
+            .zip(p_over_rho2.par_iter())
+            .for_each(|(p, q)| *p = *q * rho0_sq - pb.background_pressure);
+        Solve {
+            iterations,
+            density_error: err,
+        }
     }
 }

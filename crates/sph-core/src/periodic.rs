@@ -22,7 +22,11 @@ pub struct Periodic<T: Real, const D: usize> {
 
 impl<T: Real, const D: usize> Default for Periodic<T, D> {
     fn default() -> Self {
-        Periodic { min: Vector::zeros(), length: Vector::zeros(), any: false }
+        Periodic {
+            min: Vector::zeros(),
+            length: Vector::zeros(),
+            any: false,
+        }
     }
 }
 
@@ -81,7 +85,13 @@ impl<T: Real, const D: usize> Periodic<T, D> {
     /// axes) such that points `x_j + s` of the period can come within `reach` of the box
     /// `[lo, hi]`: the box lies within `reach` of a seam. Searching the grid around
     /// `[lo − s, hi − s]` then finds the partners across that seam, at `x_j + s`.
-    pub fn for_each_shift(&self, lo: &Vector<T, D>, hi: &Vector<T, D>, reach: T, mut f: impl FnMut(Vector<T, D>)) {
+    pub fn for_each_shift(
+        &self,
+        lo: &Vector<T, D>,
+        hi: &Vector<T, D>,
+        reach: T,
+        mut f: impl FnMut(Vector<T, D>),
+    ) {
         if !self.any {
             return;
         }
@@ -134,7 +144,9 @@ mod tests {
 
     #[test]
     fn shifts_only_near_seams() {
-        let p = Periodic::<f64, 2>::default().with_axis(0, 0.0, 1.0).with_axis(1, 0.0, 2.0);
+        let p = Periodic::<f64, 2>::default()
+            .with_axis(0, 0.0, 1.0)
+            .with_axis(1, 0.0, 2.0);
         let collect = |lo: [f64; 2], hi: [f64; 2]| {
             let mut v = Vec::new();
             p.for_each_shift(&lo.into(), &hi.into(), 0.1, |s| v.push((s[0], s[1])));
@@ -146,6 +158,9 @@ mod tests {
         let mut c = collect([0.95, 1.95], [0.96, 1.96]);
         c.sort_by(|a, b| a.partial_cmp(b).unwrap());
         assert_eq!(c, vec![(0.0, 2.0), (1.0, 0.0), (1.0, 2.0)]);
-        assert!(Periodic::<f64, 2>::default().image(Vector::<f64, 2>::new(5.0, 5.0)) == Vector::<f64, 2>::new(5.0, 5.0));
+        assert!(
+            Periodic::<f64, 2>::default().image(Vector::<f64, 2>::new(5.0, 5.0))
+                == Vector::<f64, 2>::new(5.0, 5.0)
+        );
     }
 }

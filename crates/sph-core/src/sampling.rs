@@ -8,10 +8,18 @@ use crate::{real, to_f64, Real, Vector};
 
 /// Points of the cubic lattice at spacing `d` filling the box `[min, max]`: one particle at
 /// the centre of each `d`-cell that fits entirely inside (so a block of `n d` holds `n` rows).
-pub fn lattice_block<T: Real, const D: usize>(min: &Vector<T, D>, max: &Vector<T, D>, d: T) -> Vec<Vector<T, D>> {
+pub fn lattice_block<T: Real, const D: usize>(
+    min: &Vector<T, D>,
+    max: &Vector<T, D>,
+    d: T,
+) -> Vec<Vector<T, D>> {
     let counts: [usize; D] = std::array::from_fn(|a| {
         let n = to_f64((max[a] - min[a]) / d);
-        if n.is_finite() && n > 0.0 { (n + 1e-6).floor() as usize } else { 0 }
+        if n.is_finite() && n > 0.0 {
+            (n + 1e-6).floor() as usize
+        } else {
+            0
+        }
     });
     let total: usize = counts.iter().product();
     let half = d * real::<T>(0.5);
@@ -36,7 +44,11 @@ pub fn lattice_block<T: Real, const D: usize>(min: &Vector<T, D>, max: &Vector<T
 /// a defect. No lattice row lies along an axis, so a flow that compresses the fluid along
 /// one axis (the stagnation points of the Taylor-Green vortex) does not press rows of
 /// particles head-on into each other.
-pub fn turned_lattice_block<T: Real>(min: &Vector<T, 2>, max: &Vector<T, 2>, d: T) -> Vec<Vector<T, 2>> {
+pub fn turned_lattice_block<T: Real>(
+    min: &Vector<T, 2>,
+    max: &Vector<T, 2>,
+    d: T,
+) -> Vec<Vector<T, 2>> {
     let (d, lo) = (to_f64(d), [to_f64(min[0]), to_f64(min[1])]);
     let size = [to_f64(max[0]) - lo[0], to_f64(max[1]) - lo[1]];
     if !(d > 0.0 && size[0] > 0.0 && size[1] > 0.0) {
@@ -67,7 +79,8 @@ pub fn box_surface<T: Real, const D: usize>(
     spacing: T,
     open_top: bool,
 ) -> Vec<Vector<T, D>> {
-    let n: [usize; D] = std::array::from_fn(|a| (to_f64((max[a] - min[a]) / spacing).round() as usize).max(1));
+    let n: [usize; D] =
+        std::array::from_fn(|a| (to_f64((max[a] - min[a]) / spacing).round() as usize).max(1));
     let step: [T; D] = std::array::from_fn(|a| (max[a] - min[a]) / real::<T>(n[a] as f64));
     let mut out = Vec::new();
     // Enumerate the first D-1 indices; the last takes every value only where another index
@@ -110,7 +123,12 @@ pub fn box_surface<T: Real, const D: usize>(
 /// corrected wall over-reads at distance `d`. The root is searched in `[d/2, 2d]`; a wall so
 /// deficient that even `d/2` reads below the interior density (`single-uncorrected` with a
 /// wide kernel) gets the geometric convention, a gap of `d`.
-pub fn rest_gap<T: Real, const D: usize>(model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> T {
+pub fn rest_gap<T: Real, const D: usize>(
+    model: BoundaryModel,
+    kernel: &CubicSpline<T, D>,
+    d: T,
+    wall_spacing: T,
+) -> T {
     let kd = CubicSpline::<f64, D>::new(to_f64(kernel.h()));
     let (d, s) = (to_f64(d), to_f64(wall_spacing));
     let s = if model == BoundaryModel::Multi { d } else { s };
@@ -217,7 +235,13 @@ pub struct BoxContainer<T: Real, const D: usize> {
 impl<T: Real, const D: usize> BoxContainer<T, D> {
     /// A closed (or open-topped) box at rest in an open domain.
     pub fn new(min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
-        BoxContainer { min, max, open_top, lid_velocity: Vector::zeros(), periodic: Periodic::default() }
+        BoxContainer {
+            min,
+            max,
+            open_top,
+            lid_velocity: Vector::zeros(),
+            periodic: Periodic::default(),
+        }
     }
 
     /// The box grown by `off` on every side but the periodic ones (an open top stays at
@@ -244,9 +268,19 @@ impl<T: Real, const D: usize> BoxContainer<T, D> {
 
     /// Boundary samples of the walls for `model`, with their velocities (the lid's on the
     /// top face, zero elsewhere).
-    pub fn samples(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> Vec<(Vector<T, D>, Vector<T, D>)> {
+    pub fn samples(
+        &self,
+        model: BoundaryModel,
+        kernel: &CubicSpline<T, D>,
+        d: T,
+        wall_spacing: T,
+    ) -> Vec<(Vector<T, D>, Vector<T, D>)> {
         let first = Self::first_offset(model, kernel, d, wall_spacing);
-        let spacing = if model == BoundaryModel::Multi { d } else { wall_spacing };
+        let spacing = if model == BoundaryModel::Multi {
+            d
+        } else {
+            wall_spacing
+        };
         let tol = spacing * real::<T>(1e-3);
         let mut out = Vec::new();
         for l in 0..model.layers(kernel, d) {
@@ -255,11 +289,19 @@ impl<T: Real, const D: usize> BoxContainer<T, D> {
             for x in box_surface(&lo, &hi, spacing, self.open_top) {
                 // On a periodic axis, the samples at the upper end are the images of those at
                 // the lower end, and faces normal to that axis do not exist.
-                let on_wall = (0..D).any(|a| !self.periodic.wraps(a) && (near(x[a], lo[a]) || near(x[a], hi[a])));
+                let on_wall = (0..D)
+                    .any(|a| !self.periodic.wraps(a) && (near(x[a], lo[a]) || near(x[a], hi[a])));
                 let image = (0..D).any(|a| self.periodic.wraps(a) && near(x[a], hi[a]));
                 if on_wall && !image {
                     let lid = !self.open_top && near(x[D - 1], hi[D - 1]);
-                    out.push((x, if lid { self.lid_velocity } else { Vector::zeros() }));
+                    out.push((
+                        x,
+                        if lid {
+                            self.lid_velocity
+                        } else {
+                            Vector::zeros()
+                        },
+                    ));
                 }
             }
         }
@@ -268,7 +310,13 @@ impl<T: Real, const D: usize> BoxContainer<T, D> {
 
     /// The box spanned by the first boundary layer: fluid beyond it is behind a wall.
     /// Unbounded along periodic axes.
-    pub fn wall_box(&self, model: BoundaryModel, kernel: &CubicSpline<T, D>, d: T, wall_spacing: T) -> (Vector<T, D>, Vector<T, D>) {
+    pub fn wall_box(
+        &self,
+        model: BoundaryModel,
+        kernel: &CubicSpline<T, D>,
+        d: T,
+        wall_spacing: T,
+    ) -> (Vector<T, D>, Vector<T, D>) {
         let top = T::max_value().unwrap_or_else(|| real(1e30));
         let (mut lo, mut hi) = self.grown(Self::first_offset(model, kernel, d, wall_spacing), top);
         for a in (0..D).filter(|&a| self.periodic.wraps(a)) {
@@ -290,7 +338,10 @@ mod tests {
     #[test]
     fn turned_lattice_is_periodic_over_multiples_of_five_spacings() {
         let d = 0.1;
-        let (lo, hi) = (Vector::<f64, 2>::new(-0.3, 0.2), Vector::<f64, 2>::new(1.7, 1.2));
+        let (lo, hi) = (
+            Vector::<f64, 2>::new(-0.3, 0.2),
+            Vector::<f64, 2>::new(1.7, 1.2),
+        );
         let points = turned_lattice_block(&lo, &hi, d);
         assert_eq!(points.len(), lattice_block(&lo, &hi, d).len());
         let size = hi - lo;

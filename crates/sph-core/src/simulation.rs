@@ -9,8 +9,8 @@ use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscos
 use crate::kernel::CubicSpline;
 use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
-use crate::periodic::Periodic;
 use crate::pcisph::{self, PcisphState, Problem};
+use crate::periodic::Periodic;
 use crate::sampling;
 use crate::stats::StepStats;
 use crate::timestep::step_bounds;
@@ -103,13 +103,21 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
     }
 
     /// A block of fluid moving with `velocity`.
-    pub fn fluid_block_with_velocity(mut self, min: Vector<T, D>, max: Vector<T, D>, velocity: Vector<T, D>) -> Self {
+    pub fn fluid_block_with_velocity(
+        mut self,
+        min: Vector<T, D>,
+        max: Vector<T, D>,
+        velocity: Vector<T, D>,
+    ) -> Self {
         self.blocks.push((min, max, velocity));
         self
     }
 
     /// Individual fluid particles (position, velocity).
-    pub fn fluid_particles(mut self, particles: impl IntoIterator<Item = (Vector<T, D>, Vector<T, D>)>) -> Self {
+    pub fn fluid_particles(
+        mut self,
+        particles: impl IntoIterator<Item = (Vector<T, D>, Vector<T, D>)>,
+    ) -> Self {
         self.particles.extend(particles);
         self
     }
@@ -117,14 +125,23 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
     /// A static box container whose fluid region is `[min, max]` (walls all around, or no
     /// lid with `open_top`); see [`sampling::BoxContainer`] for where the walls sit.
     pub fn container(mut self, min: Vector<T, D>, max: Vector<T, D>, open_top: bool) -> Self {
-        self.containers.push(sampling::BoxContainer::new(min, max, open_top));
+        self.containers
+            .push(sampling::BoxContainer::new(min, max, open_top));
         self
     }
 
     /// A closed box container whose lid (the face at the top of the last axis) slides with
     /// `lid_velocity` in its own plane: a lid-driven cavity, or Couette flow between plates.
-    pub fn container_with_lid(mut self, min: Vector<T, D>, max: Vector<T, D>, lid_velocity: Vector<T, D>) -> Self {
-        self.containers.push(sampling::BoxContainer { lid_velocity, ..sampling::BoxContainer::new(min, max, false) });
+    pub fn container_with_lid(
+        mut self,
+        min: Vector<T, D>,
+        max: Vector<T, D>,
+        lid_velocity: Vector<T, D>,
+    ) -> Self {
+        self.containers.push(sampling::BoxContainer {
+            lid_velocity,
+            ..sampling::BoxContainer::new(min, max, false)
+        });
         self
     }
 
@@ -169,7 +186,11 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         p.validate()?;
         let ratio = to_f64(self.wall_spacing_ratio);
         if !(ratio.is_finite() && ratio > 0.0) {
-            return Err(SphError::param("wall_spacing", ratio, "must be finite and > 0 (a multiple of the spacing)"));
+            return Err(SphError::param(
+                "wall_spacing",
+                ratio,
+                "must be finite and > 0 (a multiple of the spacing)",
+            ));
         }
         let d = p.spacing;
         let kernel = CubicSpline::new(p.h());
@@ -177,29 +198,56 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
         for (k, (lo, hi, v)) in self.blocks.iter().enumerate() {
             if !finite(lo) || !finite(hi) || !finite(v) || (0..D).any(|a| hi[a] <= lo[a]) {
-                return Err(SphError::param("fluid.min/max", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite with min < max on every axis"));
+                return Err(SphError::param(
+                    "fluid.min/max",
+                    format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()),
+                    "must be finite with min < max on every axis",
+                ));
             }
             if !self.containers.is_empty()
-                && !self.containers.iter().any(|c| (0..D).all(|a| lo[a] >= c.min[a] && hi[a] <= c.max[a]))
+                && !self
+                    .containers
+                    .iter()
+                    .any(|c| (0..D).all(|a| lo[a] >= c.min[a] && hi[a] <= c.max[a]))
             {
-                return Err(SphError::param("fluid", format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "lies outside every container"));
+                return Err(SphError::param(
+                    "fluid",
+                    format!("block {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()),
+                    "lies outside every container",
+                ));
             }
         }
         for (k, c) in self.containers.iter().enumerate() {
             let (lo, hi) = (&c.min, &c.max);
             if !finite(lo) || !finite(hi) || (0..D).any(|a| hi[a] - lo[a] < d) {
-                return Err(SphError::param("container.min/max", format!("container {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()), "must be finite and at least one spacing wide on every axis"));
+                return Err(SphError::param(
+                    "container.min/max",
+                    format!("container {k}: {:?}..{:?}", lo.as_slice(), hi.as_slice()),
+                    "must be finite and at least one spacing wide on every axis",
+                ));
             }
-            if !finite(&c.lid_velocity) || (c.open_top && c.lid_velocity != Vector::<T, D>::zeros()) {
-                return Err(SphError::param("container.lid_velocity", format!("container {k}: {:?}", c.lid_velocity.as_slice()), "must be finite, on a closed container"));
+            if !finite(&c.lid_velocity) || (c.open_top && c.lid_velocity != Vector::<T, D>::zeros())
+            {
+                return Err(SphError::param(
+                    "container.lid_velocity",
+                    format!("container {k}: {:?}", c.lid_velocity.as_slice()),
+                    "must be finite, on a closed container",
+                ));
             }
         }
         let periodic = self.checked_periodic(&p, &kernel)?;
         // Estimate before sampling anything, so a huge scene fails fast without allocating.
         let lattice_count = |lo: &Vector<T, D>, hi: &Vector<T, D>| -> f64 {
-            (0..D).map(|a| (to_f64((hi[a] - lo[a]) / d) + 1e-6).floor().max(0.0)).product()
+            (0..D)
+                .map(|a| (to_f64((hi[a] - lo[a]) / d) + 1e-6).floor().max(0.0))
+                .product()
         };
-        let n_fluid: f64 = self.blocks.iter().map(|(lo, hi, _)| lattice_count(lo, hi)).sum::<f64>() + self.particles.len() as f64;
+        let n_fluid: f64 = self
+            .blocks
+            .iter()
+            .map(|(lo, hi, _)| lattice_count(lo, hi))
+            .sum::<f64>()
+            + self.particles.len() as f64;
         let layers = p.boundary_model.layers(&kernel, d) as f64;
         let n_boundary: f64 = self
             .containers
@@ -207,7 +255,12 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             .map(|c| {
                 let (lo, hi) = (&c.min, &c.max);
                 let area: f64 = (0..D)
-                    .map(|a| (0..D).filter(|&b| b != a).map(|b| to_f64((hi[b] - lo[b]) / wall_spacing) + 3.0).product::<f64>())
+                    .map(|a| {
+                        (0..D)
+                            .filter(|&b| b != a)
+                            .map(|b| to_f64((hi[b] - lo[b]) / wall_spacing) + 3.0)
+                            .product::<f64>()
+                    })
                     .sum();
                 2.0 * area * layers
             })
@@ -216,14 +269,21 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let max = (u32::MAX - 1) as f64;
         for count in [n_fluid, n_boundary] {
             if count > max {
-                return Err(SphError::TooManyParticles { count: count.min(usize::MAX as f64) as usize, max: max as usize });
+                return Err(SphError::TooManyParticles {
+                    count: count.min(usize::MAX as f64) as usize,
+                    max: max as usize,
+                });
             }
         }
         if n_fluid == 0.0 {
             return Err(SphError::EmptyFluid);
         }
         if let Some(limit) = p.memory_limit_bytes {
-            let needed = memory_estimate::<T, D>(n_fluid as usize, n_boundary as usize, to_f64(p.smoothing_ratio));
+            let needed = memory_estimate::<T, D>(
+                n_fluid as usize,
+                n_boundary as usize,
+                to_f64(p.smoothing_ratio),
+            );
             if needed > limit {
                 return Err(SphError::OutOfMemory {
                     needed_mib: needed >> 20,
@@ -242,7 +302,11 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         }
         for (k, (xi, vi)) in self.particles.iter().enumerate() {
             if !finite(xi) || !finite(vi) {
-                return Err(SphError::param("fluid particle", k, "position and velocity must be finite"));
+                return Err(SphError::param(
+                    "fluid particle",
+                    k,
+                    "position and velocity must be finite",
+                ));
             }
             x.push(*xi);
             v.push(*vi);
@@ -259,7 +323,10 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         let mut containers = Vec::new();
         for (k, c) in self.containers.iter().enumerate() {
             let container = sampling::BoxContainer { periodic, ..*c };
-            let (points, velocities): (Vec<_>, Vec<_>) = container.samples(model, &kernel, d, wall_spacing).into_iter().unzip();
+            let (points, velocities): (Vec<_>, Vec<_>) = container
+                .samples(model, &kernel, d, wall_spacing)
+                .into_iter()
+                .unzip();
             let set = boundary.add_set(format!("container {k}"), points, true);
             let range = boundary.sets[set].range.clone();
             boundary.velocities[range].copy_from_slice(&velocities);
@@ -267,25 +334,43 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             containers.push(container);
         }
         if periodic.is_periodic() && self.sets.iter().any(|s| !s.2) {
-            return Err(SphError::param("periodic", "moving boundary set", "rigid bodies and other moving boundaries are not supported in periodic domains"));
+            return Err(SphError::param(
+                "periodic",
+                "moving boundary set",
+                "rigid bodies and other moving boundaries are not supported in periodic domains",
+            ));
         }
         for (name, pts, is_static) in self.sets {
             if let Some(k) = pts.iter().position(|x| !finite(x)) {
-                return Err(SphError::param("boundary point", format!("{name}[{k}]"), "must be finite"));
+                return Err(SphError::param(
+                    "boundary point",
+                    format!("{name}[{k}]"),
+                    "must be finite",
+                ));
             }
             if pts.is_empty() {
                 return Err(SphError::param("boundary set", name, "has no points"));
             }
             boundary.add_set(name, pts, is_static);
         }
-        let mut sim = Simulation::from_parts(p, FluidParticles::new(x, v, T::zero()), boundary, walls, periodic)?;
+        let mut sim = Simulation::from_parts(
+            p,
+            FluidParticles::new(x, v, T::zero()),
+            boundary,
+            walls,
+            periodic,
+        )?;
         sim.containers = containers;
         Ok(sim)
     }
 
     /// The periodic axes, checked: each axis once, a period of whole spacings at least twice
     /// the search radius, fluid blocks inside it and containers spanning it.
-    fn checked_periodic(&self, p: &SolverParams<T, D>, kernel: &CubicSpline<T, D>) -> Result<Periodic<T, D>, SphError> {
+    fn checked_periodic(
+        &self,
+        p: &SolverParams<T, D>,
+        kernel: &CubicSpline<T, D>,
+    ) -> Result<Periodic<T, D>, SphError> {
         let mut periodic = Periodic::default();
         let reach = to_f64(kernel.support() + p.skin());
         let d = to_f64(p.spacing);
@@ -293,23 +378,54 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             let (lo64, hi64) = (to_f64(lo), to_f64(hi));
             let key = format!("axis {axis}: [{lo64}, {hi64})");
             if axis >= D || periodic.wraps(axis) {
-                return Err(SphError::param("periodic", key, format!("axis must be one of 0..{D}, each at most once")));
+                return Err(SphError::param(
+                    "periodic",
+                    key,
+                    format!("axis must be one of 0..{D}, each at most once"),
+                ));
             }
             let length = hi64 - lo64;
             if !(lo64.is_finite() && hi64.is_finite() && length >= 2.0 * reach) {
-                return Err(SphError::param("periodic", key, format!("the period must be finite and at least twice the search radius ({:.4} m)", 2.0 * reach)));
+                return Err(SphError::param(
+                    "periodic",
+                    key,
+                    format!(
+                        "the period must be finite and at least twice the search radius ({:.4} m)",
+                        2.0 * reach
+                    ),
+                ));
             }
             let cells = length / d;
             if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
-                return Err(SphError::param("periodic", key, format!("the period must hold a whole number of spacings (holds {cells:.4})")));
+                return Err(SphError::param(
+                    "periodic",
+                    key,
+                    format!("the period must hold a whole number of spacings (holds {cells:.4})"),
+                ));
             }
-            let outside = |a: T, b: T| to_f64(a) < lo64 - 1e-9 * length || to_f64(b) > hi64 + 1e-9 * length;
-            if let Some(k) = self.blocks.iter().position(|(a, b, _)| outside(a[axis], b[axis])) {
-                return Err(SphError::param("fluid", format!("block {k}"), format!("reaches outside the period of {key}")));
+            let outside =
+                |a: T, b: T| to_f64(a) < lo64 - 1e-9 * length || to_f64(b) > hi64 + 1e-9 * length;
+            if let Some(k) = self
+                .blocks
+                .iter()
+                .position(|(a, b, _)| outside(a[axis], b[axis]))
+            {
+                return Err(SphError::param(
+                    "fluid",
+                    format!("block {k}"),
+                    format!("reaches outside the period of {key}"),
+                ));
             }
-            let spans = |c: &sampling::BoxContainer<T, D>| (to_f64(c.min[axis]) - lo64).abs() < 1e-9 * length && (to_f64(c.max[axis]) - hi64).abs() < 1e-9 * length;
+            let spans = |c: &sampling::BoxContainer<T, D>| {
+                (to_f64(c.min[axis]) - lo64).abs() < 1e-9 * length
+                    && (to_f64(c.max[axis]) - hi64).abs() < 1e-9 * length
+            };
             if let Some(k) = self.containers.iter().position(|c| !spans(c)) {
-                return Err(SphError::param("container", format!("container {k}"), format!("must span the period of {key} exactly")));
+                return Err(SphError::param(
+                    "container",
+                    format!("container {k}"),
+                    format!("must span the period of {key} exactly"),
+                ));
             }
             periodic = periodic.with_axis(axis, lo, hi);
         }
@@ -320,10 +436,18 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
 /// Estimated peak memory (bytes) for `n_fluid` and `n_boundary` particles: per-particle
 /// fields and grid entries plus the stored pairs and candidate lists (neighbours per
 /// particle from the kernel support volume at spacing `d`, with a 30% margin).
-pub fn memory_estimate<T: Real, const D: usize>(n_fluid: usize, n_boundary: usize, smoothing_ratio: f64) -> u64 {
+pub fn memory_estimate<T: Real, const D: usize>(
+    n_fluid: usize,
+    n_boundary: usize,
+    smoothing_ratio: f64,
+) -> u64 {
     let t = T::BYTES as f64;
     let r = 2.0 * smoothing_ratio;
-    let neighbours = if D == 2 { std::f64::consts::PI * r * r } else { 4.0 / 3.0 * std::f64::consts::PI * r * r * r };
+    let neighbours = if D == 2 {
+        std::f64::consts::PI * r * r
+    } else {
+        4.0 / 3.0 * std::f64::consts::PI * r * r * r
+    };
     // Index, W and ∇W per pair, plus the candidate-list index (lists reach 1.5x as far out).
     let per_pair = 4.0 + t + D as f64 * t + 1.5 * 4.0;
     let per_fluid = (7.0 * D as f64 + 5.0) * t + 32.0 + 1.3 * (neighbours + 2.0) * per_pair;
@@ -383,16 +507,27 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let skin = params.skin();
         nb.index_boundary(&boundary.positions, &kernel, skin);
         let all: Vec<u32> = (0..boundary.len() as u32).collect();
-        boundary.compute_volumes(&all, params.boundary_model, nb.boundary_grid(), &periodic, &kernel, params.rest_density, params.spacing);
+        boundary.compute_volumes(
+            &all,
+            params.boundary_model,
+            nb.boundary_grid(),
+            &periodic,
+            &kernel,
+            params.rest_density,
+            params.spacing,
+        );
         let margin = kernel.support() + kernel.support();
-        let domain = walls.iter().copied().reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d))).map(|(lo, hi)| {
-            (lo.map(|v| v - margin), hi.map(|v| v + margin))
-        });
+        let domain = walls
+            .iter()
+            .copied()
+            .reduce(|(a, b), (c, d)| (a.inf(&c), b.sup(&d)))
+            .map(|(lo, hi)| (lo.map(|v| v - margin), hi.map(|v| v + margin)));
         let n = fluid.len();
         let boundary_sets = boundary.sets.len();
         let boundary_static: Vec<bool> = boundary.sets.iter().map(|s| s.is_static).collect();
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
-        let pcisph_target = params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
+        let pcisph_target =
+            params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
         let full_support = lattice_neighbours(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
@@ -411,7 +546,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             pcisph_target,
             full_support,
             // Moving sets start "moved" so the first refresh records their contacts.
-            moved_sets: (0..boundary_sets).filter(|&k| !boundary_static[k]).collect(),
+            moved_sets: (0..boundary_sets)
+                .filter(|&k| !boundary_static[k])
+                .collect(),
             time: 0.0,
             steps: 0,
             reordered_at: 0,
@@ -426,8 +563,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     pub fn refresh(&mut self) {
         let skin = self.params.skin();
         // Reorder only when the candidate lists are rebuilt anyway (indices change).
-        if self.steps >= self.reordered_at + self.params.reorder_interval as u64 && self.nb.rebuild_due(&self.fluid.positions, &self.boundary.positions, skin) {
-            self.nb.fluid_grid.rebuild(&self.fluid.positions, to_f64(self.kernel.support() + skin));
+        if self.steps >= self.reordered_at + self.params.reorder_interval as u64
+            && self
+                .nb
+                .rebuild_due(&self.fluid.positions, &self.boundary.positions, skin)
+        {
+            self.nb
+                .fluid_grid
+                .rebuild(&self.fluid.positions, to_f64(self.kernel.support() + skin));
             let order = std::mem::take(&mut self.nb.fluid_grid.order);
             self.fluid.reorder(&order);
             self.nb.fluid_grid.order = order;
@@ -436,16 +579,36 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         if !self.moved_sets.is_empty() {
             self.nb.boundary_moved();
         }
-        self.nb.update(&self.fluid.positions, &self.boundary.positions, &self.kernel, skin);
+        self.nb.update(
+            &self.fluid.positions,
+            &self.boundary.positions,
+            &self.kernel,
+            skin,
+        );
         let p = &self.params;
         let moved = std::mem::take(&mut self.moved_sets);
-        self.boundary.update_contact_volumes(&moved, p.boundary_model, self.nb.boundary_grid(), self.nb.periodic(), &self.kernel, p.rest_density, p.spacing);
+        self.boundary.update_contact_volumes(
+            &moved,
+            p.boundary_model,
+            self.nb.boundary_grid(),
+            self.nb.periodic(),
+            &self.kernel,
+            p.rest_density,
+            p.spacing,
+        );
         let mut active = Vec::new();
-        self.nb.for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
+        self.nb
+            .for_each_boundary_pair(|_, b, _, _| active.push(b as u32));
         active.sort_unstable();
         active.dedup();
         self.boundary.set_active(active);
-        densities(&self.nb, &self.kernel, self.fluid.mass, &self.boundary.masses, &mut self.fluid.densities);
+        densities(
+            &self.nb,
+            &self.kernel,
+            self.fluid.mass,
+            &self.boundary.masses,
+            &mut self.fluid.densities,
+        );
     }
 
     /// Advances one step. Stops with [`SphError::NonFinite`], [`SphError::DensityLimit`],
@@ -477,35 +640,71 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 let wall = !nbr.boundary.is_empty() && 2 * nbr.fluid.len() > full;
                 (e, e, wall as usize, if wall { signed } else { 0.0 })
             })
-            .reduce(|| (0.0, 0.0, 0, 0.0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3));
+            .reduce(
+                || (0.0, 0.0, 0, 0.0),
+                |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3),
+            );
         if max_err > to_f64(self.params.density_error_limit) {
             return Err(self.density_limit_error());
         }
-        let bounds = step_bounds(&self.params, &self.viscosity, &self.fluid.velocities, self.boundary_speed(), &self.fluid.accelerations);
+        let bounds = step_bounds(
+            &self.params,
+            &self.viscosity,
+            &self.fluid.velocities,
+            self.boundary_speed(),
+            &self.fluid.accelerations,
+        );
         let dt = bounds.dt;
         if !(to_f64(dt).is_finite() && dt > T::zero()) {
-            let (cfl, viscous, force) = (to_f64(bounds.cfl), to_f64(bounds.viscous), to_f64(bounds.force));
-            return Err(SphError::TimeStep { step: self.steps, dt: to_f64(dt), cfl, viscous, force });
+            let (cfl, viscous, force) = (
+                to_f64(bounds.cfl),
+                to_f64(bounds.viscous),
+                to_f64(bounds.force),
+            );
+            return Err(SphError::TimeStep {
+                step: self.steps,
+                dt: to_f64(dt),
+                cfl,
+                viscous,
+                force,
+            });
         }
 
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
         if self.params.solver == SolverKind::Wcsph {
-            wcsph::EquationOfState::new(&self.params).pressures(&self.fluid.densities, &mut self.fluid.pressures, &mut self.p_over_rho2);
+            wcsph::EquationOfState::new(&self.params).pressures(
+                &self.fluid.densities,
+                &mut self.fluid.pressures,
+                &mut self.p_over_rho2,
+            );
         }
         let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
         let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
-            if visc.is_off() { g } else { visc.acceleration(i, nbr, fluid, boundary) + g }
+            if visc.is_off() {
+                g
+            } else {
+                visc.acceleration(i, nbr, fluid, boundary) + g
+            }
         };
         let (iterations, solver_err) = match self.params.solver {
             SolverKind::Wcsph => {
                 let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
-                self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb));
+                self.nb.par_map(&mut self.non_pressure, |i, nbr| {
+                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb)
+                });
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
             }
-            SolverKind::Pcisph { eta, norm, min_iterations, max_iterations, warm_start } => {
-                self.nb.par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
+            SolverKind::Pcisph {
+                eta,
+                norm,
+                min_iterations,
+                max_iterations,
+                warm_start,
+            } => {
+                self.nb
+                    .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
                     nb: &self.nb,
                     velocities: &self.fluid.velocities,
@@ -526,19 +725,36 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     min_iterations,
                     max_iterations,
                 };
-                let s = self.pcisph.solve(&problem, &mut self.fluid.pressures, &mut self.p_over_rho2, &mut self.fluid.accelerations);
+                let s = self.pcisph.solve(
+                    &problem,
+                    &mut self.fluid.pressures,
+                    &mut self.p_over_rho2,
+                    &mut self.fluid.accelerations,
+                );
                 (s.iterations, to_f64(s.density_error))
             }
         };
-        boundary_reactions(&self.nb, &self.fluid, &self.p_over_rho2, &self.viscosity, &mut self.boundary);
+        boundary_reactions(
+            &self.nb,
+            &self.fluid,
+            &self.p_over_rho2,
+            &self.viscosity,
+            &mut self.boundary,
+        );
 
         let shifting = self.params.particle_shifting > T::zero();
         if shifting {
             // The scratch buffer is free once the accelerations are assembled.
-            let vmax = self.fluid.velocities.par_iter().map(|v| v.norm()).reduce(T::zero, T::max);
+            let vmax = self
+                .fluid
+                .velocities
+                .par_iter()
+                .map(|v| v.norm())
+                .reduce(T::zero, T::max);
             let scale = self.params.particle_shifting * self.params.h() * dt * vmax;
             let (f, b) = (&self.fluid, &self.boundary);
-            self.nb.par_map(&mut self.non_pressure, |_, n| shift(&n, f, b, rho0) * scale);
+            self.nb
+                .par_map(&mut self.non_pressure, |_, n| shift(&n, f, b, rho0) * scale);
         }
         // Symplectic Euler, eq. (33), then the shift, positions kept inside periodic domains;
         // the blow-up guards and the momenta read the new state in the same pass.
@@ -569,7 +785,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             return Err(self.escape_error());
         }
         let (escaped, penetrating) = (tally.escaped, tally.penetrating);
-        let (ke, p, l) = (tally.kinetic_energy, tally.linear_momentum.into(), tally.angular_momentum.into());
+        let (ke, p, l) = (
+            tally.kinetic_energy,
+            tally.linear_momentum.into(),
+            tally.angular_momentum.into(),
+        );
         self.stats = StepStats {
             step: self.steps,
             time: self.time,
@@ -582,7 +802,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             max_density_error: max_err,
             mean_density_error: sum_err / n as f64,
             near_wall_particles: n_wall,
-            near_wall_density_error: if n_wall > 0 { sum_wall / n_wall as f64 } else { 0.0 },
+            near_wall_density_error: if n_wall > 0 {
+                sum_wall / n_wall as f64
+            } else {
+                0.0
+            },
             kinetic_energy: ke,
             linear_momentum: p,
             angular_momentum: l,
@@ -597,24 +821,45 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// world `velocities` (in the set's particle order), e.g. from a rigid body's pose:
     /// `x_b = R x_b⁰ + t`, `v_b = v + ω × (x_b − x_cm)`. Takes effect at the next step; `V_b`
     /// is recomputed only where sets come within the support of each other.
-    pub fn move_boundary_set(&mut self, set: usize, positions: &[Vector<T, D>], velocities: &[Vector<T, D>]) -> Result<(), SphError> {
+    pub fn move_boundary_set(
+        &mut self,
+        set: usize,
+        positions: &[Vector<T, D>],
+        velocities: &[Vector<T, D>],
+    ) -> Result<(), SphError> {
         let Some(info) = self.boundary.sets.get(set) else {
-            return Err(SphError::param("boundary set", set, format!("no such set (the scene has {})", self.boundary.sets.len())));
+            return Err(SphError::param(
+                "boundary set",
+                set,
+                format!("no such set (the scene has {})", self.boundary.sets.len()),
+            ));
         };
         if info.is_static {
-            return Err(SphError::param("boundary set", info.name.clone(), "is static and cannot move"));
+            return Err(SphError::param(
+                "boundary set",
+                info.name.clone(),
+                "is static and cannot move",
+            ));
         }
         let n = info.range.len();
         if positions.len() != n || velocities.len() != n {
             return Err(SphError::param(
                 "boundary set",
                 info.name.clone(),
-                format!("needs {n} positions and velocities, got {} and {}", positions.len(), velocities.len()),
+                format!(
+                    "needs {n} positions and velocities, got {} and {}",
+                    positions.len(),
+                    velocities.len()
+                ),
             ));
         }
         let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
         if let Some(k) = positions.iter().chain(velocities).position(|v| !finite(v)) {
-            return Err(SphError::param("boundary set", format!("{}[{}]", info.name, k % n), "position and velocity must be finite"));
+            return Err(SphError::param(
+                "boundary set",
+                format!("{}[{}]", info.name, k % n),
+                "position and velocity must be finite",
+            ));
         }
         self.boundary.move_set(set, positions, velocities);
         if !self.moved_sets.contains(&set) {
@@ -631,7 +876,10 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.check_fluid_field("fluid positions", positions)?;
         self.fluid.positions.copy_from_slice(positions);
         let periodic = *self.nb.periodic();
-        self.fluid.positions.iter_mut().for_each(|x| periodic.wrap(x));
+        self.fluid
+            .positions
+            .iter_mut()
+            .for_each(|x| periodic.wrap(x));
         self.nb.invalidate();
         self.refresh();
         Ok(())
@@ -644,13 +892,28 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(())
     }
 
-    fn check_fluid_field(&self, name: &'static str, values: &[Vector<T, D>]) -> Result<(), SphError> {
+    fn check_fluid_field(
+        &self,
+        name: &'static str,
+        values: &[Vector<T, D>],
+    ) -> Result<(), SphError> {
         let n = self.fluid.len();
         if values.len() != n {
-            return Err(SphError::param(name, values.len(), format!("need one value per fluid particle ({n})")));
+            return Err(SphError::param(
+                name,
+                values.len(),
+                format!("need one value per fluid particle ({n})"),
+            ));
         }
-        match values.iter().position(|v| v.iter().any(|c| !to_f64(*c).is_finite())) {
-            Some(i) => Err(SphError::param(name, format!("{:?} at row {i}", values[i].as_slice()), "must be finite")),
+        match values
+            .iter()
+            .position(|v| v.iter().any(|c| !to_f64(*c).is_finite()))
+        {
+            Some(i) => Err(SphError::param(
+                name,
+                format!("{:?} at row {i}", values[i].as_slice()),
+                "must be finite",
+            )),
             None => Ok(()),
         }
     }
@@ -658,7 +921,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     /// Keeps only the fluid particles for which `keep(position)` holds (e.g. to carve the
     /// volume of a body out of a fluid block) and refreshes neighbours and densities.
     pub fn retain_fluid(&mut self, keep: impl Fn(&Vector<T, D>) -> bool) -> Result<(), SphError> {
-        let kept: Vec<u32> = (0..self.fluid.len() as u32).filter(|&i| keep(&self.fluid.positions[i as usize])).collect();
+        let kept: Vec<u32> = (0..self.fluid.len() as u32)
+            .filter(|&i| keep(&self.fluid.positions[i as usize]))
+            .collect();
         if kept.is_empty() {
             return Err(SphError::EmptyFluid);
         }
@@ -699,10 +964,15 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.pcisph = PcisphState::default();
         self.boundary.positions.clone_from(&s.boundary_positions);
         self.boundary.velocities.clone_from(&s.boundary_velocities);
-        let moving: Vec<usize> = (0..self.boundary.sets.len()).filter(|&k| !self.boundary.sets[k].is_static).collect();
+        let moving: Vec<usize> = (0..self.boundary.sets.len())
+            .filter(|&k| !self.boundary.sets[k].is_static)
+            .collect();
         for &k in &moving {
             let r = self.boundary.sets[k].range.clone();
-            let (x, v) = (self.boundary.positions[r.clone()].to_vec(), self.boundary.velocities[r].to_vec());
+            let (x, v) = (
+                self.boundary.positions[r.clone()].to_vec(),
+                self.boundary.velocities[r].to_vec(),
+            );
             self.boundary.move_set(k, &x, &v);
         }
         if !moving.is_empty() {
@@ -727,7 +997,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             Some(i) => (i, "position"),
             None => (at(&f.velocities).unwrap_or(0), "velocity"),
         };
-        SphError::NonFinite { step: self.steps, particle: f.ids[i], quantity }
+        SphError::NonFinite {
+            step: self.steps,
+            particle: f.ids[i],
+            quantity,
+        }
     }
 
     /// The blow-up guard's error, once the step's density statistics (computed anyway)
@@ -737,26 +1011,54 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let rho0 = self.params.rest_density;
         let error = |r: &T| to_f64(*r / rho0 - T::one());
         let limit = to_f64(self.params.density_error_limit);
-        let i = self.fluid.densities.iter().position(|r| error(r) > limit).unwrap_or(0);
-        SphError::DensityLimit { step: self.steps, particle: self.fluid.ids[i], density_error: error(&self.fluid.densities[i]), limit }
+        let i = self
+            .fluid
+            .densities
+            .iter()
+            .position(|r| error(r) > limit)
+            .unwrap_or(0);
+        SphError::DensityLimit {
+            step: self.steps,
+            particle: self.fluid.ids[i],
+            density_error: error(&self.fluid.densities[i]),
+            limit,
+        }
     }
 
     /// The largest boundary particle speed: moving sets' samples (only those sets are
     /// visited) and sliding lids.
     fn boundary_speed(&self) -> T {
         let b = &self.boundary;
-        let lids = self.containers.iter().map(|c| c.lid_velocity.norm()).fold(T::zero(), T::max);
+        let lids = self
+            .containers
+            .iter()
+            .map(|c| c.lid_velocity.norm())
+            .fold(T::zero(), T::max);
         b.sets.iter().filter(|s| !s.is_static).fold(lids, |m, s| {
-            m.max(b.velocities[s.range.clone()].par_iter().map(|v| v.norm()).reduce(T::zero, T::max))
+            m.max(
+                b.velocities[s.range.clone()]
+                    .par_iter()
+                    .map(|v| v.norm())
+                    .reduce(T::zero, T::max),
+            )
         })
     }
 
     /// The blow-up guard's error for the first fluid particle outside the domain.
     fn escape_error(&self) -> SphError {
         let domain = self.domain.expect("escapes imply a domain");
-        let i = self.fluid.positions.iter().position(|x| !in_box(x, &domain)).unwrap_or(0);
+        let i = self
+            .fluid
+            .positions
+            .iter()
+            .position(|x| !in_box(x, &domain))
+            .unwrap_or(0);
         let position = self.fluid.positions[i].iter().map(|c| to_f64(*c)).collect();
-        SphError::Escaped { step: self.steps, particle: self.fluid.ids[i], position }
+        SphError::Escaped {
+            step: self.steps,
+            particle: self.fluid.ids[i],
+            position,
+        }
     }
 
     /// Statistics of the last step.
@@ -822,26 +1124,47 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     pub fn fluid_fluid_forces(&self) -> Vec<Vector<T, D>> {
         let f = &self.fluid;
         let eos = wcsph::EquationOfState::new(&self.params);
-        let q: Vec<T> = f.densities.iter().map(|&r| eos.p_over_rho2(eos.pressure(r), r)).collect();
+        let q: Vec<T> = f
+            .densities
+            .iter()
+            .map(|&r| eos.p_over_rho2(eos.pressure(r), r))
+            .collect();
         let visc = &self.viscosity;
         let mut out = vec![Vector::<T, D>::zeros(); f.len()];
         self.nb.par_map(&mut out, |i, n| {
-            let fluid_only = crate::neighbors::Neighbors { boundary: crate::neighbors::PairSlice { index: &[], w: &[], grad: &[] }, ..n };
+            let fluid_only = crate::neighbors::Neighbors {
+                boundary: crate::neighbors::PairSlice {
+                    index: &[],
+                    w: &[],
+                    grad: &[],
+                },
+                ..n
+            };
             let no_boundary = BoundaryParticles::default();
-            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[]) + visc.acceleration(i, &fluid_only, f, &no_boundary)) * f.mass
+            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[])
+                + visc.acceleration(i, &fluid_only, f, &no_boundary))
+                * f.mass
         });
         out
     }
 }
 
 /// True if `x` lies in the box `[lo, hi]` (faces included).
-fn in_box<T: Real, const D: usize>(x: &Vector<T, D>, (lo, hi): &(Vector<T, D>, Vector<T, D>)) -> bool {
+fn in_box<T: Real, const D: usize>(
+    x: &Vector<T, D>,
+    (lo, hi): &(Vector<T, D>, Vector<T, D>),
+) -> bool {
     (0..D).all(|a| x[a] >= lo[a] && x[a] <= hi[a])
 }
 
 /// The direction of particle shifting, `−Σ_j (m/ρ_j) ∇W_ij − Σ_b V_b ∇W_ib`: down the gradient
 /// of the particle concentration (see [`SolverParams::particle_shifting`]).
-fn shift<T: Real, const D: usize>(n: &crate::neighbors::Neighbors<'_, T, D>, f: &FluidParticles<T, D>, b: &BoundaryParticles<T, D>, rho0: T) -> Vector<T, D> {
+fn shift<T: Real, const D: usize>(
+    n: &crate::neighbors::Neighbors<'_, T, D>,
+    f: &FluidParticles<T, D>,
+    b: &BoundaryParticles<T, D>,
+    rho0: T,
+) -> Vector<T, D> {
     let mut s = Vector::<T, D>::zeros();
     for (j, _, g) in n.fluid.iter() {
         s -= g * (f.mass / f.densities[j]);
@@ -882,7 +1205,13 @@ impl EndOfStep {
     /// One particle at `x` with velocity `v` and mass `m`; `domain` and `walls` as in
     /// [`Simulation`] (no domain: nothing can escape).
     #[inline]
-    fn of<T: Real, const D: usize>(x: &Vector<T, D>, v: &Vector<T, D>, m: f64, domain: Option<&(Vector<T, D>, Vector<T, D>)>, walls: &[(Vector<T, D>, Vector<T, D>)]) -> Self {
+    fn of<T: Real, const D: usize>(
+        x: &Vector<T, D>,
+        v: &Vector<T, D>,
+        m: f64,
+        domain: Option<&(Vector<T, D>, Vector<T, D>)>,
+        walls: &[(Vector<T, D>, Vector<T, D>)],
+    ) -> Self {
         let (x3, v3) = (lift(x), lift(v));
         let non_finite = !(x3.iter().chain(v3.iter()).all(|c| c.is_finite()));
         let escaped = !walls.is_empty() && domain.is_some_and(|d| !in_box(x, d));

@@ -62,8 +62,20 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         if n == 0 {
             return Err(SphError::EmptyFluid);
         }
-        if [s.velocities.len(), s.accelerations.len(), s.pressures.len(), s.ids.len()].iter().any(|&k| k != n) {
-            return Err(SphError::param("checkpoint", n, "fluid arrays of different lengths"));
+        if [
+            s.velocities.len(),
+            s.accelerations.len(),
+            s.pressures.len(),
+            s.ids.len(),
+        ]
+        .iter()
+        .any(|&k| k != n)
+        {
+            return Err(SphError::param(
+                "checkpoint",
+                n,
+                "fluid arrays of different lengths",
+            ));
         }
         let nb = self.boundary().len();
         if s.boundary_positions.len() != nb || s.boundary_velocities.len() != nb {
@@ -74,8 +86,19 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             ));
         }
         let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
-        if !(s.positions.iter().chain(&s.velocities).chain(&s.accelerations).all(finite) && s.time.is_finite()) {
-            return Err(SphError::param("checkpoint", "state", "holds non-finite values"));
+        if !(s
+            .positions
+            .iter()
+            .chain(&s.velocities)
+            .chain(&s.accelerations)
+            .all(finite)
+            && s.time.is_finite())
+        {
+            return Err(SphError::param(
+                "checkpoint",
+                "state",
+                "holds non-finite values",
+            ));
         }
         self.restore_parts(s);
         Ok(())

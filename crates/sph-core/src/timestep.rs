@@ -36,18 +36,43 @@ pub fn step_bounds<T: Real, const D: usize>(
     use rayon::prelude::*;
     let h = params.h();
     let inf = T::max_value().unwrap_or_else(|| crate::real(1e30));
-    let vmax = velocities.par_iter().map(|v| v.norm()).reduce(T::zero, T::max).max(boundary_speed);
+    let vmax = velocities
+        .par_iter()
+        .map(|v| v.norm())
+        .reduce(T::zero, T::max)
+        .max(boundary_speed);
     let nu = visc.max_kinematic();
-    let viscous = if nu > T::zero() { params.viscous_cfl * h * h / nu } else { inf };
+    let viscous = if nu > T::zero() {
+        params.viscous_cfl * h * h / nu
+    } else {
+        inf
+    };
     let (cfl, force) = match params.solver {
         SolverKind::Wcsph => (params.cfl * h / (params.sound_speed + vmax), inf),
         SolverKind::Pcisph { .. } => {
-            let amax = accelerations.par_iter().map(|a| a.norm()).reduce(T::zero, T::max).max(params.gravity.norm());
-            let cfl = if vmax > T::zero() { params.cfl * h / vmax } else { inf };
-            let force = if amax > T::zero() { params.force_cfl * (h / amax).sqrt() } else { inf };
+            let amax = accelerations
+                .par_iter()
+                .map(|a| a.norm())
+                .reduce(T::zero, T::max)
+                .max(params.gravity.norm());
+            let cfl = if vmax > T::zero() {
+                params.cfl * h / vmax
+            } else {
+                inf
+            };
+            let force = if amax > T::zero() {
+                params.force_cfl * (h / amax).sqrt()
+            } else {
+                inf
+            };
             (cfl, force)
         }
     };
     let dt = cfl.min(viscous).min(force).min(params.max_dt);
-    StepBounds { cfl, viscous, force, dt }
+    StepBounds {
+        cfl,
+        viscous,
+        force,
+        dt,
+    }
 }

@@ -27,7 +27,12 @@ impl<T: Real> EquationOfState<T> {
     /// The equation of state of `params` (rest density, sound speed, background pressure).
     pub fn new<const D: usize>(params: &SolverParams<T, D>) -> Self {
         let c = params.sound_speed;
-        EquationOfState { rest_density: params.rest_density, c2: c * c, background: params.background_pressure, floor: params.pressure_floor() }
+        EquationOfState {
+            rest_density: params.rest_density,
+            c2: c * c,
+            background: params.background_pressure,
+            floor: params.pressure_floor(),
+        }
     }
 
     /// `p(ρ)`, relative to the background pressure.
@@ -44,9 +49,12 @@ impl<T: Real> EquationOfState<T> {
 
     /// Pressures and `P_i` from densities.
     pub fn pressures(&self, densities: &[T], p: &mut [T], p_over_rho2: &mut [T]) {
-        p.par_iter_mut().zip(p_over_rho2.par_iter_mut()).zip(densities.par_iter()).for_each(|((p, q), &rho)| {
-            *p = self.pressure(rho);
-            *q = self.p_over_rho2(*p, rho);
-        });
+        p.par_iter_mut()
+            .zip(p_over_rho2.par_iter_mut())
+            .zip(densities.par_iter())
+            .for_each(|((p, q), &rho)| {
+                *p = self.pressure(rho);
+                *q = self.p_over_rho2(*p, rho);
+            });
     }
 }

@@ -6,7 +6,7 @@ use crate::world::{lift, BodyKind, BodyState, RigidWorld};
 use crate::CouplingError;
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use sph_core::{to_f64, real, Real, Simulation, SimulationBuilder, StepStats, Vector};
+use sph_core::{real, to_f64, Real, Simulation, SimulationBuilder, StepStats, Vector};
 
 /// Prescribed motion of a kinematic body: a constant angular velocity, and either a
 /// constant linear velocity or a path of keyframes `(t, position of the body origin)`
@@ -23,7 +23,11 @@ pub struct Motion<const D: usize> {
 
 impl<const D: usize> Default for Motion<D> {
     fn default() -> Self {
-        Motion { linear_velocity: Point::<D>::zeros(), angular_velocity: Vector3::zeros(), path: Vec::new() }
+        Motion {
+            linear_velocity: Point::<D>::zeros(),
+            angular_velocity: Vector3::zeros(),
+            path: Vec::new(),
+        }
     }
 }
 
@@ -114,25 +118,48 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     /// Samples every body into boundary particles (model and spacing from `builder`'s
     /// parameters, in the body frame, placed by the body's pose), adds fixed colliders for
     /// the containers so bodies rest on tank walls, and builds the fluid simulation.
-    pub fn new(mut builder: SimulationBuilder<T, D>, mut world: W, specs: Vec<BodySpec<W::Body, D>>) -> Result<Self, CouplingError> {
+    pub fn new(
+        mut builder: SimulationBuilder<T, D>,
+        mut world: W,
+        specs: Vec<BodySpec<W::Body, D>>,
+    ) -> Result<Self, CouplingError> {
         let p = builder.params_mut().clone();
         let d = to_f64(p.spacing);
         let kernel = sph_core::CubicSpline::<T, D>::new(p.h());
         let layers = p.boundary_model.layers(&kernel, p.spacing);
-        let gap = to_f64(sph_core::sampling::rest_gap(p.boundary_model, &kernel, p.spacing, p.spacing));
+        let gap = to_f64(sph_core::sampling::rest_gap(
+            p.boundary_model,
+            &kernel,
+            p.spacing,
+            p.spacing,
+        ));
         let mut bodies = Vec::new();
         let first_set = builder.container_count() + builder.boundary_set_count();
         for (set, spec) in (first_set..).zip(specs) {
             let kind = world.kind(spec.handle);
-            let body_err = |reason: String| CouplingError::Body { body: spec.name.clone(), reason };
+            let body_err = |reason: String| CouplingError::Body {
+                body: spec.name.clone(),
+                reason,
+            };
             match (kind, &spec.motion) {
-                (BodyKind::Kinematic, None) => return Err(body_err("is kinematic but has no prescribed motion".into())),
-                (BodyKind::Fixed | BodyKind::Dynamic, Some(_)) => return Err(body_err("only kinematic bodies take a prescribed motion".into())),
+                (BodyKind::Kinematic, None) => {
+                    return Err(body_err("is kinematic but has no prescribed motion".into()))
+                }
+                (BodyKind::Fixed | BodyKind::Dynamic, Some(_)) => {
+                    return Err(body_err(
+                        "only kinematic bodies take a prescribed motion".into(),
+                    ))
+                }
                 _ => {}
             }
-            let local = world.samples(spec.handle, d, layers, gap - 0.5 * d).map_err(body_err)?;
+            let local = world
+                .samples(spec.handle, d, layers, gap - 0.5 * d)
+                .map_err(body_err)?;
             let state = world.state(spec.handle);
-            let points: Vec<Vector<T, D>> = local.iter().map(|q| state.to_world(q).map(real::<T>)).collect();
+            let points: Vec<Vector<T, D>> = local
+                .iter()
+                .map(|q| state.to_world(q).map(real::<T>))
+                .collect();
             builder = if kind == BodyKind::Fixed {
                 builder.static_boundary(spec.name.clone(), points)
             } else {
@@ -171,7 +198,15 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 let range = sim.boundary().sets[b.set].range.clone();
                 let outside = |x: &&Vector<T, D>| (0..D).any(|a| x[a] < lo[a] || x[a] > hi[a]);
                 if let Some(x) = sim.boundary().positions[range].iter().find(outside) {
-                    let fmt = |v: &Vector<T, D>| format!("[{}]", v.iter().map(|c| format!("{:.4}", to_f64(*c))).collect::<Vec<_>>().join(", "));
+                    let fmt = |v: &Vector<T, D>| {
+                        format!(
+                            "[{}]",
+                            v.iter()
+                                .map(|c| format!("{:.4}", to_f64(*c)))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    };
                     return Err(CouplingError::Body {
                         body: b.name.clone(),
                         reason: format!(
@@ -190,7 +225,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 // Keep the fluid outside the body and a rest gap from its boundary particles
                 // (d/2 off the surface of solids, whose particles sit inset; a rest gap off
                 // plates).
-                let samples = sim.boundary().positions[sim.boundary().sets[b.set].range.clone()].to_vec();
+                let samples =
+                    sim.boundary().positions[sim.boundary().sets[b.set].range.clone()].to_vec();
                 let mut grid = sph_core::grid::CellGrid::<D>::default();
                 grid.rebuild(&samples, gap);
                 let reach = Vector::<T, D>::repeat(real(gap));
@@ -213,7 +249,15 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             }
         }
         let steps_rigid = bodies.iter().any(|b| b.kind != BodyKind::Fixed);
-        Ok(Coupled { sim, world, bodies, owner, steps_rigid, rigid_steps: 0, stats: CoupledStats::default() })
+        Ok(Coupled {
+            sim,
+            world,
+            bodies,
+            owner,
+            steps_rigid,
+            rigid_steps: 0,
+            stats: CoupledStats::default(),
+        })
     }
 }
 
@@ -225,7 +269,13 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
 /// (Resting bodies on the fluid region's faces instead, `gap − d/2` off the wall layer,
 /// leaves room for a fluid particle pinched between the two layers: PCISPH then threw one
 /// at 9e4 m/s under a 10x heavy box.)
-fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(world: &mut W, lo: Point<D>, hi: Point<D>, d: f64, open_top: bool) {
+fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(
+    world: &mut W,
+    lo: Point<D>,
+    hi: Point<D>,
+    d: f64,
+    open_top: bool,
+) {
     let t = 10.0 * d;
     for a in 0..D {
         for side in [0, 1] {
@@ -260,7 +310,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         let t = self.sim.time();
         for b in &self.bodies {
             if let (BodyKind::Kinematic, Some(m)) = (b.kind, &b.motion) {
-                self.world.set_velocity(b.handle, m.linear_velocity_at(t), m.angular_velocity);
+                self.world
+                    .set_velocity(b.handle, m.linear_velocity_at(t), m.angular_velocity);
             }
         }
         if self.steps_rigid {
@@ -271,11 +322,14 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         for b in self.bodies.iter_mut() {
             let state = self.world.state(b.handle);
             let boundary = self.sim.boundary();
-            let (f, tau) = boundary.active_in(b.set).iter().fold((Point::<D>::zeros(), Vector3::zeros()), |(f, tau), &k| {
-                let fb = boundary.forces[k as usize].map(to_f64);
-                let r = boundary.positions[k as usize].map(to_f64) - state.center_of_mass;
-                (f + fb, tau + lift(&r).cross(&lift(&fb)))
-            });
+            let (f, tau) = boundary.active_in(b.set).iter().fold(
+                (Point::<D>::zeros(), Vector3::zeros()),
+                |(f, tau), &k| {
+                    let fb = boundary.forces[k as usize].map(to_f64);
+                    let r = boundary.positions[k as usize].map(to_f64) - state.center_of_mass;
+                    (f + fb, tau + lift(&r).cross(&lift(&fb)))
+                },
+            );
             b.force = f;
             b.torque = tau;
             if b.kind == BodyKind::Dynamic {
@@ -287,7 +341,10 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             self.world.step(dt, g);
             self.rigid_steps += 1;
         }
-        self.stats = CoupledStats { fluid: fluid_stats, rigid_stepped: self.steps_rigid };
+        self.stats = CoupledStats {
+            fluid: fluid_stats,
+            rigid_stepped: self.steps_rigid,
+        };
         self.count_penetrating();
         self.add_body_momenta();
         Ok(&self.stats)
@@ -299,20 +356,42 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     /// volume of a sample near one) stay parked: no placement, no volume update.
     fn place_bodies(&mut self) -> Result<(), CouplingError> {
         let reach = to_f64(self.sim.kernel().support() * real::<T>(2.0) + self.sim.params().skin());
-        let fluid_box = self.sim.fluid().positions.par_iter().fold(
-            || (Point::<D>::repeat(f64::INFINITY), Point::<D>::repeat(f64::NEG_INFINITY)),
-            |(lo, hi), x| {
-                let x = x.map(to_f64);
-                (lo.inf(&x), hi.sup(&x))
-            },
-        ).reduce(|| (Point::<D>::repeat(f64::INFINITY), Point::<D>::repeat(f64::NEG_INFINITY)), |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
-        let near_fluid = |(lo, hi): (Point<D>, Point<D>)| (0..D).all(|a| lo[a] <= fluid_box.1[a] + reach && hi[a] >= fluid_box.0[a] - reach);
+        let fluid_box = self
+            .sim
+            .fluid()
+            .positions
+            .par_iter()
+            .fold(
+                || {
+                    (
+                        Point::<D>::repeat(f64::INFINITY),
+                        Point::<D>::repeat(f64::NEG_INFINITY),
+                    )
+                },
+                |(lo, hi), x| {
+                    let x = x.map(to_f64);
+                    (lo.inf(&x), hi.sup(&x))
+                },
+            )
+            .reduce(
+                || {
+                    (
+                        Point::<D>::repeat(f64::INFINITY),
+                        Point::<D>::repeat(f64::NEG_INFINITY),
+                    )
+                },
+                |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)),
+            );
+        let near_fluid = |(lo, hi): (Point<D>, Point<D>)| {
+            (0..D).all(|a| lo[a] <= fluid_box.1[a] + reach && hi[a] >= fluid_box.0[a] - reach)
+        };
         for b in self.bodies.iter_mut() {
             if b.kind == BodyKind::Fixed || !self.world.is_moving(b.handle) {
                 continue;
             }
             let placed = self.sim.boundary().bounds(b.set);
-            b.parked = !near_fluid(self.world.aabb(b.handle)) && !near_fluid((placed.0.map(to_f64), placed.1.map(to_f64)));
+            b.parked = !near_fluid(self.world.aabb(b.handle))
+                && !near_fluid((placed.0.map(to_f64), placed.1.map(to_f64)));
             if b.parked {
                 continue;
             }
@@ -403,14 +482,29 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     pub fn set_motion(&mut self, body: usize, motion: Motion<D>) -> Result<(), CouplingError> {
         let n = self.bodies.len();
         let Some(b) = self.bodies.get_mut(body) else {
-            return Err(CouplingError::Body { body: body.to_string(), reason: format!("no such body (there are {n})") });
+            return Err(CouplingError::Body {
+                body: body.to_string(),
+                reason: format!("no such body (there are {n})"),
+            });
         };
-        let refuse = |reason: &str| Err(CouplingError::Body { body: b.name.clone(), reason: reason.into() });
+        let refuse = |reason: &str| {
+            Err(CouplingError::Body {
+                body: b.name.clone(),
+                reason: reason.into(),
+            })
+        };
         if b.kind != BodyKind::Kinematic {
             return refuse("only a kinematic body takes a prescribed motion");
         }
-        let finite = motion.linear_velocity.iter().chain(motion.angular_velocity.iter()).all(|c| c.is_finite())
-            && motion.path.iter().all(|(t, x)| t.is_finite() && x.iter().all(|c| c.is_finite()));
+        let finite = motion
+            .linear_velocity
+            .iter()
+            .chain(motion.angular_velocity.iter())
+            .all(|c| c.is_finite())
+            && motion
+                .path
+                .iter()
+                .all(|(t, x)| t.is_finite() && x.iter().all(|c| c.is_finite()));
         if !finite {
             return refuse("prescribed motion must be finite");
         }
@@ -434,6 +528,12 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
 
 impl<T: Real, W: RigidWorld<D>, const D: usize> std::fmt::Debug for Coupled<T, W, D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Coupled {{ bodies: {}, fluid: {}, steps: {} }}", self.bodies.len(), self.sim.fluid().len(), self.sim.steps())
+        write!(
+            f,
+            "Coupled {{ bodies: {}, fluid: {}, steps: {} }}",
+            self.bodies.len(),
+            self.sim.fluid().len(),
+            self.sim.steps()
+        )
     }
 }

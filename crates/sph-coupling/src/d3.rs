@@ -22,6 +22,8 @@ fn spin(rb: &RigidBody) -> Vector3<f64> {
 
 /// The rotation of a 3x3 rotation matrix.
 fn rotation_from(m: &nalgebra::Matrix3<f64>) -> Rotation {
-    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*m));
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(*m),
+    );
     Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize()
 }

@@ -43,8 +43,14 @@ pub fn spacing_report<const D: usize>(points: &[Point<D>]) -> SpacingReport {
             .map(|(_, q)| (points[i] - q).norm())
             .fold(f64::INFINITY, f64::min)
     };
-    let (min, max) = (0..points.len()).map(nearest).fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
-    SpacingReport { count: points.len(), min, max }
+    let (min, max) = (0..points.len())
+        .map(nearest)
+        .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
+    SpacingReport {
+        count: points.len(),
+        min,
+        max,
+    }
 }
 
 /// Resamples the polyline `chain` (closed if `closed`) at a spacing as close to `d` as an
@@ -72,7 +78,11 @@ pub fn resample_chain(chain: &[Point<2>], closed: bool, d: f64) -> Vec<Point<2>>
     // Pieces run between consecutive corners (around the loop for closed chains).
     let pieces: Vec<Vec<Point<2>>> = if corners.is_empty() {
         // A smooth closed loop: one piece all the way round, its end point dropped below.
-        vec![chain.iter().copied().chain(std::iter::once(chain[0])).collect()]
+        vec![chain
+            .iter()
+            .copied()
+            .chain(std::iter::once(chain[0]))
+            .collect()]
     } else {
         let m = corners.len();
         let count = if closed { m } else { m - 1 };
@@ -97,7 +107,11 @@ pub fn resample_chain(chain: &[Point<2>], closed: bool, d: f64) -> Vec<Point<2>>
                 acc += lengths[seg];
                 seg += 1;
             }
-            let t = if lengths[seg] > 0.0 { ((s - acc) / lengths[seg]).clamp(0.0, 1.0) } else { 0.0 };
+            let t = if lengths[seg] > 0.0 {
+                ((s - acc) / lengths[seg]).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             out.push(piece[seg] + (piece[seg + 1] - piece[seg]) * t);
         }
         if !closed && p + 1 == pieces.len() {
@@ -142,7 +156,9 @@ pub fn sample_mesh(vertices: &[Point<3>], triangles: &[[u32; 3]], d: f64) -> Vec
     let r = 0.85 * d;
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
     let mut rnd = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     // Vertices first (corners and edges are kept), then 20 candidates per d² of area.
@@ -196,7 +212,10 @@ mod tests {
         let pts = resample_chain(&sq, true, 0.1);
         assert_eq!(pts.len(), 40);
         let r = spacing_report(&pts);
-        assert!((r.min - 0.1).abs() < 1e-12 && (r.max - 0.1).abs() < 1e-12, "{r:?}");
+        assert!(
+            (r.min - 0.1).abs() < 1e-12 && (r.max - 0.1).abs() < 1e-12,
+            "{r:?}"
+        );
     }
 
     #[test]

@@ -17,7 +17,12 @@ const ARC_PIECES: usize = 64;
 /// lattice layers below it (the multi-layer model). Segments and polylines are thin
 /// plates: they have no interior, are sampled on their line and stay one layer under every
 /// model.
-pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<2>>, String> {
+pub fn sample(
+    shape: &dyn Shape,
+    d: f64,
+    layers: usize,
+    inset: f64,
+) -> Result<Vec<Point<2>>, String> {
     let (chains, solid): (Vec<(Vec<Point<2>>, bool)>, bool) = match shape.as_typed_shape() {
         TypedShape::Ball(b) => {
             let r = b.radius as f64;
@@ -61,10 +66,21 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Ve
         _ => return Err(format!("cannot sample a {:?} in 2D (use ball, cuboid, capsule, convex polygon, segment, polyline or compound)", shape.shape_type())),
     };
     // Solids: each closed outline is moved inwards by the inset, limited by its inradius.
-    let inset = if solid { chains.iter().map(|(c, _)| solid_inset(inset, inradius(c))).fold(inset, f64::min) } else { 0.0 };
+    let inset = if solid {
+        chains
+            .iter()
+            .map(|(c, _)| solid_inset(inset, inradius(c)))
+            .fold(inset, f64::min)
+    } else {
+        0.0
+    };
     let mut surface = Vec::new();
     for (chain, closed) in &chains {
-        let chain = if solid { offset_inwards(chain, inset) } else { chain.clone() };
+        let chain = if solid {
+            offset_inwards(chain, inset)
+        } else {
+            chain.clone()
+        };
         surface.extend(resample_chain(&chain, *closed, d));
     }
     dedup_close(&mut surface, 1e-9 * d.max(1e-300));
@@ -86,14 +102,26 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Ve
 
 /// Adds the interior layers of a solid shape to its surface samples (taken `inset` below
 /// its surface): lattice points from `d/2` below the surface layer.
-fn with_interior(shape: &dyn Shape, mut surface: Vec<Point<2>>, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<2>>, String> {
+fn with_interior(
+    shape: &dyn Shape,
+    mut surface: Vec<Point<2>>,
+    d: f64,
+    layers: usize,
+    inset: f64,
+) -> Result<Vec<Point<2>>, String> {
     let aabb = shape.compute_local_aabb();
     let depth = |q: &Point<2>| {
         let v = Vector::new(q.x as f32, q.y as f32);
         let proj = shape.project_local_point(v, false);
         proj.is_inside.then(|| (p(proj.point) - q).norm() - inset)
     };
-    surface.extend(interior_layers((p(aabb.mins), p(aabb.maxs)), Point::<2>::zeros(), d, layers, depth));
+    surface.extend(interior_layers(
+        (p(aabb.mins), p(aabb.maxs)),
+        Point::<2>::zeros(),
+        d,
+        layers,
+        depth,
+    ));
     Ok(surface)
 }
 
@@ -106,7 +134,8 @@ fn inradius(chain: &[Point<2>]) -> f64 {
         .filter_map(|k| {
             let (a, b) = (chain[k], chain[(k + 1) % n]);
             let e = b - a;
-            (e.norm() > 0.0).then(|| (e.x * (centroid.y - a.y) - e.y * (centroid.x - a.x)).abs() / e.norm())
+            (e.norm() > 0.0)
+                .then(|| (e.x * (centroid.y - a.y) - e.y * (centroid.x - a.x)).abs() / e.norm())
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -120,7 +149,9 @@ fn offset_inwards(chain: &[Point<2>], inset: f64) -> Vec<Point<2>> {
         return chain.to_vec();
     }
     // Twice the signed area: positive for anticlockwise outlines, whose inside is on the left.
-    let area2: f64 = (0..n).map(|k| chain[k].x * chain[(k + 1) % n].y - chain[(k + 1) % n].x * chain[k].y).sum();
+    let area2: f64 = (0..n)
+        .map(|k| chain[k].x * chain[(k + 1) % n].y - chain[(k + 1) % n].x * chain[k].y)
+        .sum();
     let side = area2.signum();
     let normal = |a: Point<2>, b: Point<2>| {
         let e = (b - a).normalize();
@@ -160,7 +191,9 @@ fn chains_of(vertices: &[Vector], indices: &[[u32; 2]]) -> Vec<(Vec<Point<2>>, b
 fn dedup_close(points: &mut Vec<Point<2>>, eps: f64) {
     let mut kept: Vec<Point<2>> = Vec::with_capacity(points.len());
     for q in points.drain(..) {
-        if !kept.iter().rev().take(4).any(|k| (k - q).norm() <= eps) && kept.first().is_none_or(|k| (k - q).norm() > eps) {
+        if !kept.iter().rev().take(4).any(|k| (k - q).norm() <= eps)
+            && kept.first().is_none_or(|k| (k - q).norm() > eps)
+        {
             kept.push(q);
         }
     }

@@ -15,25 +15,46 @@ fn v(q: &Point<3>) -> Vector {
 
 /// Two unit vectors completing `u` to an orthonormal frame.
 fn frame(u: Point<3>) -> (Point<3>, Point<3>) {
-    let helper = if u.x.abs() < 0.9 { Point::<3>::x() } else { Point::<3>::y() };
+    let helper = if u.x.abs() < 0.9 {
+        Point::<3>::x()
+    } else {
+        Point::<3>::y()
+    };
     let e1 = u.cross(&helper).normalize();
     (e1, u.cross(&e1))
 }
 
 /// A ring of radius `rho` around `centre` in the plane spanned by `e1`, `e2`, at spacing
 /// about `d` (a single point when the ring is smaller than `d/2π`).
-fn ring(out: &mut Vec<Point<3>>, centre: Point<3>, rho: f64, (e1, e2): (Point<3>, Point<3>), d: f64) {
+fn ring(
+    out: &mut Vec<Point<3>>,
+    centre: Point<3>,
+    rho: f64,
+    (e1, e2): (Point<3>, Point<3>),
+    d: f64,
+) {
     let n = (TAU * rho / d).round() as usize;
     if n <= 1 {
         out.push(centre);
         return;
     }
-    out.extend((0..n).map(|k| k as f64 * TAU / n as f64).map(|t| centre + (e1 * t.cos() + e2 * t.sin()) * rho));
+    out.extend(
+        (0..n)
+            .map(|k| k as f64 * TAU / n as f64)
+            .map(|t| centre + (e1 * t.cos() + e2 * t.sin()) * rho),
+    );
 }
 
 /// Latitude rings of a sphere of radius `r` around `centre` (pole along `u`) at polar
 /// angles `θ_k = πk/m`, `m = round(πr/d)`, for `θ_k` in `range` (in units of π).
-fn sphere_rings(out: &mut Vec<Point<3>>, centre: Point<3>, r: f64, u: Point<3>, d: f64, keep: impl Fn(usize, usize) -> bool) {
+fn sphere_rings(
+    out: &mut Vec<Point<3>>,
+    centre: Point<3>,
+    r: f64,
+    u: Point<3>,
+    d: f64,
+    keep: impl Fn(usize, usize) -> bool,
+) {
     let m = ((PI * r / d).round() as usize).max(1);
     let f = frame(u);
     for k in (0..=m).filter(|&k| keep(k, m)) {
@@ -61,7 +82,10 @@ fn signed_distance(shape: &dyn Shape, q: &Point<3>) -> f64 {
 /// second, which moves it off the neighbouring face too, as erosion does. Returns the inset
 /// used.
 fn inset_along_normals(shape: &dyn Shape, points: &mut [Point<3>], inset: f64, d: f64) -> f64 {
-    let inset = solid_inset(inset, (-signed_distance(shape, &Point::<3>::zeros())).max(0.0));
+    let inset = solid_inset(
+        inset,
+        (-signed_distance(shape, &Point::<3>::zeros())).max(0.0),
+    );
     if inset <= 0.0 {
         return 0.0;
     }
@@ -89,7 +113,12 @@ fn inset_along_normals(shape: &dyn Shape, points: &mut [Point<3>], inset: f64, d
 /// [`crate::sampling::solid_inset`]) at spacing about `d` and, with `layers > 1`, adds
 /// interior lattice layers below it (the multi-layer model). Triangle meshes are surfaces: a
 /// closed, oriented mesh is a solid, an open one stays one layer on its surface (a shell).
-pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<3>>, String> {
+pub fn sample(
+    shape: &dyn Shape,
+    d: f64,
+    layers: usize,
+    inset: f64,
+) -> Result<Vec<Point<3>>, String> {
     let mut out = Vec::new();
     let mut solid = true;
     let mut inset = inset;
@@ -175,7 +204,13 @@ pub fn sample(shape: &dyn Shape, d: f64, layers: usize, inset: f64) -> Result<Ve
             let proj = shape.project_local_point(v(q), false);
             proj.is_inside.then(|| (p(proj.point) - q).norm() - inset)
         };
-        out.extend(interior_layers((p(aabb.mins), p(aabb.maxs)), Point::<3>::zeros(), d, layers, depth));
+        out.extend(interior_layers(
+            (p(aabb.mins), p(aabb.maxs)),
+            Point::<3>::zeros(),
+            d,
+            layers,
+            depth,
+        ));
     }
     Ok(out)
 }

@@ -27,7 +27,9 @@ impl<const D: usize> BodyState<D> {
 
     /// Rigid velocity at world point `x`: `v + ω × (x − x_cm)`.
     pub fn velocity_at(&self, x: &Point<D>) -> Point<D> {
-        let w = self.angular_velocity.cross(&lift(&(x - self.center_of_mass)));
+        let w = self
+            .angular_velocity
+            .cross(&lift(&(x - self.center_of_mass)));
         self.linear_velocity + Point::<D>::from_fn(|a, _| w[a])
     }
 }
@@ -92,7 +94,13 @@ pub trait RigidWorld<const D: usize> {
     /// Samples of the body's colliders in the body frame at spacing about `d`, `inset` below
     /// the surface of solids (see [`crate::sampling::solid_inset`]), with `layers` layers for
     /// solids (multi-layer model).
-    fn samples(&self, body: Self::Body, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<D>>, String>;
+    fn samples(
+        &self,
+        body: Self::Body,
+        d: f64,
+        layers: usize,
+        inset: f64,
+    ) -> Result<Vec<Point<D>>, String>;
     /// World bounding box of the body's colliders.
     fn aabb(&self, body: Self::Body) -> (Point<D>, Point<D>);
     /// Signed distance from world point `x` to the body's colliders (negative inside).
@@ -141,7 +149,12 @@ macro_rules! rapier_world {
 
         impl std::fmt::Debug for World {
             fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                write!(f, "World {{ bodies: {}, colliders: {} }}", self.physics.bodies.len(), self.physics.colliders.len())
+                write!(
+                    f,
+                    "World {{ bodies: {}, colliders: {} }}",
+                    self.physics.bodies.len(),
+                    self.physics.colliders.len()
+                )
             }
         }
 
@@ -186,7 +199,12 @@ macro_rules! rapier_world {
                 (rb.mass() as f64, spin(rb))
             }
 
-            fn set_fluid_load(&mut self, body: RigidBodyHandle, force: Point<$D>, torque: Vector3<f64>) {
+            fn set_fluid_load(
+                &mut self,
+                body: RigidBodyHandle,
+                force: Point<$D>,
+                torque: Vector3<f64>,
+            ) {
                 let rb = &mut self.physics.bodies[body];
                 let load = force.norm() > 0.0 || torque.norm() > 0.0;
                 rb.reset_forces(false);
@@ -195,7 +213,12 @@ macro_rules! rapier_world {
                 rb.add_torque(angular_from_3(&torque), load);
             }
 
-            fn set_velocity(&mut self, body: RigidBodyHandle, linear: Point<$D>, angular: Vector3<f64>) {
+            fn set_velocity(
+                &mut self,
+                body: RigidBodyHandle,
+                linear: Point<$D>,
+                angular: Vector3<f64>,
+            ) {
                 let rb = &mut self.physics.bodies[body];
                 rb.set_linvel(glam(&linear), true);
                 rb.set_angvel(angular_from_3(&angular), true);
@@ -203,7 +226,10 @@ macro_rules! rapier_world {
 
             fn set_state(&mut self, body: RigidBodyHandle, state: &BodyState<$D>) {
                 let rb = &mut self.physics.bodies[body];
-                rb.set_position(Pose::from_parts(glam(&state.translation), rotation_from(&state.rotation)), true);
+                rb.set_position(
+                    Pose::from_parts(glam(&state.translation), rotation_from(&state.rotation)),
+                    true,
+                );
                 rb.set_linvel(glam(&state.linear_velocity), true);
                 rb.set_angvel(angular_from_3(&state.angular_velocity), true);
             }
@@ -214,7 +240,13 @@ macro_rules! rapier_world {
                 self.physics.step();
             }
 
-            fn samples(&self, body: RigidBodyHandle, d: f64, layers: usize, inset: f64) -> Result<Vec<Point<$D>>, String> {
+            fn samples(
+                &self,
+                body: RigidBodyHandle,
+                d: f64,
+                layers: usize,
+                inset: f64,
+            ) -> Result<Vec<Point<$D>>, String> {
                 let rb = &self.physics.bodies[body];
                 let mut out = Vec::new();
                 for &c in rb.colliders() {
@@ -232,7 +264,10 @@ macro_rules! rapier_world {
 
             fn aabb(&self, body: RigidBodyHandle) -> (Point<$D>, Point<$D>) {
                 let rb = &self.physics.bodies[body];
-                let mut b = (Point::<$D>::repeat(f64::INFINITY), Point::<$D>::repeat(f64::NEG_INFINITY));
+                let mut b = (
+                    Point::<$D>::repeat(f64::INFINITY),
+                    Point::<$D>::repeat(f64::NEG_INFINITY),
+                );
                 for &c in rb.colliders() {
                     let aabb = self.physics.colliders[c].compute_aabb();
                     b = (b.0.inf(&na(aabb.mins)), b.1.sup(&na(aabb.maxs)));
@@ -249,7 +284,11 @@ macro_rules! rapier_world {
                         let col = &self.physics.colliders[c];
                         let proj = col.shape().project_point(col.position(), p, false);
                         let dist = (proj.point - p).length() as f64;
-                        if proj.is_inside { -dist } else { dist }
+                        if proj.is_inside {
+                            -dist
+                        } else {
+                            dist
+                        }
                     })
                     .fold(f64::INFINITY, f64::min)
             }
@@ -258,8 +297,11 @@ macro_rules! rapier_world {
                 let centre = (lo + hi) * 0.5;
                 let half = (hi - lo) * 0.5;
                 let shape = SharedShape::new(Cuboid::new(glam(&half)));
-                let body = self.physics.insert_body(RigidBodyBuilder::fixed().translation(glam(&centre)));
-                self.physics.insert_collider(ColliderBuilder::new(shape).build(), Some(body));
+                let body = self
+                    .physics
+                    .insert_body(RigidBodyBuilder::fixed().translation(glam(&centre)));
+                self.physics
+                    .insert_collider(ColliderBuilder::new(shape).build(), Some(body));
             }
         }
     };

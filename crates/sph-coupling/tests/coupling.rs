@@ -17,10 +17,17 @@ type V = Vector2<f64>;
 #[test]
 fn reactions_are_the_negative_of_fluid_forces() {
     let d = 0.01;
-    let square: Vec<V> = (0..40).map(|k| {
-        let s = (k % 10) as f64 * d;
-        match k / 10 { 0 => V::new(0.15 + s, 0.15), 1 => V::new(0.25, 0.15 + s), 2 => V::new(0.25 - s, 0.25), _ => V::new(0.15, 0.25 - s) }
-    }).collect();
+    let square: Vec<V> = (0..40)
+        .map(|k| {
+            let s = (k % 10) as f64 * d;
+            match k / 10 {
+                0 => V::new(0.15 + s, 0.15),
+                1 => V::new(0.25, 0.15 + s),
+                2 => V::new(0.25 - s, 0.25),
+                _ => V::new(0.15, 0.25 - s),
+            }
+        })
+        .collect();
     let mut builder = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .solver(SolverKind::Wcsph)
         .sound_speed(20.0)
@@ -46,14 +53,31 @@ fn reactions_are_the_negative_of_fluid_forces() {
     let (f, b) = (before.fluid(), before.boundary());
     let visc = Viscosity::new(p);
     let eos = wcsph::EquationOfState::new(p);
-    let q: Vec<f64> = f.densities.iter().map(|&r| eos.p_over_rho2(eos.pressure(r), r)).collect();
+    let q: Vec<f64> = f
+        .densities
+        .iter()
+        .map(|&r| eos.p_over_rho2(eos.pressure(r), r))
+        .collect();
     let mut from_fluid = vec![V::zeros(); b.len()];
-    let empty = PairSlice { index: &[], w: &[], grad: &[] };
+    let empty = PairSlice {
+        index: &[],
+        w: &[],
+        grad: &[],
+    };
     for i in 0..f.len() {
         let nbr = before.neighbors().of(i);
         for k in 0..nbr.boundary.len() {
-            let one = Neighbors { fluid: empty, boundary: PairSlice { index: &nbr.boundary.index[k..=k], w: &nbr.boundary.w[k..=k], grad: &nbr.boundary.grad[k..=k] }, ..nbr };
-            let a = pressure_acceleration(i, &one, f.mass, &q, &b.masses) + visc.acceleration(i, &one, f, b);
+            let one = Neighbors {
+                fluid: empty,
+                boundary: PairSlice {
+                    index: &nbr.boundary.index[k..=k],
+                    w: &nbr.boundary.w[k..=k],
+                    grad: &nbr.boundary.grad[k..=k],
+                },
+                ..nbr
+            };
+            let a = pressure_acceleration(i, &one, f.mass, &q, &b.masses)
+                + visc.acceleration(i, &one, f, b);
             from_fluid[nbr.boundary.index[k] as usize] += a * f.mass;
         }
     }
@@ -66,14 +90,24 @@ fn reactions_are_the_negative_of_fluid_forces() {
     println!("largest |f_b + Σ m_i a_ib| = {worst:.3e} N for |f_b| up to {scale:.3e} N");
     assert!(scale > 0.0, "the square must touch the fluid");
     // Both sides evaluate the same products in a different order: round-off only.
-    assert!(worst <= 1e-12 * scale, "action and reaction differ by {worst:e} N");
+    assert!(
+        worst <= 1e-12 * scale,
+        "action and reaction differ by {worst:e} N"
+    );
 }
 
 fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
     let d = 0.01;
     let mut world = d2::World::new();
-    let body = world.physics.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(0.3, 0.02)).rotation(0.3));
-    world.physics.insert_collider(ColliderBuilder::cuboid(0.05, 0.03).density(800.0).build(), Some(body));
+    let body = world.physics.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.3, 0.02))
+            .rotation(0.3),
+    );
+    world.physics.insert_collider(
+        ColliderBuilder::cuboid(0.05, 0.03).density(800.0).build(),
+        Some(body),
+    );
     // A blob flying at the body, off-centre so it spins: no gravity, no walls.
     let fluid = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .solver(SolverKind::Wcsph)
@@ -82,7 +116,17 @@ fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
         .boundary_model(model)
         .gravity(V::zeros())
         .fluid_block_with_velocity(V::new(0.0, 0.0), V::new(0.12, 0.12), V::new(2.0, 0.0));
-    Coupled2::new(fluid, world, vec![BodySpec { handle: body, name: "box".into(), carve: false, motion: None }]).unwrap()
+    Coupled2::new(
+        fluid,
+        world,
+        vec![BodySpec {
+            handle: body,
+            name: "box".into(),
+            carve: false,
+            motion: None,
+        }],
+    )
+    .unwrap()
 }
 
 /// A fluid blob hits a free box in empty space: the total linear and angular momentum of
@@ -95,7 +139,10 @@ fn momentum_of_fluid_and_body_is_conserved() {
     for model in [BoundaryModel::Single, BoundaryModel::Multi] {
         let mut c = free_body_scene(model);
         let first = c.step().unwrap().fluid.clone();
-        let (p0, l0) = (V::new(first.linear_momentum[0], first.linear_momentum[1]), first.angular_momentum[2]);
+        let (p0, l0) = (
+            V::new(first.linear_momentum[0], first.linear_momentum[1]),
+            first.angular_momentum[2],
+        );
         let steps = 600;
         let (mut dp, mut dl) = (0.0f64, 0.0f64);
         let mut max_force: f64 = 0.0;
@@ -110,11 +157,17 @@ fn momentum_of_fluid_and_body_is_conserved() {
             "{}: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, ω = {:.3}, max |F| = {max_force:.1} N",
             model.name(), p0.norm(), l0.abs(), state.linear_velocity.as_slice(), state.angular_velocity.z
         );
-        assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the body");
+        assert!(
+            state.linear_velocity.norm() > 0.05,
+            "the blob must have hit the body"
+        );
         let bound = steps as f64 * 1e-7;
         assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
         // Angular momentum about the origin: its scale is |x| |p| with |x| ~ 0.3 m.
-        assert!(dl <= bound * 0.3 * p0.norm(), "angular momentum drifted by {dl:e}");
+        assert!(
+            dl <= bound * 0.3 * p0.norm(),
+            "angular momentum drifted by {dl:e}"
+        );
     }
 }
 
@@ -126,16 +179,38 @@ fn momentum_is_conserved_in_3d() {
     use sph_coupling::rapier3d::prelude as r3;
     use sph_coupling::{d3, Coupled3};
     let mut world = d3::World::new();
-    let ball = world.physics.insert_body(r3::RigidBodyBuilder::dynamic().translation(r3::Vector::new(0.17, 0.04, 0.06)));
-    world.physics.insert_collider(r3::ColliderBuilder::ball(0.04).density(800.0).build(), Some(ball));
+    let ball = world.physics.insert_body(
+        r3::RigidBodyBuilder::dynamic().translation(r3::Vector::new(0.17, 0.04, 0.06)),
+    );
+    world.physics.insert_collider(
+        r3::ColliderBuilder::ball(0.04).density(800.0).build(),
+        Some(ball),
+    );
     let fluid = SimulationBuilder::<f64, 3>::new(0.01, 1000.0)
         .sound_speed(30.0)
         .viscosity(0.1)
         .gravity(Vector3::zeros())
-        .fluid_block_with_velocity(Vector3::zeros(), Vector3::new(0.08, 0.08, 0.08), Vector3::new(2.0, 0.0, 0.0));
-    let mut c = Coupled3::new(fluid, world, vec![BodySpec { handle: ball, name: "ball".into(), carve: false, motion: None }]).unwrap();
+        .fluid_block_with_velocity(
+            Vector3::zeros(),
+            Vector3::new(0.08, 0.08, 0.08),
+            Vector3::new(2.0, 0.0, 0.0),
+        );
+    let mut c = Coupled3::new(
+        fluid,
+        world,
+        vec![BodySpec {
+            handle: ball,
+            name: "ball".into(),
+            carve: false,
+            motion: None,
+        }],
+    )
+    .unwrap();
     let first = c.step().unwrap().fluid.clone();
-    let (p0, l0) = (Vector3::from(first.linear_momentum), Vector3::from(first.angular_momentum));
+    let (p0, l0) = (
+        Vector3::from(first.linear_momentum),
+        Vector3::from(first.angular_momentum),
+    );
     let steps = 300;
     let (mut dp, mut dl) = (0.0f64, 0.0f64);
     for _ in 1..steps {
@@ -145,10 +220,16 @@ fn momentum_is_conserved_in_3d() {
     }
     let state = c.world().state(c.bodies()[0].handle);
     println!("3D: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, ball v = {:.3?}, ω = {:.3?}", p0.norm(), l0.norm(), state.linear_velocity.as_slice(), state.angular_velocity.as_slice());
-    assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the ball");
+    assert!(
+        state.linear_velocity.norm() > 0.05,
+        "the blob must have hit the ball"
+    );
     let bound = steps as f64 * 1e-7;
     assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
-    assert!(dl <= bound * 0.2 * p0.norm(), "angular momentum drifted by {dl:e}");
+    assert!(
+        dl <= bound * 0.2 * p0.norm(),
+        "angular momentum drifted by {dl:e}"
+    );
 }
 
 /// After a moving set moves, its volumes and those of the sets it meets are exactly those
@@ -175,10 +256,22 @@ fn contact_volumes_match_a_fresh_computation() {
         sim.move_boundary_set(1, &pts, &zero).unwrap();
         sim.refresh();
         let fresh = build(&pts);
-        let worst = sim.boundary().volumes.iter().zip(&fresh.boundary().volumes).map(|(a, b)| ((a - b) / b).abs()).fold(0.0, f64::max);
-        assert!(worst < 1e-12, "step {k}: volumes differ by {worst:e} (relative)");
+        let worst = sim
+            .boundary()
+            .volumes
+            .iter()
+            .zip(&fresh.boundary().volumes)
+            .map(|(a, b)| ((a - b) / b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 1e-12,
+            "step {k}: volumes differ by {worst:e} (relative)"
+        );
         if k == 12 {
-            assert!(!sim.boundary().contacts().is_empty(), "the bar must end in contact with the walls");
+            assert!(
+                !sim.boundary().contacts().is_empty(),
+                "the bar must end in contact with the walls"
+            );
         }
     }
 }
@@ -187,14 +280,29 @@ fn contact_volumes_match_a_fresh_computation() {
 #[test]
 fn fixed_bodies_never_step_rapier() {
     let mut world = d2::World::new();
-    let plate = world.physics.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.2, 0.1)));
-    world.physics.insert_collider(ColliderBuilder::segment(Vector::new(-0.1, 0.0), Vector::new(0.1, 0.0)).build(), Some(plate));
+    let plate = world
+        .physics
+        .insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.2, 0.1)));
+    world.physics.insert_collider(
+        ColliderBuilder::segment(Vector::new(-0.1, 0.0), Vector::new(0.1, 0.0)).build(),
+        Some(plate),
+    );
     let fluid = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
         .sound_speed(20.0)
         .gravity(V::new(0.0, -9.81))
         .fluid_block(V::new(0.1, 0.13), V::new(0.3, 0.25))
         .container(V::new(0.0, 0.0), V::new(0.4, 0.4), false);
-    let mut c = Coupled2::new(fluid, world, vec![BodySpec { handle: plate, name: "plate".into(), carve: false, motion: None }]).unwrap();
+    let mut c = Coupled2::new(
+        fluid,
+        world,
+        vec![BodySpec {
+            handle: plate,
+            name: "plate".into(),
+            carve: false,
+            motion: None,
+        }],
+    )
+    .unwrap();
     for _ in 0..20 {
         assert!(!c.step().unwrap().rigid_stepped);
     }
@@ -207,16 +315,34 @@ fn fixed_bodies_never_step_rapier() {
 #[test]
 fn far_bodies_are_parked_until_they_reach_the_fluid() {
     let mut world = d2::World::new();
-    let ball = world.physics.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(0.2, 0.9)).linvel(Vector::new(0.0, -3.0)));
-    world.physics.insert_collider(ColliderBuilder::ball(0.04).density(700.0).build(), Some(ball));
+    let ball = world.physics.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.2, 0.9))
+            .linvel(Vector::new(0.0, -3.0)),
+    );
+    world.physics.insert_collider(
+        ColliderBuilder::ball(0.04).density(700.0).build(),
+        Some(ball),
+    );
     let fluid = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
         .sound_speed(20.0)
         .gravity(V::new(0.0, -9.81))
         .fluid_block(V::new(0.0, 0.0), V::new(0.4, 0.2))
         .container(V::new(0.0, 0.0), V::new(0.4, 1.0), false);
-    let mut c = Coupled2::new(fluid, world, vec![BodySpec { handle: ball, name: "ball".into(), carve: false, motion: None }]).unwrap();
+    let mut c = Coupled2::new(
+        fluid,
+        world,
+        vec![BodySpec {
+            handle: ball,
+            name: "ball".into(),
+            carve: false,
+            motion: None,
+        }],
+    )
+    .unwrap();
     let set = c.bodies()[0].set;
-    let first = c.fluid().boundary().positions[c.fluid().boundary().sets[set].range.clone()].to_vec();
+    let first =
+        c.fluid().boundary().positions[c.fluid().boundary().sets[set].range.clone()].to_vec();
     let (mut parked, mut placed) = (0, 0);
     while c.fluid().time() < 0.25 {
         c.step().unwrap();
@@ -233,6 +359,9 @@ fn far_bodies_are_parked_until_they_reach_the_fluid() {
     let state = c.world().state(b.handle);
     let y = state.translation[1];
     println!("{parked} steps parked, {placed} placed; ball at y = {y:.3} m");
-    assert!(parked > 50 && placed > 50, "the ball must be parked high up and placed near the fluid");
+    assert!(
+        parked > 50 && placed > 50,
+        "the ball must be parked high up and placed near the fluid"
+    );
     assert!(!b.parked);
 }

@@ -54,7 +54,10 @@ fn put_vectors<T: Real, const D: usize>(out: &mut Vec<u8>, v: &[Vector<T, D>]) {
 }
 
 /// Encodes a state and body states.
-pub fn encode<T: Real, const D: usize>(state: &SimulationState<T, D>, bodies: &[BodyCheckpoint]) -> Vec<u8> {
+pub fn encode<T: Real, const D: usize>(
+    state: &SimulationState<T, D>,
+    bodies: &[BodyCheckpoint],
+) -> Vec<u8> {
     let header = Header {
         dimension: D,
         fluid: state.positions.len(),
@@ -82,30 +85,47 @@ pub fn encode<T: Real, const D: usize>(state: &SimulationState<T, D>, bodies: &[
 
 /// Decodes a checkpoint of dimension `D`; `Err` names what is wrong.
 pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>, String> {
-    let end = bytes.iter().position(|&b| b == b'\n').ok_or("checkpoint without header")?;
-    let h: Header = serde_json::from_slice(&bytes[..end]).map_err(|e| format!("checkpoint header: {e}"))?;
+    let end = bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .ok_or("checkpoint without header")?;
+    let h: Header =
+        serde_json::from_slice(&bytes[..end]).map_err(|e| format!("checkpoint header: {e}"))?;
     if h.dimension != D {
         return Err(format!("checkpoint is {}D, expected {D}D", h.dimension));
     }
     let body = &bytes[end + 1..];
     let need = 8 * (3 * h.fluid * D + h.fluid + 2 * h.boundary * D) + 4 * h.fluid;
     if body.len() != need {
-        return Err(format!("checkpoint holds {} bytes of arrays, expected {need}", body.len()));
+        return Err(format!(
+            "checkpoint holds {} bytes of arrays, expected {need}",
+            body.len()
+        ));
     }
     let mut at = 0usize;
     let mut f64s = |n: usize| -> Vec<f64> {
-        let v = body[at..at + 8 * n].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))).collect();
+        let v = body[at..at + 8 * n]
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .collect();
         at += 8 * n;
         v
     };
-    let vectors = |v: Vec<f64>| -> Vec<Vector<T, D>> { v.chunks_exact(D).map(|c| Vector::<T, D>::from_fn(|a, _| real(c[a]))).collect() };
+    let vectors = |v: Vec<f64>| -> Vec<Vector<T, D>> {
+        v.chunks_exact(D)
+            .map(|c| Vector::<T, D>::from_fn(|a, _| real(c[a])))
+            .collect()
+    };
     let positions = vectors(f64s(h.fluid * D));
     let velocities = vectors(f64s(h.fluid * D));
     let accelerations = vectors(f64s(h.fluid * D));
     let pressures = f64s(h.fluid).into_iter().map(real).collect();
     let boundary_positions = vectors(f64s(h.boundary * D));
     let boundary_velocities = vectors(f64s(h.boundary * D));
-    let ids = body[at..].chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes"))).collect();
+    let ids = body[at..]
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
+        .collect();
     Ok(Checkpoint {
         state: SimulationState {
             time: h.time,

@@ -61,23 +61,40 @@ impl LogReader {
     /// Reads the file at `path`; fails if it is not MCAP at all.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, LogError> {
         let p = path.as_ref().display().to_string();
-        let buf = std::fs::read(path.as_ref()).map_err(|source| LogError::Io { path: p.clone(), source })?;
+        let buf = std::fs::read(path.as_ref()).map_err(|source| LogError::Io {
+            path: p.clone(),
+            source,
+        })?;
         if !buf.starts_with(mcap::MAGIC) {
-            return Err(LogError::NotMcap { path: p, message: "it does not start with the MCAP magic bytes".into() });
+            return Err(LogError::NotMcap {
+                path: p,
+                message: "it does not start with the MCAP magic bytes".into(),
+            });
         }
-        LinearReader::new_with_options(&buf, Options::IgnoreEndMagic.into()).map_err(|e| LogError::NotMcap { path: p.clone(), message: e.to_string() })?;
+        LinearReader::new_with_options(&buf, Options::IgnoreEndMagic.into()).map_err(|e| {
+            LogError::NotMcap {
+                path: p.clone(),
+                message: e.to_string(),
+            }
+        })?;
         Ok(LogReader { path: p, buf })
     }
 
     fn content(&self, message: impl Into<String>) -> LogError {
-        LogError::Content { path: self.path.clone(), message: message.into() }
+        LogError::Content {
+            path: self.path.clone(),
+            message: message.into(),
+        }
     }
 
     /// Calls `f(topic, log_time_ns, data)` for every readable message; returns true if the
     /// file ended early (damaged or still being written).
     pub fn for_each_message(&self, mut f: impl FnMut(&str, u64, &[u8])) -> Result<bool, LogError> {
         let stream = MessageStream::new_with_options(&self.buf, Options::IgnoreEndMagic.into())
-            .map_err(|e| LogError::NotMcap { path: self.path.clone(), message: e.to_string() })?;
+            .map_err(|e| LogError::NotMcap {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
         for m in stream {
             match m {
                 Ok(m) => f(&m.channel.topic, m.log_time, &m.data),
@@ -90,19 +107,30 @@ impl LogReader {
     /// The `splashdown` metadata record: `(version, scene JSON)`.
     pub fn metadata(&self) -> Result<(String, String), LogError> {
         let reader = LinearReader::new_with_options(&self.buf, Options::IgnoreEndMagic.into())
-            .map_err(|e| LogError::NotMcap { path: self.path.clone(), message: e.to_string() })?;
+            .map_err(|e| LogError::NotMcap {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
         for r in reader {
             let Ok(r) = r else {
-                return Err(self.content(format!("the file ends early (truncated) before its `{METADATA}` metadata record")));
+                return Err(self.content(format!(
+                    "the file ends early (truncated) before its `{METADATA}` metadata record"
+                )));
             };
             if let Record::Metadata(m) = r {
                 if m.name == METADATA {
-                    let get = |k: &str| m.metadata.get(k).cloned().ok_or_else(|| self.content(format!("metadata `{METADATA}` lacks `{k}`")));
+                    let get = |k: &str| {
+                        m.metadata.get(k).cloned().ok_or_else(|| {
+                            self.content(format!("metadata `{METADATA}` lacks `{k}`"))
+                        })
+                    };
                     return Ok((get("version")?, get("scene")?));
                 }
             }
         }
-        Err(self.content(format!("no `{METADATA}` metadata record: not a splashdown log")))
+        Err(self.content(format!(
+            "no `{METADATA}` metadata record: not a splashdown log"
+        )))
     }
 
     /// Summary for `splashdown info`.
@@ -118,18 +146,30 @@ impl LogReader {
                 frames += 1;
                 last_cloud = Some(data.to_vec());
             } else if topic == BODIES {
-                bodies = foxglove::messages::FrameTransforms::decode(data).map(|m| m.transforms.len()).unwrap_or(0);
+                bodies = foxglove::messages::FrameTransforms::decode(data)
+                    .map(|m| m.transforms.len())
+                    .unwrap_or(0);
             }
         })?;
         if let Some(data) = last_cloud {
-            let cloud = PointCloud::decode(data.as_slice()).map_err(|e| self.content(format!("{PARTICLES}: {e}")))?;
+            let cloud = PointCloud::decode(data.as_slice())
+                .map_err(|e| self.content(format!("{PARTICLES}: {e}")))?;
             particles = cloud.data.len() / (cloud.point_stride.max(1) as usize);
         }
         if frames == 0 {
             return Err(self.content(format!("no `{PARTICLES}` frames")));
         }
         let size = self.buf.len() as u64;
-        Ok(LogInfo { version, duration: duration as f64 * 1e-9, frames, particles, bodies, topics, size, truncated })
+        Ok(LogInfo {
+            version,
+            duration: duration as f64 * 1e-9,
+            frames,
+            particles,
+            bodies,
+            topics,
+            size,
+            truncated,
+        })
     }
 
     /// All fluid frames.
@@ -141,7 +181,10 @@ impl LogReader {
                 return;
             }
             match decode_cloud(data) {
-                Ok(fields) => out.push(Frame { time: t as f64 * 1e-9, fields }),
+                Ok(fields) => out.push(Frame {
+                    time: t as f64 * 1e-9,
+                    fields,
+                }),
                 Err(e) => err = Some(e),
             }
         })?;
@@ -175,7 +218,11 @@ impl LogReader {
                 last = Some(data.to_vec());
             }
         })?;
-        last.ok_or_else(|| self.content(format!("no `{CHECKPOINT}` message: the log cannot be resumed")))
+        last.ok_or_else(|| {
+            self.content(format!(
+                "no `{CHECKPOINT}` message: the log cannot be resumed"
+            ))
+        })
     }
 }
 
@@ -184,7 +231,10 @@ fn decode_cloud(data: &[u8]) -> Result<BTreeMap<String, Vec<f64>>, String> {
     let cloud = PointCloud::decode(data).map_err(|e| e.to_string())?;
     let stride = cloud.point_stride as usize;
     if stride == 0 || cloud.data.len() % stride != 0 {
-        return Err(format!("point stride {stride} does not divide {} bytes", cloud.data.len()));
+        return Err(format!(
+            "point stride {stride} does not divide {} bytes",
+            cloud.data.len()
+        ));
     }
     let n = cloud.data.len() / stride;
     let mut out = BTreeMap::new();
@@ -193,12 +243,20 @@ fn decode_cloud(data: &[u8]) -> Result<BTreeMap<String, Vec<f64>>, String> {
         let size = match f.r#type {
             5 | 7 => 4,
             8 => 8,
-            t => return Err(format!("field `{}` has numeric type {t}, not UINT32/FLOAT32/FLOAT64", f.name)),
+            t => {
+                return Err(format!(
+                    "field `{}` has numeric type {t}, not UINT32/FLOAT32/FLOAT64",
+                    f.name
+                ))
+            }
         };
         let kind = f.r#type;
         let off = f.offset as usize;
         if off + size > stride {
-            return Err(format!("field `{}` at offset {off} overruns the stride {stride}", f.name));
+            return Err(format!(
+                "field `{}` at offset {off} overruns the stride {stride}",
+                f.name
+            ));
         }
         let col = (0..n)
             .map(|i| {

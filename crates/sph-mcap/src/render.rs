@@ -23,7 +23,11 @@ pub struct Image {
 impl Image {
     /// A white image.
     pub fn new(width: usize, height: usize) -> Self {
-        Image { width, height, rgb: vec![255; width * height * 3] }
+        Image {
+            width,
+            height,
+            rgb: vec![255; width * height * 3],
+        }
     }
 
     /// Colour of pixel `(x, y)` (`y` from the top).
@@ -33,8 +37,14 @@ impl Image {
     }
 
     fn disc(&mut self, cx: f64, cy: f64, r: f64, c: [u8; 3]) {
-        let (x0, x1) = ((cx - r).floor().max(0.0) as usize, ((cx + r).ceil() as usize).min(self.width.saturating_sub(1)));
-        let (y0, y1) = ((cy - r).floor().max(0.0) as usize, ((cy + r).ceil() as usize).min(self.height.saturating_sub(1)));
+        let (x0, x1) = (
+            (cx - r).floor().max(0.0) as usize,
+            ((cx + r).ceil() as usize).min(self.width.saturating_sub(1)),
+        );
+        let (y0, y1) = (
+            (cy - r).floor().max(0.0) as usize,
+            ((cy + r).ceil() as usize).min(self.height.saturating_sub(1)),
+        );
         for y in y0..=y1 {
             for x in x0..=x1 {
                 let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
@@ -57,12 +67,25 @@ impl Image {
     /// Writes the image as PNG.
     pub fn save(&self, path: &Path) -> Result<(), LogError> {
         let p = path.display().to_string();
-        let file = std::fs::File::create(path).map_err(|source| LogError::Io { path: p.clone(), source })?;
-        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), self.width as u32, self.height as u32);
+        let file = std::fs::File::create(path).map_err(|source| LogError::Io {
+            path: p.clone(),
+            source,
+        })?;
+        let mut enc = png::Encoder::new(
+            std::io::BufWriter::new(file),
+            self.width as u32,
+            self.height as u32,
+        );
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        let werr = |e: png::EncodingError| LogError::Write { path: p.clone(), message: e.to_string() };
-        enc.write_header().map_err(werr)?.write_image_data(&self.rgb).map_err(werr)
+        let werr = |e: png::EncodingError| LogError::Write {
+            path: p.clone(),
+            message: e.to_string(),
+        };
+        enc.write_header()
+            .map_err(werr)?
+            .write_image_data(&self.rgb)
+            .map_err(werr)
     }
 }
 
@@ -91,7 +114,11 @@ pub struct RenderOptions {
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { width: 800, axis: 1, max_speed: None }
+        RenderOptions {
+            width: 800,
+            axis: 1,
+            max_speed: None,
+        }
     }
 }
 
@@ -105,12 +132,25 @@ struct Bodies {
 }
 
 fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
-    let mut b = Bodies { shapes: BTreeMap::new(), poses: BTreeMap::new() };
+    let mut b = Bodies {
+        shapes: BTreeMap::new(),
+        poses: BTreeMap::new(),
+    };
     reader.for_each_message(|topic, t, data| {
         if topic == SHAPES {
             if let Ok(u) = SceneUpdate::decode(data) {
                 for e in u.entities {
-                    let pts = e.spheres.iter().filter_map(|s| s.pose.as_ref()?.position.as_ref().map(|p| Vector3::new(p.x, p.y, p.z))).collect();
+                    let pts = e
+                        .spheres
+                        .iter()
+                        .filter_map(|s| {
+                            s.pose
+                                .as_ref()?
+                                .position
+                                .as_ref()
+                                .map(|p| Vector3::new(p.x, p.y, p.z))
+                        })
+                        .collect();
                     b.shapes.insert(e.frame_id, pts);
                 }
             }
@@ -121,7 +161,11 @@ fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
                     .into_iter()
                     .filter_map(|tf| {
                         let (p, q) = (tf.translation?, tf.rotation?);
-                        Some((tf.child_frame_id, Vector3::new(p.x, p.y, p.z), UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z))))
+                        Some((
+                            tf.child_frame_id,
+                            Vector3::new(p.x, p.y, p.z),
+                            UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z)),
+                        ))
                     })
                     .collect();
                 b.poses.insert(t, list);
@@ -146,14 +190,29 @@ fn picture_axes(dim: usize, axis: usize) -> (usize, usize) {
 
 /// Renders every frame of the log into `dir` as `frame_00000.png`, ...; `progress` is
 /// called after each frame with (done, total).
-pub fn render_frames(reader: &LogReader, dir: &Path, opts: &RenderOptions, mut progress: impl FnMut(usize, usize)) -> Result<Vec<PathBuf>, LogError> {
+pub fn render_frames(
+    reader: &LogReader,
+    dir: &Path,
+    opts: &RenderOptions,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Vec<PathBuf>, LogError> {
     let frames = reader.frames()?;
     let (_, scene) = reader.metadata()?;
     let scene: serde_json::Value = serde_json::from_str(&scene).unwrap_or_default();
     let spacing = scene["spacing"].as_f64().unwrap_or(0.01);
-    let dim = if frames[0].fields.contains_key("z") { 3 } else { 2 };
+    let dim = if frames[0].fields.contains_key("z") {
+        3
+    } else {
+        2
+    };
     if opts.axis > 2 || opts.width < 16 {
-        return Err(LogError::Content { path: dir.display().to_string(), message: format!("axis {} / width {}: need axis 0-2 and width >= 16", opts.axis, opts.width) });
+        return Err(LogError::Content {
+            path: dir.display().to_string(),
+            message: format!(
+                "axis {} / width {}: need axis 0-2 and width >= 16",
+                opts.axis, opts.width
+            ),
+        });
     }
     let (ax, ay) = picture_axes(dim, opts.axis);
     let names = ["x", "y", "z"];
@@ -185,13 +244,33 @@ pub fn render_frames(reader: &LogReader, dir: &Path, opts: &RenderOptions, mut p
         }
     }
     let margin = 2.0 * spacing;
-    let (lo, hi) = ([lo[0] - margin, lo[1] - margin], [hi[0] + margin, hi[1] + margin]);
+    let (lo, hi) = (
+        [lo[0] - margin, lo[1] - margin],
+        [hi[0] + margin, hi[1] + margin],
+    );
     let scale = opts.width as f64 / (hi[0] - lo[0]);
     let height = (((hi[1] - lo[1]) * scale).ceil() as usize).clamp(16, 8 * opts.width);
     let to_px = |x: f64, y: f64| ((x - lo[0]) * scale, height as f64 - (y - lo[1]) * scale);
-    let speed = |f: &Frame, i: usize| (0..dim).map(|a| f.fields.get(&format!("v{}", names[a])).map_or(0.0, |v| v[i] * v[i])).sum::<f64>().sqrt();
-    let vmax = opts.max_speed.unwrap_or_else(|| frames.iter().flat_map(|f| (0..f.len()).map(move |i| speed(f, i))).fold(1e-9, f64::max));
-    std::fs::create_dir_all(dir).map_err(|source| LogError::Io { path: dir.display().to_string(), source })?;
+    let speed = |f: &Frame, i: usize| {
+        (0..dim)
+            .map(|a| {
+                f.fields
+                    .get(&format!("v{}", names[a]))
+                    .map_or(0.0, |v| v[i] * v[i])
+            })
+            .sum::<f64>()
+            .sqrt()
+    };
+    let vmax = opts.max_speed.unwrap_or_else(|| {
+        frames
+            .iter()
+            .flat_map(|f| (0..f.len()).map(move |i| speed(f, i)))
+            .fold(1e-9, f64::max)
+    });
+    std::fs::create_dir_all(dir).map_err(|source| LogError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
     let r = (0.5 * spacing * scale).max(1.0);
     let mut out = Vec::new();
     for (k, f) in frames.iter().enumerate() {
@@ -220,7 +299,12 @@ pub fn render_frames(reader: &LogReader, dir: &Path, opts: &RenderOptions, mut p
 
 /// Plots `fluid_boundary_pairs` per step against time for each log (one colour each:
 /// blue, red, green, ...), on common axes from zero, into a PNG at `path`.
-pub fn plot_pairs(logs: &[&LogReader], path: &Path, width: usize, height: usize) -> Result<(), LogError> {
+pub fn plot_pairs(
+    logs: &[&LogReader],
+    path: &Path,
+    width: usize,
+    height: usize,
+) -> Result<(), LogError> {
     let colours = [[30, 80, 220], [220, 40, 40], [30, 160, 60], [150, 60, 180]];
     let series: Vec<Vec<(f64, f64)>> = logs
         .iter()
@@ -232,7 +316,10 @@ pub fn plot_pairs(logs: &[&LogReader], path: &Path, width: usize, height: usize)
         })
         .collect::<Result<_, LogError>>()?;
     if series.iter().all(Vec::is_empty) {
-        return Err(LogError::Content { path: path.display().to_string(), message: "no `/stats` messages to plot".into() });
+        return Err(LogError::Content {
+            path: path.display().to_string(),
+            message: "no `/stats` messages to plot".into(),
+        });
     }
     let tmax = series.iter().flatten().map(|p| p.0).fold(1e-12, f64::max);
     let ymax = series.iter().flatten().map(|p| p.1).fold(1.0, f64::max) * 1.1;

@@ -1,12 +1,17 @@
 //! Writing a run: frames at a set interval of simulated time, statistics every step,
 //! checkpoints at a set interval.
 
-use crate::{LogError, BODIES, CHECKPOINT, CHECKPOINT_ENCODING, METADATA, PARTICLES, SHAPES, STATS};
-use foxglove::messages::{
-    packed_element_field::NumericType, FrameTransform, FrameTransforms, PackedElementField, PointCloud, Pose, Quaternion, SceneEntity,
-    SceneUpdate, SpherePrimitive, Timestamp, Vector3,
+use crate::{
+    LogError, BODIES, CHECKPOINT, CHECKPOINT_ENCODING, METADATA, PARTICLES, SHAPES, STATS,
 };
-use foxglove::{Channel, ChannelBuilder, Context, McapWriteOptions, McapWriter, McapWriterHandle, PartialMetadata, RawChannel, Schema};
+use foxglove::messages::{
+    packed_element_field::NumericType, FrameTransform, FrameTransforms, PackedElementField,
+    PointCloud, Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3,
+};
+use foxglove::{
+    Channel, ChannelBuilder, Context, McapWriteOptions, McapWriter, McapWriterHandle,
+    PartialMetadata, RawChannel, Schema,
+};
 use sph_core::{to_f64, Real, Simulation, StepStats};
 use std::fs::File;
 use std::io::BufWriter;
@@ -53,7 +58,13 @@ pub struct LogOptions {
 
 impl Default for LogOptions {
     fn default() -> Self {
-        LogOptions { frame_interval: 1.0 / 60.0, checkpoint_interval: 0.5, compression: Compression::Lz4, velocities: true, densities: true }
+        LogOptions {
+            frame_interval: 1.0 / 60.0,
+            checkpoint_interval: 0.5,
+            compression: Compression::Lz4,
+            velocities: true,
+            densities: true,
+        }
     }
 }
 
@@ -115,39 +126,74 @@ const STATS_SCHEMA: &str = r#"{"type":"object","title":"splashdown.StepStats","p
 impl LogWriter {
     /// Creates (or replaces) the log at `path`, writing the metadata record with `scene`
     /// (JSON text) and the program `version`.
-    pub fn create(path: impl AsRef<Path>, options: LogOptions, scene: &str, version: &str) -> Result<Self, LogError> {
+    pub fn create(
+        path: impl AsRef<Path>,
+        options: LogOptions,
+        scene: &str,
+        version: &str,
+    ) -> Result<Self, LogError> {
         let p = path.as_ref().display().to_string();
-        let werr = |e: foxglove::FoxgloveError| LogError::Write { path: p.clone(), message: e.to_string() };
-        for (key, v) in [("frame_interval", options.frame_interval), ("checkpoint_interval", options.checkpoint_interval)] {
+        let werr = |e: foxglove::FoxgloveError| LogError::Write {
+            path: p.clone(),
+            message: e.to_string(),
+        };
+        for (key, v) in [
+            ("frame_interval", options.frame_interval),
+            ("checkpoint_interval", options.checkpoint_interval),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(LogError::Content { path: p.clone(), message: format!("{key} = {v}: must be finite and > 0") });
+                return Err(LogError::Content {
+                    path: p.clone(),
+                    message: format!("{key} = {v}: must be finite and > 0"),
+                });
             }
         }
-        let file = File::create(path.as_ref()).map_err(|source| LogError::Io { path: p.clone(), source })?;
+        let file = File::create(path.as_ref()).map_err(|source| LogError::Io {
+            path: p.clone(),
+            source,
+        })?;
         let compression = match options.compression {
             Compression::Lz4 => Some(mcap::Compression::Lz4),
             Compression::Zstd => Some(mcap::Compression::Zstd),
             Compression::None => None,
         };
         let context = Context::new();
-        let handle = McapWriter::with_options(McapWriteOptions::new().compression(compression).chunk_size(Some(4 << 20)))
-            .context(&context)
-            .create(BufWriter::new(file))
-            .map_err(werr)?;
+        let handle = McapWriter::with_options(
+            McapWriteOptions::new()
+                .compression(compression)
+                .chunk_size(Some(4 << 20)),
+        )
+        .context(&context)
+        .create(BufWriter::new(file))
+        .map_err(werr)?;
         let mut meta = std::collections::BTreeMap::new();
         meta.insert("version".to_string(), version.to_string());
         meta.insert("scene".to_string(), scene.to_string());
         handle.write_metadata(METADATA, meta).map_err(werr)?;
-        let particles = ChannelBuilder::new(PARTICLES).context(&context).build::<PointCloud>();
-        let bodies = ChannelBuilder::new(BODIES).context(&context).build::<FrameTransforms>();
-        let shapes = ChannelBuilder::new(SHAPES).context(&context).build::<SceneUpdate>();
+        let particles = ChannelBuilder::new(PARTICLES)
+            .context(&context)
+            .build::<PointCloud>();
+        let bodies = ChannelBuilder::new(BODIES)
+            .context(&context)
+            .build::<FrameTransforms>();
+        let shapes = ChannelBuilder::new(SHAPES)
+            .context(&context)
+            .build::<SceneUpdate>();
         let stats = ChannelBuilder::new(STATS)
             .context(&context)
             .message_encoding("json")
-            .schema(Schema::new("splashdown.StepStats", "jsonschema", STATS_SCHEMA.as_bytes().to_vec()))
+            .schema(Schema::new(
+                "splashdown.StepStats",
+                "jsonschema",
+                STATS_SCHEMA.as_bytes().to_vec(),
+            ))
             .build_raw()
             .map_err(werr)?;
-        let checkpoint = ChannelBuilder::new(CHECKPOINT).context(&context).message_encoding(CHECKPOINT_ENCODING).build_raw().map_err(werr)?;
+        let checkpoint = ChannelBuilder::new(CHECKPOINT)
+            .context(&context)
+            .message_encoding(CHECKPOINT_ENCODING)
+            .build_raw()
+            .map_err(werr)?;
         Ok(LogWriter {
             path: p,
             options,
@@ -166,7 +212,10 @@ impl LogWriter {
 
     fn flush(&self) -> Result<(), LogError> {
         if let Some(h) = &self.handle {
-            h.flush().map_err(|e| LogError::Write { path: self.path.clone(), message: e.to_string() })?;
+            h.flush().map_err(|e| LogError::Write {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
         }
         Ok(())
     }
@@ -175,7 +224,8 @@ impl LogWriter {
     pub fn stats(&self, s: &StepStats) {
         let json = crate::stats_json(s);
         let bytes = serde_json::to_vec(&json).expect("statistics serialise");
-        self.stats.log_with_meta(&bytes, PartialMetadata::with_log_time(nanos(s.time)));
+        self.stats
+            .log_with_meta(&bytes, PartialMetadata::with_log_time(nanos(s.time)));
     }
 
     /// True when the frame interval has passed since the last frame.
@@ -204,22 +254,57 @@ impl LogWriter {
                     .samples
                     .iter()
                     .map(|p| SpherePrimitive {
-                        pose: Some(Pose { position: Some(Vector3 { x: p[0], y: p[1], z: p[2] }), orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }) }),
-                        size: Some(Vector3 { x: s.size, y: s.size, z: s.size }),
-                        color: Some(foxglove::messages::Color { r: 0.6, g: 0.6, b: 0.6, a: 1.0 }),
+                        pose: Some(Pose {
+                            position: Some(Vector3 {
+                                x: p[0],
+                                y: p[1],
+                                z: p[2],
+                            }),
+                            orientation: Some(Quaternion {
+                                x: 0.0,
+                                y: 0.0,
+                                z: 0.0,
+                                w: 1.0,
+                            }),
+                        }),
+                        size: Some(Vector3 {
+                            x: s.size,
+                            y: s.size,
+                            z: s.size,
+                        }),
+                        color: Some(foxglove::messages::Color {
+                            r: 0.6,
+                            g: 0.6,
+                            b: 0.6,
+                            a: 1.0,
+                        }),
                     })
                     .collect(),
                 ..Default::default()
             })
             .collect();
-        self.shapes.log_with_time(&SceneUpdate { deletions: Vec::new(), entities }, nanos(time));
+        self.shapes.log_with_time(
+            &SceneUpdate {
+                deletions: Vec::new(),
+                entities,
+            },
+            nanos(time),
+        );
     }
 
     /// Writes a frame: the fluid point cloud (in the run's precision) and the body poses.
-    pub fn frame<T: Real, const D: usize>(&mut self, sim: &Simulation<T, D>, bodies: &[BodyPose]) -> Result<(), LogError> {
+    pub fn frame<T: Real, const D: usize>(
+        &mut self,
+        sim: &Simulation<T, D>,
+        bodies: &[BodyPose],
+    ) -> Result<(), LogError> {
         let t = sim.time();
         let f = sim.fluid();
-        let numeric = if T::BYTES == 4 { NumericType::Float32 } else { NumericType::Float64 };
+        let numeric = if T::BYTES == 4 {
+            NumericType::Float32
+        } else {
+            NumericType::Float64
+        };
         let axes = ["x", "y", "z"];
         let mut names: Vec<String> = axes[..D].iter().map(|s| s.to_string()).collect();
         if self.options.velocities {
@@ -231,12 +316,20 @@ impl LogWriter {
         let mut fields: Vec<PackedElementField> = names
             .iter()
             .enumerate()
-            .map(|(k, n)| PackedElementField { name: n.clone(), offset: (k * T::BYTES) as u32, r#type: numeric as i32 })
+            .map(|(k, n)| PackedElementField {
+                name: n.clone(),
+                offset: (k * T::BYTES) as u32,
+                r#type: numeric as i32,
+            })
             .collect();
         // The particle id last, so readers can follow particles across frames (rows are in
         // the solver's storage order, which changes as it reorders).
         let floats = names.len() * T::BYTES;
-        fields.push(PackedElementField { name: "id".into(), offset: floats as u32, r#type: NumericType::Uint32 as i32 });
+        fields.push(PackedElementField {
+            name: "id".into(),
+            offset: floats as u32,
+            r#type: NumericType::Uint32 as i32,
+        });
         let stride = floats + 4;
         let mut data = Vec::with_capacity(f.len() * stride);
         let put = |data: &mut Vec<u8>, v: T| {
@@ -260,7 +353,15 @@ impl LogWriter {
         let cloud = PointCloud {
             timestamp: Some(stamp(t)),
             frame_id: "world".into(),
-            pose: Some(Pose { position: Some(Vector3::default()), orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }) }),
+            pose: Some(Pose {
+                position: Some(Vector3::default()),
+                orientation: Some(Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 1.0,
+                }),
+            }),
             point_stride: stride as u32,
             fields,
             data: data.into(),
@@ -273,11 +374,21 @@ impl LogWriter {
                     timestamp: Some(stamp(t)),
                     parent_frame_id: "world".into(),
                     child_frame_id: b.name.clone(),
-                    translation: Some(Vector3 { x: b.translation[0], y: b.translation[1], z: b.translation[2] }),
-                    rotation: Some(Quaternion { x: b.rotation[0], y: b.rotation[1], z: b.rotation[2], w: b.rotation[3] }),
+                    translation: Some(Vector3 {
+                        x: b.translation[0],
+                        y: b.translation[1],
+                        z: b.translation[2],
+                    }),
+                    rotation: Some(Quaternion {
+                        x: b.rotation[0],
+                        y: b.rotation[1],
+                        z: b.rotation[2],
+                        w: b.rotation[3],
+                    }),
                 })
                 .collect();
-            self.bodies.log_with_time(&FrameTransforms { transforms }, nanos(t));
+            self.bodies
+                .log_with_time(&FrameTransforms { transforms }, nanos(t));
         }
         self.frames += 1;
         self.next_frame = t + self.options.frame_interval;
@@ -286,7 +397,8 @@ impl LogWriter {
 
     /// Writes a checkpoint (encoded by [`crate::checkpoint::encode`]) at time `t`.
     pub fn checkpoint(&mut self, t: f64, bytes: &[u8]) -> Result<(), LogError> {
-        self.checkpoint.log_with_meta(bytes, PartialMetadata::with_log_time(nanos(t)));
+        self.checkpoint
+            .log_with_meta(bytes, PartialMetadata::with_log_time(nanos(t)));
         self.next_checkpoint = t + self.options.checkpoint_interval;
         self.flush()
     }
@@ -299,7 +411,10 @@ impl LogWriter {
     /// Finishes the file (summary and footer).
     pub fn finish(mut self) -> Result<(), LogError> {
         if let Some(h) = self.handle.take() {
-            h.close().map_err(|e| LogError::Write { path: self.path.clone(), message: e.to_string() })?;
+            h.close().map_err(|e| LogError::Write {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
         }
         Ok(())
     }

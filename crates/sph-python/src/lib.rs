@@ -29,7 +29,9 @@ pub(crate) fn run_error(e: RunError) -> PyErr {
         RunError::Scene(s) => scene_error(s),
         RunError::Log(l) => log_error(l),
         RunError::BlowUp { .. } => PyRuntimeError::new_err(e.to_string()),
-        RunError::NoDuration | RunError::BadDuration(_) | RunError::Resume { .. } => PyValueError::new_err(e.to_string()),
+        RunError::NoDuration | RunError::BadDuration(_) | RunError::Resume { .. } => {
+            PyValueError::new_err(e.to_string())
+        }
     }
 }
 
@@ -42,7 +44,10 @@ pub(crate) fn log_error(e: LogError) -> PyErr {
 }
 
 /// A JSON value as the Python object of the same shape (dict, list, float, int, str, ...).
-pub(crate) fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn json_to_py<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
     use serde_json::Value;
     Ok(match v {
         Value::Null => py.None().into_bound(py),
@@ -54,7 +59,10 @@ pub(crate) fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResul
         },
         Value::String(s) => s.into_pyobject(py)?.into_any(),
         Value::Array(a) => {
-            let items = a.iter().map(|x| json_to_py(py, x)).collect::<PyResult<Vec<_>>>()?;
+            let items = a
+                .iter()
+                .map(|x| json_to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
             PyList::new(py, items)?.into_any()
         }
         Value::Object(o) => {

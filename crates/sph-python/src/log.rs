@@ -11,7 +11,10 @@ use splashdown::mcap::LogReader;
 /// with `fields` a dict of 1-D float64 arrays (`x`, `y`, (`z`), `vx`, ..., `density`,
 /// `pressure`, `id`), each stats entry a dict of one step's statistics.
 #[pyfunction]
-pub(crate) fn read_log_raw<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn read_log_raw<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+) -> PyResult<Bound<'py, PyAny>> {
     let (frames, stats, (version, scene)) = py
         .detach(|| {
             let reader = LogReader::open(&path)?;
@@ -30,5 +33,7 @@ pub(crate) fn read_log_raw<'py>(py: Python<'py>, path: std::path::PathBuf) -> Py
     for s in &stats {
         stats_py.append(json_to_py(py, s)?)?;
     }
-    Ok((scene, version, frames_py, stats_py).into_pyobject(py)?.into_any())
+    Ok((scene, version, frames_py, stats_py)
+        .into_pyobject(py)?
+        .into_any())
 }

@@ -27,9 +27,18 @@ fn scene_of(obj: &Bound<'_, PyAny>) -> PyResult<Scene> {
         let path: std::path::PathBuf = obj.extract()?;
         return Scene::load(&path).map_err(scene_error);
     }
-    let scene = if obj.is_instance_of::<PyDict>() { py.import("splashdown")?.getattr("Scene")?.call_method1("from_dict", (obj,))? } else { obj.clone() };
+    let scene = if obj.is_instance_of::<PyDict>() {
+        py.import("splashdown")?
+            .getattr("Scene")?
+            .call_method1("from_dict", (obj,))?
+    } else {
+        obj.clone()
+    };
     if !scene.hasattr("to_json")? {
-        return Err(PyTypeError::new_err(format!("expected a Scene, a dict of scene keys or a path, got {}", obj.get_type().name()?)));
+        return Err(PyTypeError::new_err(format!(
+            "expected a Scene, a dict of scene keys or a path, got {}",
+            obj.get_type().name()?
+        )));
     }
     let text: String = scene.call_method0("to_json")?.extract()?;
     Scene::from_json_str(&text, "<scene>").map_err(scene_error)
@@ -60,11 +69,18 @@ fn body_dict<'py>(py: Python<'py>, b: &BodyReport) -> PyResult<Bound<'py, PyDict
 
 /// A float64 vector of `len` values from any array-like (scalars count as one value).
 fn float_vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f64>> {
-    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> =
-        obj.extract().map_err(|_| PyValueError::new_err(format!("{name}: expected numbers, got {}", obj.repr().map(|r| r.to_string()).unwrap_or_default())))?;
+    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected numbers, got {}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
     let v: Vec<f64> = a.as_array().iter().copied().collect();
     if v.len() != len {
-        return Err(PyValueError::new_err(format!("{name}: expected {len} values, got {}", v.len())));
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected {len} values, got {}",
+            v.len()
+        )));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(PyValueError::new_err(format!("{name}: {x} is not finite")));
@@ -74,7 +90,11 @@ fn float_vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<
 
 impl Simulation {
     fn sim(&self) -> PyResult<MutexGuard<'_, SceneSimulation>> {
-        self.inner.lock().map_err(|_| PyRuntimeError::new_err("the simulation is unusable after an internal error in an earlier call"))
+        self.inner.lock().map_err(|_| {
+            PyRuntimeError::new_err(
+                "the simulation is unusable after an internal error in an earlier call",
+            )
+        })
     }
 
     fn field<'py>(&self, py: Python<'py>, field: Field) -> PyResult<Bound<'py, PyAny>> {
@@ -92,15 +112,21 @@ impl Simulation {
         let mut s = self.sim()?;
         let (n, d) = (s.fluid_len(), s.dimension());
         let name = field.name();
-        let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = value
-            .extract()
-            .map_err(|_| PyValueError::new_err(format!("{name}: expected an array of numbers of shape ({n}, {d})")))?;
+        let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = value.extract().map_err(|_| {
+            PyValueError::new_err(format!(
+                "{name}: expected an array of numbers of shape ({n}, {d})"
+            ))
+        })?;
         if a.shape() != [n, d] {
             let shape: Vec<String> = a.shape().iter().map(usize::to_string).collect();
-            return Err(PyValueError::new_err(format!("{name}: expected shape ({n}, {d}), got ({})", shape.join(", "))));
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({n}, {d}), got ({})",
+                shape.join(", ")
+            )));
         }
         let values: Vec<f64> = a.as_array().iter().copied().collect();
-        s.set_field(field, &values).map_err(|e| PyValueError::new_err(e.to_string()))
+        s.set_field(field, &values)
+            .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// One step with the GIL released; Ctrl-C is honoured after it.
@@ -127,15 +153,23 @@ impl Simulation {
     #[new]
     fn new(py: Python<'_>, scene: &Bound<'_, PyAny>) -> PyResult<Self> {
         let scene = scene_of(scene)?;
-        let sim = py.detach(|| SceneSimulation::new(&scene)).map_err(scene_error)?;
-        Ok(Simulation { inner: Mutex::new(sim) })
+        let sim = py
+            .detach(|| SceneSimulation::new(&scene))
+            .map_err(scene_error)?;
+        Ok(Simulation {
+            inner: Mutex::new(sim),
+        })
     }
 
     /// The scene of an MCAP log, restored to its last checkpoint.
     #[staticmethod]
     fn resume(py: Python<'_>, log: std::path::PathBuf) -> PyResult<Self> {
-        let sim = py.detach(|| SceneSimulation::resume(&log)).map_err(run_error)?;
-        Ok(Simulation { inner: Mutex::new(sim) })
+        let sim = py
+            .detach(|| SceneSimulation::resume(&log))
+            .map_err(run_error)?;
+        Ok(Simulation {
+            inner: Mutex::new(sim),
+        })
     }
 
     /// Takes n steps (GIL released, Ctrl-C honoured between steps); returns the last step's stats.
@@ -149,10 +183,18 @@ impl Simulation {
 
     /// Steps for `time` simulated seconds or `steps` steps (default: the scene's run table); returns summary().
     #[pyo3(signature = (time = None, steps = None))]
-    fn run<'py>(&self, py: Python<'py>, time: Option<f64>, steps: Option<u64>) -> PyResult<Bound<'py, PyAny>> {
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        time: Option<f64>,
+        steps: Option<u64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (span, start) = {
             let s = self.sim()?;
-            (Span::resolve(steps, time, s.scene()).map_err(run_error)?, (s.steps(), s.time()))
+            (
+                Span::resolve(steps, time, s.scene()).map_err(run_error)?,
+                (s.steps(), s.time()),
+            )
         };
         while !span.reached(&*self.sim()?, start) {
             self.advance(py)?;
@@ -162,7 +204,14 @@ impl Simulation {
 
     /// Starts an MCAP log at `path` (frame every `every` s, checkpoint every `checkpoint_every` s).
     #[pyo3(signature = (path, every = None, checkpoint_every = None, compression = None, fields = None))]
-    fn record(&self, path: std::path::PathBuf, every: Option<f64>, checkpoint_every: Option<f64>, compression: Option<String>, fields: Option<Vec<String>>) -> PyResult<()> {
+    fn record(
+        &self,
+        path: std::path::PathBuf,
+        every: Option<f64>,
+        checkpoint_every: Option<f64>,
+        compression: Option<String>,
+        fields: Option<Vec<String>>,
+    ) -> PyResult<()> {
         let mut s = self.sim()?;
         let mut o = s.scene().output.clone();
         o.frame_interval = every.unwrap_or(o.frame_interval);
@@ -216,8 +265,11 @@ impl Simulation {
     /// The scene, every default filled in.
     #[getter]
     fn scene<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = serde_json::to_string(self.sim()?.scene()).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        py.import("splashdown")?.getattr("Scene")?.call_method1("from_json", (text,))
+        let text = serde_json::to_string(self.sim()?.scene())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("splashdown")?
+            .getattr("Scene")?
+            .call_method1("from_json", (text,))
     }
 
     /// Statistics of the last step (dict).
@@ -229,7 +281,8 @@ impl Simulation {
 
     /// The command line's JSON summary of the steps since the build or resume (dict).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = serde_json::to_value(self.sim()?.summary()).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let v = serde_json::to_value(self.sim()?.summary())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         json_to_py(py, &v)
     }
 
@@ -277,7 +330,11 @@ impl Simulation {
     /// Every body's state and last fluid load, in scene order (list of dicts).
     #[getter]
     fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.sim()?.bodies().iter().map(|b| body_dict(py, b)).collect()
+        self.sim()?
+            .bodies()
+            .iter()
+            .map(|b| body_dict(py, b))
+            .collect()
     }
 
     /// One body's state and last fluid load (dict); KeyError for an unknown name.
@@ -288,7 +345,12 @@ impl Simulation {
 
     /// Prescribes the linear (and angular) velocity of a kinematic body from the next step on.
     #[pyo3(signature = (name, linear_velocity, angular_velocity = None))]
-    fn set_body_motion(&self, name: &str, linear_velocity: &Bound<'_, PyAny>, angular_velocity: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    fn set_body_motion(
+        &self,
+        name: &str,
+        linear_velocity: &Bound<'_, PyAny>,
+        angular_velocity: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let mut s = self.sim()?;
         let k = Self::body_index(&s.bodies(), name)?;
         let d = s.dimension();
