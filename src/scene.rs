@@ -2,7 +2,10 @@
 //! `scenes/README.md`; unknown keys are rejected, and every error names the key.
 
 use serde::{Deserialize, Serialize};
-use sph_core::{BoundaryModel, DensityNorm, Real, SimulationBuilder, SolverKind, SphError, Vector};
+use sph_core::{
+    BoundaryModel, BoundaryPressure, DensityNorm, Real, SimulationBuilder, SolverKind, SphError,
+    Vector,
+};
 use std::path::Path;
 
 /// Errors from reading or checking a scene.
@@ -288,6 +291,10 @@ pub struct Scene {
     /// `"single"`, `"single-uncorrected"` or `"multi"`.
     #[serde(default = "default_boundary")]
     pub boundary: String,
+    /// How walls take part in the pressure force: `"one-sided"` (eq. 16) or
+    /// `"extrapolated"` (wall pressures extrapolated from the fluid, Adami et al. 2012).
+    #[serde(default)]
+    pub boundary_pressure: BoundaryPressure,
     /// Spacing of wall samples as a multiple of `spacing`.
     #[serde(default = "default_f64::<1>")]
     pub wall_spacing: f64,
@@ -665,6 +672,7 @@ impl Scene {
             p.background_pressure = r(self.background_pressure);
             p.free_surface = self.free_surface;
             p.particle_shifting = r(self.particle_shifting);
+            p.boundary_pressure = self.boundary_pressure;
         }
         for f in &self.fluid {
             let vel = f

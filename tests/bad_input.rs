@@ -80,6 +80,17 @@ fn invalid_numbers_are_named() {
             "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"median\"",
             "pcisph.norm",
         ),
+        // Below the lattice-density offset (8.6e-4 at h = d in 2D): never met in the max norm.
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0005",
+            "cannot be met",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nboundary_pressure = \"two-sided\"",
+            "boundary_pressure",
+        ),
         ("max = [0.2, 0.2]", "max = [0.2]", "fluid[0].max"),
         ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
         (

@@ -41,7 +41,9 @@ pub fn density_of<T: Real, const D: usize>(
 }
 
 /// Pressure acceleration of particle `i`, eqs. (28) + (16):
-/// `a_i = −Σ_j m (P_i + P_j) ∇W_ij − Σ_b m̂_b P_i ∇W_ib`.
+/// `a_i = −Σ_j m (P_i + P_j) ∇W_ij − Σ_b m̂_b (P_i + P_b) ∇W_ib`, with `P_b = 0` (eq. 16
+/// itself) when `boundary_p_over_rho2` is empty, or the boundary pressures of
+/// [`crate::wall_pressure`] otherwise.
 #[inline]
 pub fn pressure_acceleration<T: Real, const D: usize>(
     i: usize,
@@ -49,14 +51,21 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     mass: T,
     p_over_rho2: &[T],
     boundary_mass: &[T],
+    boundary_p_over_rho2: &[T],
 ) -> Vector<T, D> {
     let pi = p_over_rho2[i];
     let mut a = Vector::<T, D>::zeros();
     for (j, _, g) in n.fluid.iter() {
         a -= g * (mass * (pi + p_over_rho2[j]));
     }
-    for (b, _, g) in n.boundary.iter() {
-        a -= g * (boundary_mass[b] * pi);
+    if boundary_p_over_rho2.is_empty() {
+        for (b, _, g) in n.boundary.iter() {
+            a -= g * (boundary_mass[b] * pi);
+        }
+    } else {
+        for (b, _, g) in n.boundary.iter() {
+            a -= g * (boundary_mass[b] * (pi + boundary_p_over_rho2[b]));
+        }
     }
     a
 }
@@ -170,16 +179,19 @@ impl<T: Real> Viscosity<T> {
 }
 
 /// Reactions on boundary particles, eqs. (19)-(22) summed by (24):
-/// `f_b = Σ_i m_i m̂_b (P_i ∇W_ib − a^visc_ib)` (`a^visc` of [`Viscosity::pair`]: `−Π_ib ∇W_ib`
+/// `f_b = Σ_i m_i m̂_b ((P_i + P_b) ∇W_ib − a^visc_ib)` (`P_b` as in
+/// [`pressure_acceleration`]) (`a^visc` of [`Viscosity::pair`]: `−Π_ib ∇W_ib`
 /// plus the laminar term), the exact negative of what each fluid particle
 /// received from `b`. Forces are written only for active boundary particles.
 pub fn boundary_reactions<T: Real, const D: usize>(
     nb: &NeighborSearch<T, D>,
     fluid: &FluidParticles<T, D>,
     p_over_rho2: &[T],
+    boundary_p_over_rho2: &[T],
     visc: &Viscosity<T>,
     boundary: &mut BoundaryParticles<T, D>,
 ) {
+    let wall = |b: usize| boundary_p_over_rho2.get(b).copied().unwrap_or(T::zero());
     let m = fluid.mass;
     let rho0 = visc.rest_density;
     let periodic = nb.periodic();
@@ -187,6 +199,6 @@ pub fn boundary_reactions<T: Real, const D: usize>(
         let x_ib = periodic.image(fluid.positions[i] - boundary.positions[b]);
         let v_ib = fluid.velocities[i] - boundary.velocities[b];
         let viscous = visc.pair(&v_ib, &x_ib, g, fluid.densities[i], rho0);
-        boundary.forces[b] += (g * p_over_rho2[i] - viscous) * (m * boundary.masses[b]);
+        boundary.forces[b] += (g * (p_over_rho2[i] + wall(b)) - viscous) * (m * boundary.masses[b]);
     });
 }

@@ -40,6 +40,7 @@ pub mod simulation;
 pub mod state;
 pub mod stats;
 pub mod timestep;
+pub mod wall_pressure;
 pub mod wcsph;
 
 pub use boundary::{BoundaryModel, BoundaryParticles, BoundarySetInfo};
@@ -52,6 +53,7 @@ pub use periodic::Periodic;
 pub use simulation::{Simulation, SimulationBuilder};
 pub use state::SimulationState;
 pub use stats::StepStats;
+pub use wall_pressure::BoundaryPressure;
 
 /// Floating-point type the solver runs in: `f32` or `f64`.
 pub trait Real:

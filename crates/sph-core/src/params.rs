@@ -2,6 +2,7 @@
 
 use crate::boundary::BoundaryModel;
 use crate::error::SphError;
+use crate::wall_pressure::BoundaryPressure;
 use crate::{to_f64, Real, Vector};
 
 /// Which pressure solver advances the fluid.
@@ -117,6 +118,9 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub solver: SolverKind,
     /// Boundary model.
     pub boundary_model: BoundaryModel,
+    /// How walls take part in the pressure force: eq. (16) (the default) or extrapolated
+    /// wall pressures (see [`crate::wall_pressure`]).
+    pub boundary_pressure: BoundaryPressure,
     /// CFL factor `C_cfl` of eq. (30).
     pub cfl: T,
     /// Viscous factor `C_ν` of eq. (31).
@@ -161,6 +165,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             gravity_ramp: T::zero(),
             solver: SolverKind::Wcsph,
             boundary_model: BoundaryModel::Single,
+            boundary_pressure: BoundaryPressure::OneSided,
             cfl: crate::real(0.4),
             viscous_cfl: crate::real(0.4),
             force_cfl: crate::real(0.25),

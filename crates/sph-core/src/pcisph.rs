@@ -25,6 +25,7 @@ use crate::forces::pressure_acceleration;
 use crate::kernel::CubicSpline;
 use crate::neighbors::{NeighborSearch, Neighbors};
 use crate::params::DensityNorm;
+use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
 use rayon::prelude::*;
 
@@ -130,6 +131,8 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub non_pressure: &'a [Vector<T, D>],
     /// Densities `ρ_i` (15) at the current positions.
     pub densities: &'a [T],
+    /// Active boundary particles (eq. 26).
+    pub active_boundary: &'a [u32],
     /// Boundary velocities `v_b` and effective masses `m̂_b`.
     pub boundary_velocities: &'a [Vector<T, D>],
     /// Effective boundary masses.
@@ -178,6 +181,7 @@ impl<T: Real> PcisphState<T> {
         pressures: &mut [T],
         p_over_rho2: &mut [T],
         accelerations: &mut [Vector<T, D>],
+        mut wall: Option<&mut WallPressure<T>>,
     ) -> Solve<T> {
         let n = pb.velocities.len();
         self.density_error.resize(n, T::zero());
@@ -196,20 +200,38 @@ impl<T: Real> PcisphState<T> {
             .for_each(|(q, p)| {
                 *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
             });
-        let accelerate = |accelerations: &mut [Vector<T, D>], q: &[T]| {
+        // With extrapolated wall pressures ([`crate::wall_pressure`]) the walls follow the
+        // current iterate: `P_b = (Σ_i P_i W_ib + g·Σ_i ρ_i x_bi W_ib / ρ0²) / Σ_i W_ib`,
+        // clamped like `P_i`, before every pass that reads it.
+        let least = (pb.pressure_floor + pb.background_pressure) * inv_rho0_sq;
+        let active = pb.active_boundary;
+        let accelerate = |accelerations: &mut [Vector<T, D>],
+                          q: &[T],
+                          wall: &mut Option<&mut WallPressure<T>>| {
+            let wall_q: &[T] = match wall {
+                Some(w) => {
+                    w.extrapolate(pb.nb, active, q, inv_rho0_sq, |v| {
+                        let q = v.max(least);
+                        (q * rho0_sq - pb.background_pressure, q)
+                    });
+                    &w.p_over_rho2
+                }
+                None => &[],
+            };
             pb.nb.par_map(accelerations, |i, nbr| {
-                pb.non_pressure[i] + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses)
+                pb.non_pressure[i]
+                    + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses, wall_q)
             });
         };
-        if gamma == T::zero() && pb.background_pressure == T::zero() {
-            // A cold start without background pressure: every `P_i` is zero, and so are
-            // the pressure accelerations; no pass over the pairs needed.
+        if gamma == T::zero() && pb.background_pressure == T::zero() && wall.is_none() {
+            // A cold start without background pressure and wall pressures: every `P_i` is
+            // zero, and so are the pressure accelerations; no pass over the pairs needed.
             accelerations
                 .par_iter_mut()
                 .zip(pb.non_pressure.par_iter())
                 .for_each(|(a, np)| *a = *np);
         } else {
-            accelerate(accelerations, p_over_rho2);
+            accelerate(accelerations, p_over_rho2, &mut wall);
         }
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
         self.gain.resize(n, T::zero());
@@ -220,7 +242,6 @@ impl<T: Real> PcisphState<T> {
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
         let offset = pb.target_density - pb.rest_density;
-        let least = (pb.pressure_floor + pb.background_pressure) * inv_rho0_sq;
         let mut iterations = 0;
         let mut err = T::zero();
         while iterations < pb.max_iterations {
@@ -253,7 +274,7 @@ impl<T: Real> PcisphState<T> {
                 }
             } / pb.rest_density;
             iterations += 1;
-            accelerate(accelerations, p_over_rho2);
+            accelerate(accelerations, p_over_rho2, &mut wall);
             if iterations >= pb.min_iterations && err < pb.eta {
                 break;
             }

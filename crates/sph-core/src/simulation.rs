@@ -14,6 +14,7 @@ use crate::periodic::Periodic;
 use crate::sampling;
 use crate::stats::StepStats;
 use crate::timestep::step_bounds;
+use crate::wall_pressure::{BoundaryPressure, WallPressure};
 use crate::{real, to_f64, wcsph, Real, Vector};
 use rayon::prelude::*;
 
@@ -470,6 +471,8 @@ pub struct Simulation<T: Real, const D: usize> {
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T>,
+    /// Extrapolated boundary pressures ([`crate::wall_pressure`]); empty for eq. (16).
+    wall_pressure: WallPressure<T>,
     pcisph_prototype: T,
     /// PCISPH's target density, the full lattice's ([`pcisph::lattice_density_ratio`]).
     pcisph_target: T,
@@ -528,6 +531,30 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
         let pcisph_target =
             params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
+        if let SolverKind::Pcisph {
+            eta,
+            norm: crate::DensityNorm::Max,
+            ..
+        } = params.solver
+        {
+            // At rest the fluid sits at the lattice density, which reads above ρ0 by this
+            // much (h = d in 2D: 8.6e-4), and the stop test measures compressions against
+            // ρ0: in the max norm an η at or below it can never be met, and every step would
+            // run to the iteration cap. (The mean norm averages in the surface's unloaded
+            // particles, so its reachable bound depends on the scene; it is not refused.)
+            let offset = to_f64(pcisph_target / params.rest_density) - 1.0;
+            if eta <= offset {
+                return Err(SphError::param(
+                    "pcisph.eta",
+                    eta,
+                    format!(
+                        "cannot be met in the max norm: a filled lattice at this spacing and \
+                         smoothing ratio reads {offset:.3e} above the rest density; use an \
+                         eta above {offset:.3e}"
+                    ),
+                ));
+            }
+        }
         let full_support = lattice_neighbours(&kernel, params.spacing);
         let mut sim = Simulation {
             params,
@@ -542,6 +569,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             p_over_rho2: vec![T::zero(); n],
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
+            wall_pressure: WallPressure::default(),
             pcisph_prototype,
             pcisph_target,
             full_support,
@@ -672,12 +700,39 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
+        let extrapolated = self.params.boundary_pressure == BoundaryPressure::Extrapolated;
+        if extrapolated {
+            self.wall_pressure.prepare(
+                &self.nb,
+                &self.fluid.positions,
+                &self.fluid.densities,
+                &self.boundary.positions,
+                self.boundary.active(),
+                &g,
+            );
+        } else {
+            self.wall_pressure.clear();
+        }
         if self.params.solver == SolverKind::Wcsph {
-            wcsph::EquationOfState::new(&self.params).pressures(
+            let eos = wcsph::EquationOfState::new(&self.params);
+            eos.pressures(
                 &self.fluid.densities,
                 &mut self.fluid.pressures,
                 &mut self.p_over_rho2,
             );
+            if extrapolated {
+                let floor = self.params.pressure_floor();
+                self.wall_pressure.extrapolate(
+                    &self.nb,
+                    self.boundary.active(),
+                    &self.fluid.pressures,
+                    T::one(),
+                    |p| {
+                        let p = p.max(floor);
+                        (p, eos.p_over_rho2(p, eos.density(p)))
+                    },
+                );
+            }
         }
         let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
         let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
@@ -690,8 +745,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let (iterations, solver_err) = match self.params.solver {
             SolverKind::Wcsph => {
                 let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
+                let qb = &self.wall_pressure.p_over_rho2;
                 self.nb.par_map(&mut self.non_pressure, |i, nbr| {
-                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb)
+                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb, qb)
                 });
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
@@ -712,6 +768,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     densities: &self.fluid.densities,
                     boundary_velocities: &self.boundary.velocities,
                     boundary_masses: &self.boundary.masses,
+                    active_boundary: self.boundary.active(),
                     mass: self.fluid.mass,
                     rest_density: rho0,
                     target_density: self.pcisph_target,
@@ -730,6 +787,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     &mut self.fluid.pressures,
                     &mut self.p_over_rho2,
                     &mut self.fluid.accelerations,
+                    extrapolated.then_some(&mut self.wall_pressure),
                 );
                 (s.iterations, to_f64(s.density_error))
             }
@@ -738,6 +796,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             &self.nb,
             &self.fluid,
             &self.p_over_rho2,
+            &self.wall_pressure.p_over_rho2,
             &self.viscosity,
             &mut self.boundary,
         );
@@ -1086,6 +1145,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         &self.boundary
     }
 
+    /// Pressures `p_b` (Pa) the active boundary particles carried in the last step with
+    /// [`BoundaryPressure::Extrapolated`], indexed like [`Self::boundary`]; empty with
+    /// eq. (16), whose walls carry none.
+    pub fn boundary_pressures(&self) -> &[T] {
+        &self.wall_pressure.pressures
+    }
+
     /// Parameters.
     pub fn params(&self) -> &SolverParams<T, D> {
         &self.params
@@ -1141,7 +1207,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 ..n
             };
             let no_boundary = BoundaryParticles::default();
-            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[])
+            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[], &[])
                 + visc.acceleration(i, &fluid_only, f, &no_boundary))
                 * f.mass
         });

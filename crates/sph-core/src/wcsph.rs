@@ -41,6 +41,12 @@ impl<T: Real> EquationOfState<T> {
         (self.c2 * (rho - self.rest_density)).max(self.floor)
     }
 
+    /// The density at which eq. (3) gives `p` (above the clamp): `ρ0 + p/c²`.
+    #[inline]
+    pub fn density(&self, p: T) -> T {
+        self.rest_density + p / self.c2
+    }
+
     /// `P = (p + p_b)/ρ²` of a particle with pressure `p` and density `rho`.
     #[inline]
     pub fn p_over_rho2(&self, p: T, rho: T) -> T {
