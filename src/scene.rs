@@ -83,6 +83,15 @@ impl Default for PcisphConfig {
     }
 }
 
+/// Fluid-body coupling (`[coupling]`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CouplingConfig {
+    /// `"strong"` (default: bodies inside the PCISPH pressure solve; WCSPH couples weakly
+    /// either way) or `"weak"` (explicit, staggered).
+    pub mode: sph_coupling::CouplingMode,
+}
+
 /// Step size control, eqs. (30)-(32).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -314,6 +323,9 @@ pub struct Scene {
     /// PCISPH settings.
     #[serde(default)]
     pub pcisph: PcisphConfig,
+    /// Fluid-body coupling.
+    #[serde(default)]
+    pub coupling: CouplingConfig,
     /// Step size control.
     #[serde(default)]
     pub time_step: TimeStepConfig,
@@ -600,14 +612,20 @@ impl Scene {
     pub fn build_coupled_2d<T: Real>(&self) -> Result<sph_coupling::Coupled2<T>, SceneError> {
         let fluid = self.builder::<T, 2>()?;
         let (world, specs) = crate::bodies::dim2::insert(self)?;
-        sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))
+        let mut coupled =
+            sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))?;
+        coupled.set_mode(self.coupling.mode);
+        Ok(coupled)
     }
 
     /// Builds a 3D scene with its bodies coupled through rapier3d.
     pub fn build_coupled_3d<T: Real>(&self) -> Result<sph_coupling::Coupled3<T>, SceneError> {
         let fluid = self.builder::<T, 3>()?;
         let (world, specs) = crate::bodies::dim3::insert(self)?;
-        sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))
+        let mut coupled =
+            sph_coupling::Coupled::new(fluid, world, specs).map_err(|e| self.coupling_error(e))?;
+        coupled.set_mode(self.coupling.mode);
+        Ok(coupled)
     }
 
     fn coupling_error(&self, e: sph_coupling::CouplingError) -> SceneError {

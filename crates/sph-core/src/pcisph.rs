@@ -25,6 +25,7 @@ use crate::forces::pressure_acceleration;
 use crate::kernel::CubicSpline;
 use crate::neighbors::{NeighborSearch, Neighbors};
 use crate::params::DensityNorm;
+use crate::rigid::RigidCoupling;
 use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
 use rayon::prelude::*;
@@ -133,6 +134,10 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub densities: &'a [T],
     /// Active boundary particles (eq. 26).
     pub active_boundary: &'a [u32],
+    /// Boundary positions (for the bodies' torques under strong coupling).
+    pub boundary_positions: &'a [Vector<T, D>],
+    /// Gravity (for the bodies' predicted velocities under strong coupling).
+    pub gravity: Vector<T, D>,
     /// Boundary velocities `v_b` and effective masses `m̂_b`.
     pub boundary_velocities: &'a [Vector<T, D>],
     /// Effective boundary masses.
@@ -182,6 +187,7 @@ impl<T: Real> PcisphState<T> {
         p_over_rho2: &mut [T],
         accelerations: &mut [Vector<T, D>],
         mut wall: Option<&mut WallPressure<T>>,
+        mut rigid: Option<&mut RigidCoupling<T, D>>,
     ) -> Solve<T> {
         let n = pb.velocities.len();
         self.density_error.resize(n, T::zero());
@@ -233,6 +239,34 @@ impl<T: Real> PcisphState<T> {
         } else {
             accelerate(accelerations, p_over_rho2, &mut wall);
         }
+        // Strong coupling ([`crate::rigid`]): the bodies' predicted velocities follow every
+        // pressure-acceleration pass.
+        let spacing = crate::to_f64(pb.mass / pb.rest_density).powf(1.0 / D as f64);
+        let (rho0_f, dt_f) = (crate::to_f64(pb.rest_density), crate::to_f64(pb.dt));
+        let move_bodies =
+            |rigid: &mut RigidCoupling<T, D>, q: &[T], wall: &Option<&mut WallPressure<T>>| {
+                let wall_q: &[T] = wall.as_ref().map_or(&[], |w| &w.p_over_rho2);
+                rigid.update(
+                    pb.nb,
+                    pb.mass,
+                    q,
+                    wall_q,
+                    pb.boundary_masses,
+                    pb.boundary_positions,
+                    rho0_f,
+                    dt_f,
+                    &pb.gravity,
+                )
+            };
+        let mut body_residual = 0.0;
+        if let Some(r) = rigid.as_deref_mut() {
+            r.begin(
+                pb.boundary_velocities,
+                pb.boundary_positions,
+                pb.active_boundary,
+            );
+            body_residual = move_bodies(r, p_over_rho2, &wall);
+        }
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
         self.gain.resize(n, T::zero());
         pb.nb.par_map(&mut self.gain, |_, nbr| {
@@ -247,6 +281,9 @@ impl<T: Real> PcisphState<T> {
         while iterations < pb.max_iterations {
             // Predicted density errors from the predicted velocities.
             let (a, v, dt) = (&*accelerations, pb.velocities, pb.dt);
+            let vb: &[Vector<T, D>] = rigid
+                .as_deref()
+                .map_or(pb.boundary_velocities, |r| &r.velocities);
             pb.nb.par_map(&mut self.density_error, |i, nbr| {
                 let vi = v[i] + a[i] * dt;
                 let mut div = T::zero();
@@ -254,7 +291,7 @@ impl<T: Real> PcisphState<T> {
                     div += pb.mass * (vi - v[j] - a[j] * dt).dot(g);
                 }
                 for (b, _, g) in nbr.boundary.iter() {
-                    div += pb.boundary_masses[b] * (vi - pb.boundary_velocities[b]).dot(g);
+                    div += pb.boundary_masses[b] * (vi - vb[b]).dot(g);
                 }
                 pb.densities[i] + dt * div - pb.target_density
             });
@@ -275,7 +312,11 @@ impl<T: Real> PcisphState<T> {
             } / pb.rest_density;
             iterations += 1;
             accelerate(accelerations, p_over_rho2, &mut wall);
-            if iterations >= pb.min_iterations && err < pb.eta {
+            if let Some(r) = rigid.as_deref_mut() {
+                body_residual = move_bodies(r, p_over_rho2, &wall);
+            }
+            let bodies_settled = body_residual * dt_f < crate::to_f64(pb.eta) * spacing;
+            if iterations >= pb.min_iterations && err < pb.eta && bodies_settled {
                 break;
             }
         }

@@ -11,6 +11,7 @@ use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
 use crate::pcisph::{self, PcisphState, Problem};
 use crate::periodic::Periodic;
+use crate::rigid::{RigidBody, RigidCoupling};
 use crate::sampling;
 use crate::stats::StepStats;
 use crate::timestep::step_bounds;
@@ -473,6 +474,8 @@ pub struct Simulation<T: Real, const D: usize> {
     pcisph: PcisphState<T>,
     /// Extrapolated boundary pressures ([`crate::wall_pressure`]); empty for eq. (16).
     wall_pressure: WallPressure<T>,
+    /// Bodies moving inside the pressure solve ([`crate::rigid`]); empty: weak coupling.
+    rigid: RigidCoupling<T, D>,
     pcisph_prototype: T,
     /// PCISPH's target density, the full lattice's ([`pcisph::lattice_density_ratio`]).
     pcisph_target: T,
@@ -570,6 +573,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
             wall_pressure: WallPressure::default(),
+            rigid: RigidCoupling::default(),
             pcisph_prototype,
             pcisph_target,
             full_support,
@@ -769,6 +773,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     boundary_velocities: &self.boundary.velocities,
                     boundary_masses: &self.boundary.masses,
                     active_boundary: self.boundary.active(),
+                    boundary_positions: &self.boundary.positions,
+                    gravity: g,
                     mass: self.fluid.mass,
                     rest_density: rho0,
                     target_density: self.pcisph_target,
@@ -788,6 +794,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     &mut self.p_over_rho2,
                     &mut self.fluid.accelerations,
                     extrapolated.then_some(&mut self.wall_pressure),
+                    (!self.rigid.is_empty()).then_some(&mut self.rigid),
                 );
                 (s.iterations, to_f64(s.density_error))
             }
@@ -925,6 +932,48 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.moved_sets.push(set);
         }
         Ok(())
+    }
+
+    /// Couples `bodies` strongly with the PCISPH pressure solve from the next step on (see
+    /// [`crate::rigid`]): their samples move inside the iteration. An empty list returns to
+    /// the weak coupling. WCSPH steps ignore them (its explicit pressure needs no
+    /// iteration). Each body's set must be a moving one, each at most once, with a finite
+    /// positive mass and finite state.
+    pub fn set_rigid_bodies(&mut self, bodies: Vec<RigidBody>) -> Result<(), SphError> {
+        let mut seen = vec![false; self.boundary.sets.len()];
+        for b in &bodies {
+            let Some(info) = self.boundary.sets.get(b.set) else {
+                return Err(SphError::param("rigid body", b.set, "no such boundary set"));
+            };
+            if info.is_static || std::mem::replace(&mut seen[b.set], true) {
+                return Err(SphError::param(
+                    "rigid body",
+                    info.name.clone(),
+                    "must be a moving boundary set, coupled at most once",
+                ));
+            }
+            let finite = b.inverse_inertia.iter().all(|v| v.is_finite())
+                && b.center_of_mass.iter().all(|v| v.is_finite())
+                && b.linear_velocity.iter().all(|v| v.is_finite())
+                && b.angular_velocity.iter().all(|v| v.is_finite());
+            if !(b.mass.is_finite() && b.mass > 0.0 && b.volume.is_finite() && b.volume >= 0.0)
+                || !finite
+            {
+                return Err(SphError::param(
+                    "rigid body",
+                    info.name.clone(),
+                    "needs a finite mass > 0, a finite volume >= 0 and a finite state",
+                ));
+            }
+        }
+        let ranges: Vec<_> = self.boundary.sets.iter().map(|s| s.range.clone()).collect();
+        self.rigid.set_bodies(bodies, &ranges, self.boundary.len());
+        Ok(())
+    }
+
+    /// The strongly coupled bodies of [`Self::set_rigid_bodies`].
+    pub fn rigid_bodies(&self) -> &[RigidBody] {
+        self.rigid.bodies()
     }
 
     /// Replaces the fluid positions (one per particle, in storage order: see

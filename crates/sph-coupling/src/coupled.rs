@@ -101,8 +101,45 @@ pub struct CoupledStats {
     pub rigid_stepped: bool,
 }
 
+/// How bodies meet the fluid's pressure solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum CouplingMode {
+    /// Under PCISPH, dynamic bodies move inside the pressure iteration
+    /// ([`sph_core::rigid`]); under WCSPH, as [`CouplingMode::Weak`]. The default.
+    #[default]
+    Strong,
+    /// Explicit and staggered: the fluid steps with the bodies at their velocities of the
+    /// step's start, and the summed reactions move them afterwards.
+    Weak,
+}
+
+impl CouplingMode {
+    /// Name used in scenes: `"strong"` or `"weak"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CouplingMode::Strong => "strong",
+            CouplingMode::Weak => "weak",
+        }
+    }
+
+    /// Parses a scene name.
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "strong" => Some(CouplingMode::Strong),
+            "weak" => Some(CouplingMode::Weak),
+            _ => None,
+        }
+    }
+}
+
 /// A fluid simulation two-way coupled with a rigid world.
 pub struct Coupled<T: Real, W: RigidWorld<D>, const D: usize> {
+    mode: CouplingMode,
     sim: Simulation<T, D>,
     world: W,
     bodies: Vec<CoupledBody<W::Body, D>>,
@@ -250,6 +287,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         }
         let steps_rigid = bodies.iter().any(|b| b.kind != BodyKind::Fixed);
         Ok(Coupled {
+            mode: CouplingMode::default(),
             sim,
             world,
             bodies,
@@ -317,6 +355,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
         if self.steps_rigid {
             self.place_bodies()?;
         }
+        self.hand_over_bodies()?;
         let fluid_stats = self.sim.step()?.clone();
         let dt = fluid_stats.dt;
         for b in self.bodies.iter_mut() {
@@ -407,6 +446,51 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             self.sim.move_boundary_set(b.set, &x, &v)?;
         }
         Ok(())
+    }
+
+    /// Under strong coupling, gives the fluid's pressure solve every dynamic body near the
+    /// fluid as plain data (mass, inverse inertia, centre of mass, velocities, volume).
+    fn hand_over_bodies(&mut self) -> Result<(), CouplingError> {
+        let strong = self.mode == CouplingMode::Strong
+            && matches!(
+                self.sim.params().solver,
+                sph_core::SolverKind::Pcisph { .. }
+            );
+        let bodies: Vec<sph_core::RigidBody> = if strong {
+            self.bodies
+                .iter()
+                .filter(|b| b.kind == BodyKind::Dynamic && !b.parked)
+                .map(|b| {
+                    let state = self.world.state(b.handle);
+                    let (mass, _) = self.world.mass_and_spin(b.handle);
+                    sph_core::RigidBody {
+                        set: b.set,
+                        mass,
+                        inverse_inertia: self.world.inverse_inertia(b.handle),
+                        center_of_mass: lift(&state.center_of_mass),
+                        linear_velocity: lift(&state.linear_velocity),
+                        angular_velocity: state.angular_velocity,
+                        volume: self.world.volume(b.handle),
+                    }
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if !(bodies.is_empty() && self.sim.rigid_bodies().is_empty()) {
+            self.sim.set_rigid_bodies(bodies)?;
+        }
+        Ok(())
+    }
+
+    /// The coupling mode.
+    pub fn mode(&self) -> CouplingMode {
+        self.mode
+    }
+
+    /// Chooses the coupling mode from the next step on.
+    pub fn set_mode(&mut self, mode: CouplingMode) {
+        self.mode = mode;
     }
 
     /// Counts fluid particles more than half a spacing inside a body, testing only fluid

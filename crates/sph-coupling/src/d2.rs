@@ -22,3 +22,13 @@ fn spin(rb: &RigidBody) -> Vector3<f64> {
 fn rotation_from(m: &nalgebra::Matrix2<f64>) -> Rotation {
     Rotation::from_angle(m[(1, 0)].atan2(m[(0, 0)]) as f32)
 }
+
+/// The inverse of the body's moment of inertia, on `zz`.
+fn inverse_inertia(rb: &RigidBody) -> nalgebra::Matrix3<f64> {
+    let inertia = rb.mass_properties().local_mprops.principal_inertia() as f64;
+    let mut m = nalgebra::Matrix3::zeros();
+    if inertia > 0.0 {
+        m[(2, 2)] = 1.0 / inertia;
+    }
+    m
+}

@@ -27,3 +27,18 @@ fn rotation_from(m: &nalgebra::Matrix3<f64>) -> Rotation {
     );
     Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize()
 }
+
+/// `(R I_local Rᵀ)⁻¹`, zero if the inertia is singular.
+fn inverse_inertia(rb: &RigidBody) -> nalgebra::Matrix3<f64> {
+    let local = rb
+        .mass_properties()
+        .local_mprops
+        .reconstruct_inertia_matrix();
+    let rot = *rb.rotation();
+    let world = nalgebra::Matrix3::from_fn(|r, c| {
+        let mut e = Vector::ZERO;
+        e[c] = 1.0;
+        na(rot * (local * (rot.inverse() * e)))[r]
+    });
+    world.try_inverse().unwrap_or_else(nalgebra::Matrix3::zeros)
+}

@@ -38,7 +38,7 @@ pub mod shapes2;
 pub mod shapes3;
 pub mod world;
 
-pub use coupled::{BodySpec, Coupled, CoupledBody, CoupledStats, Motion};
+pub use coupled::{BodySpec, Coupled, CoupledBody, CoupledStats, CouplingMode, Motion};
 pub use rapier2d;
 pub use rapier3d;
 pub use world::{BodyKind, BodyState, RigidWorld};

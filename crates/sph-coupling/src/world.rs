@@ -81,6 +81,11 @@ pub trait RigidWorld<const D: usize> {
     fn is_moving(&self, body: Self::Body) -> bool;
     /// Mass and angular momentum `I ω` about the centre of mass.
     fn mass_and_spin(&self, body: Self::Body) -> (f64, Vector3<f64>);
+    /// Inverse inertia about the centre of mass in the world frame (2D: `zz` only; zero
+    /// where an axis has no inertia).
+    fn inverse_inertia(&self, body: Self::Body) -> nalgebra::Matrix3<f64>;
+    /// Volume (area in 2D) of the body's colliders.
+    fn volume(&self, body: Self::Body) -> f64;
     /// Replaces the external force and torque on `body` (about its centre of mass) with the
     /// fluid load, waking it when the load is non-zero.
     fn set_fluid_load(&mut self, body: Self::Body, force: Point<D>, torque: Vector3<f64>);
@@ -197,6 +202,23 @@ macro_rules! rapier_world {
             fn mass_and_spin(&self, body: RigidBodyHandle) -> (f64, Vector3<f64>) {
                 let rb = &self.physics.bodies[body];
                 (rb.mass() as f64, spin(rb))
+            }
+
+            fn inverse_inertia(&self, body: RigidBodyHandle) -> nalgebra::Matrix3<f64> {
+                inverse_inertia(&self.physics.bodies[body])
+            }
+
+            fn volume(&self, body: RigidBodyHandle) -> f64 {
+                let rb = &self.physics.bodies[body];
+                rb.colliders()
+                    .iter()
+                    .map(|&c| {
+                        self.physics.colliders[c]
+                            .shape()
+                            .mass_properties(1.0)
+                            .mass() as f64
+                    })
+                    .sum()
             }
 
             fn set_fluid_load(

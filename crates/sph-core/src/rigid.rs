@@ -1,0 +1,201 @@
+//! Rigid bodies inside the pressure solve: strong fluid-rigid coupling for PCISPH.
+//!
+//! With the explicit (weak) coupling the fluid steps with the bodies' samples moving at
+//! their velocities of the step's start, and the body learns the fluid's pressure only
+//! afterwards. A body lighter than the fluid around it then over-reacts (the added-mass
+//! instability of partitioned fluid-structure coupling): the pressure that stops the fluid
+//! from compressing against the body would, in the same step, have moved the body out of
+//! the way.
+//!
+//! Here the bodies move inside the iteration. After every pressure-acceleration pass the
+//! pressure forces on each body's active samples are summed into `F` and `τ` (eqs. 24-25,
+//! with the same `P_i + P_b` as the fluid's side, so action equals reaction), the body's
+//! velocities at the end of the step are predicted,
+//!
+//! `v* = v + Δt (F/M + g)`, `ω* = ω + Δt I⁻¹ τ`,
+//!
+//! and the samples' predicted velocities `v*_b = v* + ω* × (x_b − x_cm)` enter the next
+//! iteration's predicted densities. This is the interlinking of Gissler, Peer, Band, Bender
+//! & Teschner, *Interlinked SPH pressure solvers for strong fluid-rigid coupling*, ACM TOG
+//! 38(1), 2019, reduced to what the volume-corrected single layer needs; where it departs:
+//!
+//! - No separate rigid pressure solve: the body's samples carry no pressure unknowns of
+//!   their own (with [`crate::wall_pressure`] they carry the extrapolated one), and rigid
+//!   contacts through the fluid act through the fluid particles' pressures between the
+//!   bodies. Body-body and body-wall contacts stay rapier's, after the fluid step.
+//! - The body update is under-relaxed, `v* ← v* + r (v*_new − v*)`, with
+//!   `r = M / (M + ρ0 V)` (`V` the body's volume): the fixed-point iteration between fluid
+//!   pressure and body motion contracts only if the step the body takes per iteration is
+//!   damped by its added mass, of the order of the displaced fluid's (the relaxation of
+//!   partitioned FSI solvers; Gissler et al. get the same effect from their rigid solve's
+//!   diagonal). The iteration's stop test also asks the bodies' prediction to have
+//!   settled: `|v*_new − v*| Δt` at every active sample below `η d`.
+//! - The viscous reaction on the body is not in the prediction (it is in the force handed
+//!   to the rigid solver after the step).
+//!
+//! The core knows no rigid-body engine: the bodies arrive as plain data ([`RigidBody`]),
+//! filled by the coupling crate each step.
+
+use crate::neighbors::NeighborSearch;
+use crate::{real, to_f64, Real, Vector};
+use nalgebra::{Matrix3, Vector3};
+
+/// What the pressure solve needs of a rigid body whose samples are one boundary set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidBody {
+    /// The body's boundary set (a moving one).
+    pub set: usize,
+    /// Mass `M` (kg; kg/m in 2D).
+    pub mass: f64,
+    /// Inverse inertia about the centre of mass, in the world frame (2D: only `zz`).
+    pub inverse_inertia: Matrix3<f64>,
+    /// Centre of mass (2D: `z = 0`).
+    pub center_of_mass: Vector3<f64>,
+    /// Linear velocity at the step's start.
+    pub linear_velocity: Vector3<f64>,
+    /// Angular velocity at the step's start (2D: along z).
+    pub angular_velocity: Vector3<f64>,
+    /// The body's volume (m^D), for the relaxation's added mass `ρ0 V`; 0 for none.
+    pub volume: f64,
+}
+
+const NO_BODY: u32 = u32::MAX;
+
+/// The bodies of one simulation and their predictions during a pressure solve.
+#[derive(Clone, Debug, Default)]
+pub struct RigidCoupling<T: Real, const D: usize> {
+    bodies: Vec<RigidBody>,
+    /// Body of each boundary particle, or `NO_BODY`.
+    owner: Vec<u32>,
+    /// Predicted `(v*, ω*)` per body.
+    predicted: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// `(F, τ)` per body from the current pressures.
+    loads: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// Active samples per body, and their largest distance from the centre of mass.
+    samples: Vec<(Vec<u32>, f64)>,
+    /// Boundary velocities the iteration predicts densities with: the boundary's own,
+    /// with the bodies' active samples at their predicted velocities.
+    pub velocities: Vec<Vector<T, D>>,
+}
+
+fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> Vector3<f64> {
+    let mut o = Vector3::zeros();
+    for a in 0..D.min(3) {
+        o[a] = to_f64(v[a]);
+    }
+    o
+}
+
+impl<T: Real, const D: usize> RigidCoupling<T, D> {
+    /// True when no body takes part (the weak coupling).
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+
+    /// The bodies of the next steps.
+    pub fn bodies(&self) -> &[RigidBody] {
+        &self.bodies
+    }
+
+    /// Replaces the bodies; `set_ranges` gives each boundary set's particle range and
+    /// `n_boundary` the boundary particle count. Checked by the caller.
+    pub(crate) fn set_bodies(
+        &mut self,
+        bodies: Vec<RigidBody>,
+        set_ranges: &[std::ops::Range<usize>],
+        n_boundary: usize,
+    ) {
+        self.owner.clear();
+        self.owner.resize(n_boundary, NO_BODY);
+        for (k, b) in bodies.iter().enumerate() {
+            self.owner[set_ranges[b.set].clone()].fill(k as u32);
+        }
+        self.bodies = bodies;
+    }
+
+    /// Starts a solve: every body at its velocities of the step's start, the samples'
+    /// velocities copied from the boundary's.
+    pub(crate) fn begin(
+        &mut self,
+        boundary_velocities: &[Vector<T, D>],
+        boundary_positions: &[Vector<T, D>],
+        active: &[u32],
+    ) {
+        self.velocities.clear();
+        self.velocities.extend_from_slice(boundary_velocities);
+        self.predicted = self
+            .bodies
+            .iter()
+            .map(|b| (b.linear_velocity, b.angular_velocity))
+            .collect();
+        self.samples = vec![(Vec::new(), 0.0); self.bodies.len()];
+        for &b in active {
+            let k = self.owner[b as usize];
+            if k != NO_BODY {
+                let body = &self.bodies[k as usize];
+                let r = (lift(&boundary_positions[b as usize]) - body.center_of_mass).norm();
+                let s = &mut self.samples[k as usize];
+                s.0.push(b);
+                s.1 = s.1.max(r);
+            }
+        }
+    }
+
+    /// One update of the bodies' predictions from the pressures `P_i` (`p_over_rho2`) and
+    /// `P_b` (`wall`, empty for eq. 16); returns the largest change of a sample's predicted
+    /// velocity (m/s).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn update(
+        &mut self,
+        nb: &NeighborSearch<T, D>,
+        mass: T,
+        p_over_rho2: &[T],
+        wall: &[T],
+        boundary_masses: &[T],
+        boundary_positions: &[Vector<T, D>],
+        rest_density: f64,
+        dt: f64,
+        gravity: &Vector<T, D>,
+    ) -> f64 {
+        self.loads.clear();
+        self.loads
+            .resize(self.bodies.len(), (Vector3::zeros(), Vector3::zeros()));
+        let (owner, bodies, loads) = (&self.owner, &self.bodies, &mut self.loads);
+        nb.for_each_boundary_pair(|i, b, _, g| {
+            let k = owner[b];
+            if k == NO_BODY {
+                return;
+            }
+            let pb = wall.get(b).copied().unwrap_or(T::zero());
+            let f = lift(&(g * ((p_over_rho2[i] + pb) * mass * boundary_masses[b])));
+            let r = lift(&boundary_positions[b]) - bodies[k as usize].center_of_mass;
+            let load = &mut loads[k as usize];
+            load.0 += f;
+            load.1 += r.cross(&f);
+        });
+        let g = lift(gravity);
+        let mut residual = 0.0f64;
+        for (k, body) in self.bodies.iter().enumerate() {
+            let (force, torque) = self.loads[k];
+            let v_new = body.linear_velocity + (force / body.mass + g) * dt;
+            let mut w_new = body.angular_velocity + body.inverse_inertia * torque * dt;
+            if D == 2 {
+                w_new.x = 0.0;
+                w_new.y = 0.0;
+            }
+            let relax = body.mass / (body.mass + rest_density * body.volume);
+            let (v, w) = &mut self.predicted[k];
+            let (dv, dw) = ((v_new - *v) * relax, (w_new - *w) * relax);
+            *v += dv;
+            *w += dw;
+            let (list, reach) = &self.samples[k];
+            residual = residual.max(dv.norm() + dw.norm() * reach);
+            for &b in list {
+                let r = lift(&boundary_positions[b as usize]) - body.center_of_mass;
+                let vb = *v + w.cross(&r);
+                self.velocities[b as usize] = Vector::<T, D>::from_fn(|a, _| real(vb[a]));
+            }
+        }
+        residual
+    }
+}

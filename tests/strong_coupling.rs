@@ -1,0 +1,114 @@
+//! Bodies inside the PCISPH pressure solve (strong coupling, `sph_core::rigid`): boxes lighter
+//! than the water, released from rest fully submerged, rise, surface and float, where the
+//! explicit (weak) coupling goes unstable.
+
+use splashdown::Field;
+
+/// A 2:1 box (0.16 x 0.08 m, 16 x 8 spacings) of density `ratio ρ0`, carved 0.18 m deep into
+/// a 0.3 m column in a 0.6 m tank, released at rest.
+fn light_box_scene(ratio: f64, mode: &str) -> splashdown::Scene {
+    let text = format!(
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+         gravity_ramp = 0.2\n[coupling]\nmode = \"{mode}\"\n\
+         [[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n\
+         [[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [0.08, 0.04]\nposition = [0.3, 0.12]\n\
+         density = {}\ncarve = true\n",
+        1000.0 * ratio
+    );
+    splashdown::Scene::from_toml_str(&text, "light box").unwrap()
+}
+
+struct Outcome {
+    error: Option<String>,
+    /// Mean draft over the last second over the draft Archimedes gives the box together
+    /// with the water resting on its top, minus one.
+    draft_error: f64,
+    capped_after_release: u64,
+    nan: bool,
+}
+
+/// Water resting on the box's top (fluid particles above it within its width): a surfaced
+/// flat-topped box carries the row or two of particles that rose with it, whose weight
+/// Archimedes' balance must include (measured: 1.5 to 2 rows on the 16-spacing top).
+fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) -> f64 {
+    let body = &sim.bodies()[0];
+    let half = scene.body[0].half_extents.as_ref().unwrap();
+    let x = sim.field(Field::Positions);
+    let m = scene.rest_density * scene.spacing * scene.spacing;
+    let top = body.position[1] + half[1];
+    let on = x
+        .chunks(2)
+        .filter(|p| (p[0] - body.position[0]).abs() < half[0] && p[1] > top)
+        .count();
+    on as f64 * m
+}
+
+fn release(ratio: f64, mode: &str, end: f64) -> Outcome {
+    let scene = light_box_scene(ratio, mode);
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    let half = scene.body[0].half_extents.clone().unwrap();
+    let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
+    let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
+    let cap = scene.pcisph.max_iterations;
+    let mut error = None;
+    let mut nan = false;
+    while sim.time() < end {
+        if let Err(e) = sim.step() {
+            error = Some(e.to_string());
+            break;
+        }
+        let st = sim.stats();
+        nan |= !st.kinetic_energy.is_finite();
+        // After the release transient (the ramp and the rise: the boxes surface by 0.8 s).
+        if sim.time() > 1.0 {
+            capped += (st.iterations >= cap) as u64;
+        }
+        if sim.time() > end - 1.0 {
+            let loaded =
+                (box_mass + water_on_top(&sim, &scene)) / (scene.rest_density * 2.0 * half[0]);
+            ratio_sum += splashdown::study::draft(&sim, &scene) / loaded;
+            samples += 1.0;
+        }
+    }
+    let out = Outcome {
+        error,
+        draft_error: ratio_sum / samples.max(1.0) - 1.0,
+        capped_after_release: capped,
+        nan,
+    };
+    println!(
+        "ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), capped steps after 1 s {}",
+        sim.time(), out.error, out.draft_error, out.capped_after_release
+    );
+    out
+}
+
+/// Density ratios 0.05-0.5 under strong coupling: no error, no NaN, no step at the
+/// iteration cap after the rise, and the mean draft over the last second within half a
+/// spacing of Archimedes' draft with the water resting on the box counted. Half a spacing
+/// is the resolution of the reading, not a fit: the SPH free surface's three level
+/// readings (volume-filled, zero-pressure, top particles) span 0.45 d in the floating-box
+/// scene. Measured offsets (docs/results.md) are +0.27 to +0.36 d, so the relative errors
+/// of the shallow drafts (0.4 d at ratio 0.05) are far above the 3% of a resolved draft. Under weak coupling the
+/// ratio 0.1 box blows up within 25 steps (the added-mass instability): asserted, so that
+/// this test shows what the strong coupling changes.
+#[test]
+fn light_boxes_rise_and_float() {
+    let weak = release(0.1, "weak", 0.5);
+    assert!(
+        weak.error.is_some(),
+        "the weak coupling no longer fails at ratio 0.1"
+    );
+    for ratio in [0.05, 0.1, 0.2, 0.5] {
+        let o = release(ratio, "strong", 3.0);
+        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
+        // The draft in spacings: Archimedes' is 8 ratio d (0.4 d at ratio 0.05).
+        let off_in_d = o.draft_error * ratio * 8.0;
+        assert!(
+            off_in_d.abs() < 0.5,
+            "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
+            o.draft_error
+        );
+    }
+}
