@@ -321,26 +321,24 @@ fn stress_ball_dropped_from_ten_tank_heights() {
 /// Very heavy (density ratio 10) and very light (0.1) boxes: the heavy one sinks to the
 /// floor, the light one, held under at first, shoots up.
 ///
-/// WCSPH only. Under PCISPH's explicit coupling both fail, for two known reasons (README,
-/// known gaps): a light body goes unstable (the added-mass instability of staggered
-/// fluid-structure coupling: the fluid's incompressible response to the body's
-/// acceleration, fed back a step late, exceeds the body's own inertia; here the force
-/// changes sign and grows 8x per step from the 10th), and the heavy box, settling onto the
-/// floor, pinches fluid particles between its layer and the floor's, which the iteration
-/// cannot relieve: it stops at its cap and a particle is thrown out (17 m/s to 377 m/s
-/// across small changes of the set-up). WCSPH's compressible response at Δt ~ h/c stays
-/// stable in both.
+/// Both solvers. Under PCISPH this needs the strong coupling (the default, `sph_core::rigid`):
+/// with the explicit one the light body goes unstable (the added-mass instability of
+/// staggered coupling: the force changed sign and grew 8x per step from the 10th step).
+/// Measured with strong coupling: 0.4 s (quick mode) and 4 s (long mode) without error,
+/// 1 and 2 steps at the iteration cap.
 #[test]
 fn stress_heavy_and_light_bodies() {
     let heavy = "[[body]]\nname = \"heavy\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.15, 0.2]\ndensity = 10000.0\n";
     let light = "[[body]]\nname = \"light\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.02]\nposition = [0.45, 0.07]\ndensity = 100.0\ncarve = true\n";
-    stress(
-        "heavy (10) and light (0.1) boxes",
-        &tank(30.0, &format!("{heavy}{light}")),
-        "wcsph",
-        0.4,
-        Load::Bodies,
-    );
+    for solver in SOLVERS {
+        stress(
+            "heavy (10) and light (0.1) boxes",
+            &tank(30.0, &format!("{heavy}{light}")),
+            solver,
+            0.4,
+            Load::Bodies,
+        );
+    }
 }
 
 /// A kinematic paddle spinning at 20 rad/s (tip speed 1.4 m/s) in the water.
