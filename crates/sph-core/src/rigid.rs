@@ -37,7 +37,8 @@
 //! filled by the coupling crate each step.
 
 use crate::neighbors::NeighborSearch;
-use crate::{real, to_f64, Real, Vector};
+use crate::simulation::lift;
+use crate::{real, Real, Vector};
 use nalgebra::{Matrix3, Vector3};
 
 /// What the pressure solve needs of a rigid body whose samples are one boundary set.
@@ -76,14 +77,6 @@ pub struct RigidCoupling<T: Real, const D: usize> {
     /// Boundary velocities the iteration predicts densities with: the boundary's own,
     /// with the bodies' active samples at their predicted velocities.
     pub velocities: Vec<Vector<T, D>>,
-}
-
-fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> Vector3<f64> {
-    let mut o = Vector3::zeros();
-    for a in 0..D.min(3) {
-        o[a] = to_f64(v[a]);
-    }
-    o
 }
 
 impl<T: Real, const D: usize> RigidCoupling<T, D> {

@@ -1353,7 +1353,8 @@ impl EndOfStep {
     }
 }
 
-fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {
+/// `v` in three dimensions, in f64 (2D: `z = 0`).
+pub(crate) fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {
     let mut o = nalgebra::Vector3::zeros();
     for a in 0..D.min(3) {
         o[a] = to_f64(v[a]);
