@@ -9,6 +9,8 @@
 use splashdown::simulation::SceneSimulation;
 use splashdown::{study, Scene};
 
+// `!(x >= bound)` on purpose: a NaN argument must fail the check too.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: floating_draft N [f64|f32] [wcsph|pcisph] [END_TIME]";

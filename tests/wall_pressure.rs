@@ -86,7 +86,7 @@ fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPre
     let (lo, hi) = (&scene.container[0].min, &scene.container[0].max);
     let area = (d * scene.wall_spacing).powi(D as i32 - 1);
     let (mut rel_sum, mut rel_n, mut rel_max, mut signed) = (0.0, 0.0, 0.0f64, 0.0);
-    for b in 0..nb {
+    for (b, f_b) in f_sum.iter().enumerate() {
         let x: Vec<f64> = (0..D)
             .map(|a| to_f64(sim.boundary().positions[b][a]))
             .collect();
@@ -116,7 +116,7 @@ fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPre
         if !clear {
             continue;
         }
-        let p_wall = sign * f_sum[b][axis] / samples / area;
+        let p_wall = sign * f_b[axis] / samples / area;
         let y = if axis == D - 1 { lo[D - 1] } else { x[D - 1] };
         let rel = (p_wall - exact(y)).abs() / exact(y);
         rel_sum += rel;

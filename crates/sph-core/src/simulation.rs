@@ -956,8 +956,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 && b.center_of_mass.iter().all(|v| v.is_finite())
                 && b.linear_velocity.iter().all(|v| v.is_finite())
                 && b.angular_velocity.iter().all(|v| v.is_finite());
-            if !(b.mass.is_finite() && b.mass > 0.0 && b.volume.is_finite() && b.volume >= 0.0)
-                || !finite
+            if !(b.mass.is_finite()
+                && b.mass > 0.0
+                && b.volume.is_finite()
+                && b.volume >= 0.0
+                && finite)
             {
                 return Err(SphError::param(
                     "rigid body",
