@@ -51,15 +51,6 @@ impl BoundaryPressure {
             BoundaryPressure::Extrapolated => "extrapolated",
         }
     }
-
-    /// Parses a scene name.
-    pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "one-sided" => Some(BoundaryPressure::OneSided),
-            "extrapolated" => Some(BoundaryPressure::Extrapolated),
-            _ => None,
-        }
-    }
 }
 
 /// Per-boundary-particle sums of the extrapolation, rebuilt each step for the active

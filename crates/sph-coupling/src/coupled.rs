@@ -126,15 +126,6 @@ impl CouplingMode {
             CouplingMode::Weak => "weak",
         }
     }
-
-    /// Parses a scene name.
-    pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "strong" => Some(CouplingMode::Strong),
-            "weak" => Some(CouplingMode::Weak),
-            _ => None,
-        }
-    }
 }
 
 /// A fluid simulation two-way coupled with a rigid world.
