@@ -90,8 +90,11 @@ impl<'a> BodyCheck<'a> {
     /// A required positive length.
     pub(crate) fn length(&self, key: &str, v: Option<f64>) -> Result<f32, SceneError> {
         match v {
-            Some(x) if x.is_finite() && x > 0.0 => Ok(x as f32),
-            Some(x) => Err(self.err(key, format!("{x} must be finite and > 0"))),
+            Some(x) if (x as f32).is_finite() && x as f32 > 0.0 => Ok(x as f32),
+            Some(x) => Err(self.err(
+                key,
+                format!("{x} must be finite and > 0 in single precision (the rigid solver's)"),
+            )),
             None => Err(self.err(key, format!("missing: a {} needs it", self.body.shape))),
         }
     }
@@ -101,8 +104,11 @@ impl<'a> BodyCheck<'a> {
         if v.len() != n {
             return Err(self.err(key, format!("expected {n} components, got {}", v.len())));
         }
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(self.err(key, format!("{v:?} is not finite")));
+        if v.iter().any(|&x| !(x as f32).is_finite()) {
+            return Err(self.err(
+                key,
+                format!("{v:?} is not finite in single precision (the rigid solver's)"),
+            ));
         }
         Ok(v.iter().map(|&x| x as f32).collect())
     }
@@ -145,7 +151,7 @@ impl<'a> BodyCheck<'a> {
 
     pub(crate) fn density(&self) -> Result<f32, SceneError> {
         let rho = self.body.density.unwrap_or(self.scene.rest_density);
-        if !(rho.is_finite() && rho > 0.0) {
+        if !((rho as f32).is_finite() && rho as f32 > 0.0) {
             return Err(self.err("density", format!("{rho} must be finite and > 0")));
         }
         Ok(rho as f32)
@@ -153,7 +159,7 @@ impl<'a> BodyCheck<'a> {
 
     pub(crate) fn friction(&self) -> Result<f32, SceneError> {
         let f = self.body.friction.unwrap_or(0.5);
-        if !(f.is_finite() && f >= 0.0) {
+        if !((f as f32).is_finite() && f >= 0.0) {
             return Err(self.err("friction", format!("{f} must be finite and >= 0")));
         }
         Ok(f as f32)

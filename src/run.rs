@@ -213,6 +213,12 @@ impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
     }
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
         let c = sph_mcap::checkpoint::decode::<T, D>(bytes)?;
+        if !c.bodies.is_empty() {
+            return Err(format!(
+                "checkpoint has {} bodies, the scene none",
+                c.bodies.len()
+            ));
+        }
         Simulation::restore(self, &c.state).map_err(|e| e.to_string())
     }
 }
@@ -361,15 +367,53 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D>
                 self.bodies().len()
             ));
         }
+        // Every body is checked before any is moved: a refused checkpoint changes nothing.
         for (k, bc) in c.bodies.iter().enumerate() {
             let b = &self.bodies()[k];
-            if bc.name != b.name || bc.translation.len() != D || bc.rotation.len() != D * D {
+            if bc.name != b.name {
                 return Err(format!(
                     "checkpoint body {k} (`{}`) does not match the scene's `{}`",
                     bc.name, b.name
                 ));
             }
-            let handle = b.handle;
+            for (field, values, n) in [
+                ("translation", &bc.translation, D),
+                ("rotation", &bc.rotation, D * D),
+                ("linear_velocity", &bc.linear_velocity, D),
+                ("angular_velocity", &bc.angular_velocity, 3),
+            ] {
+                if values.len() != n {
+                    return Err(format!(
+                        "checkpoint body {k} (`{}`): {field} has {} values, expected {n}",
+                        bc.name,
+                        values.len()
+                    ));
+                }
+                if values.iter().any(|x| !x.is_finite()) {
+                    return Err(format!(
+                        "checkpoint body {k} (`{}`): {field} {values:?} is not finite",
+                        bc.name
+                    ));
+                }
+            }
+            // A rotation within f32 round-off of orthonormal (rapier stores f32 poses), the
+            // 2D one embedded in 3D.
+            let r = nalgebra::Matrix3::<f64>::from_fn(|r, col| match (r < D, col < D) {
+                (true, true) => bc.rotation[r * D + col],
+                _ => f64::from(u8::from(r == col)),
+            });
+            let off = (r.transpose() * r - nalgebra::Matrix3::identity()).amax();
+            let det = r.determinant();
+            if off > 1e-4 || det < 0.0 {
+                return Err(format!(
+                    "checkpoint body {k} (`{}`): rotation is not a rotation matrix \
+                     (|RᵀR − I| = {off:.2e}, det {det:.3})",
+                    bc.name
+                ));
+            }
+        }
+        for (k, bc) in c.bodies.iter().enumerate() {
+            let handle = self.bodies()[k].handle;
             let mut s = self.world().state(handle);
             s.translation = nalgebra::SVector::<f64, D>::from_fn(|a, _| bc.translation[a]);
             s.rotation = nalgebra::SMatrix::<f64, D, D>::from_fn(|r, col| bc.rotation[r * D + col]);

@@ -692,6 +692,29 @@ impl Scene {
             p.particle_shifting = r(self.particle_shifting);
             p.boundary_pressure = self.boundary_pressure;
         }
+        // Lattice blocks other than the square one are generated here, point by point:
+        // their count is checked first, so a tiny spacing is an error, not a hang.
+        if self
+            .fluid
+            .iter()
+            .any(|f| f.lattice != "square" || f.taylor_green_speed.is_some())
+        {
+            let count: f64 = self
+                .fluid
+                .iter()
+                .map(|f| {
+                    (0..D)
+                        .map(|a| ((f.max[a] - f.min[a]) / self.spacing).abs().floor() + 1.0)
+                        .product::<f64>()
+                })
+                .sum();
+            sph_core::simulation::check_particle_budget(b.params_mut(), count, 0.0).map_err(
+                |source| SceneError::Solver {
+                    path: self.origin(),
+                    source,
+                },
+            )?;
+        }
         for f in &self.fluid {
             let vel = f
                 .velocity

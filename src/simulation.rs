@@ -140,14 +140,12 @@ trait Erased: Send {
 
 struct Typed<S, T, const D: usize>(S, PhantomData<T>);
 
-/// Storage index of each particle, in id order (ids are unique; carving leaves gaps).
+/// Storage index of each particle, in id order (ids are unique, as restoring checks;
+/// carving leaves gaps, so the ids are sorted rather than used as slots).
 fn id_order(ids: &[u32]) -> Vec<usize> {
-    let len = ids.iter().max().map_or(0, |&m| m as usize + 1);
-    let mut slot = vec![usize::MAX; len];
-    for (i, &id) in ids.iter().enumerate() {
-        slot[id as usize] = i;
-    }
-    slot.into_iter().filter(|&i| i != usize::MAX).collect()
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    order.sort_unstable_by_key(|&i| ids[i]);
+    order
 }
 
 impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D> {
@@ -316,12 +314,15 @@ impl SceneSimulation {
 
     /// The scene and last checkpoint a log was written from, to continue it.
     pub fn resume_point(log: impl AsRef<Path>) -> Result<(Scene, Vec<u8>), RunError> {
-        let reader = LogReader::open(&log)?;
+        Self::resume_point_in(&LogReader::open(&log)?)
+    }
+
+    /// [`Self::resume_point`] of a log already read.
+    pub fn resume_point_in(reader: &LogReader) -> Result<(Scene, Vec<u8>), RunError> {
         let (_, text) = reader.metadata()?;
-        let label = log.as_ref().display().to_string();
         let scene =
             serde_json::from_str::<Scene>(&text).map_err(|e| sph_mcap::LogError::Content {
-                path: label,
+                path: reader.path().to_string(),
                 message: format!("scene metadata: {e}"),
             })?;
         Ok((scene, reader.last_checkpoint()?))
@@ -333,6 +334,12 @@ impl SceneSimulation {
         let mut sim = SceneSimulation::new(&scene)?;
         sim.restore(&checkpoint)?;
         Ok(sim)
+    }
+
+    /// Encodes the current state as a checkpoint, the bytes [`Self::restore`] takes (and
+    /// the log's `/checkpoint` messages hold).
+    pub fn checkpoint(&mut self) -> Vec<u8> {
+        self.inner.checkpoint()
     }
 
     /// Restores an encoded checkpoint; the summary counts from there.

@@ -391,3 +391,279 @@ fn bad_bodies_are_named() {
         .to_string();
     assert!(err.contains("body"), "{err}");
 }
+
+/// A 2D tank with a floating box, stepped once: the checkpoint the damaged copies start from.
+fn boxed_tank() -> (splashdown::SceneSimulation, Vec<u8>) {
+    let text = format!(
+        "{GOOD}\n[[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.04]\n\
+         position = [0.3, 0.3]\ndensity = 500.0\n"
+    );
+    let scene = Scene::from_toml_str(&text, "t.toml").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    sim.step().unwrap();
+    let bytes = sim.checkpoint();
+    (sim, bytes)
+}
+
+/// A checkpoint with its JSON header edited by `edit` and its arrays by `arrays`.
+fn edited(
+    bytes: &[u8],
+    edit: impl Fn(&mut serde_json::Value),
+    arrays: impl Fn(&mut [u8]),
+) -> Vec<u8> {
+    let split = bytes.iter().position(|&b| b == b'\n').unwrap();
+    let mut header: serde_json::Value = serde_json::from_slice(&bytes[..split]).unwrap();
+    edit(&mut header);
+    let mut out = serde_json::to_vec(&header).unwrap();
+    out.push(b'\n');
+    let mut tail = bytes[split + 1..].to_vec();
+    arrays(&mut tail);
+    out.extend_from_slice(&tail);
+    out
+}
+
+/// Damaged checkpoints (a malformed body, counts that overflow, duplicate or huge particle
+/// ids) are refused with a message naming what is wrong, and leave the simulation as it
+/// was; a unique but huge id is valid and costs no memory.
+#[test]
+fn damaged_checkpoints_are_refused() {
+    let (mut sim, good) = boxed_tank();
+    let n = sim.fluid_len();
+    // The ids are the last 4 n bytes of the arrays.
+    let id_at = |tail: &mut [u8], k: usize| {
+        let at = tail.len() - 4 * (n - k);
+        (at, u32::from_le_bytes(tail[at..at + 4].try_into().unwrap()))
+    };
+    let body = |key: &'static str, value: serde_json::Value| {
+        move |h: &mut serde_json::Value| h["bodies"][0][key] = value.clone()
+    };
+    let keep = |_: &mut [u8]| {};
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (
+            edited(
+                &good,
+                body("linear_velocity", serde_json::json!([1.0])),
+                keep,
+            ),
+            "linear_velocity has 1 values, expected 2",
+        ),
+        (
+            edited(&good, body("angular_velocity", serde_json::json!([])), keep),
+            "angular_velocity has 0 values, expected 3",
+        ),
+        (
+            edited(
+                &good,
+                body("rotation", serde_json::json!([2.0, 0.0, 0.0, 1.0])),
+                keep,
+            ),
+            "not a rotation matrix",
+        ),
+        (
+            edited(&good, body("translation", serde_json::json!([0.3])), keep),
+            "translation has 1 values",
+        ),
+        (
+            edited(
+                &good,
+                |h| h["fluid"] = serde_json::json!(usize::MAX / 2),
+                keep,
+            ),
+            "too large",
+        ),
+        (
+            edited(
+                &good,
+                |h| h["boundary"] = serde_json::json!(usize::MAX / 16),
+                keep,
+            ),
+            "too large",
+        ),
+        (
+            edited(&good, |h| h["fluid"] = serde_json::json!(n + 1), keep),
+            "bytes of arrays",
+        ),
+        (
+            edited(
+                &good,
+                |_| {},
+                |t| {
+                    let (at, _) = id_at(t, 1);
+                    let (_, first) = id_at(t, 0);
+                    t[at..at + 4].copy_from_slice(&first.to_le_bytes());
+                },
+            ),
+            "more than once",
+        ),
+        (
+            edited(&good, |h| h["bodies"] = serde_json::json!([]), keep),
+            "checkpoint has 0 bodies",
+        ),
+    ];
+    let (time, steps) = (sim.time(), sim.steps());
+    let positions = sim.field(splashdown::Field::Positions);
+    for (bytes, needle) in cases {
+        let err = sim.restore(&bytes).unwrap_err().to_string();
+        println!("{needle:?} -> {err}");
+        assert!(err.contains(needle), "{err} should contain {needle:?}");
+        assert_eq!((sim.time(), sim.steps()), (time, steps));
+        assert_eq!(sim.field(splashdown::Field::Positions), positions);
+    }
+    // A unique id near u32::MAX: restored whole, in id order, without a table of 2^32.
+    let huge = edited(
+        &good,
+        |_| {},
+        |t| {
+            let (at, _) = id_at(t, 0);
+            t[at..at + 4].copy_from_slice(&(u32::MAX - 1).to_le_bytes());
+        },
+    );
+    sim.restore(&huge).unwrap();
+    let ids = sim.ids();
+    assert_eq!(ids.len(), n);
+    assert_eq!(*ids.last().unwrap(), u32::MAX - 1);
+    assert!(ids.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(sim.field(splashdown::Field::Velocities).len(), 2 * n);
+    sim.step().unwrap();
+    // The untouched checkpoint still restores.
+    sim.restore(&good).unwrap();
+}
+
+/// Huge bodies and tiny spacings are refused with the estimated count before anything is
+/// sampled or generated (each would otherwise exhaust memory or run for hours).
+#[test]
+fn oversized_bodies_and_blocks_are_refused_before_generating() {
+    let with_body =
+        |shape: &str| format!("{GOOD}\n[[body]]\nname = \"big\"\nposition = [0.3, 0.3]\n{shape}\n");
+    let body_cases = [
+        ("shape = \"ball\"\nradius = 1e12", "too large to sample"),
+        (
+            "shape = \"cuboid\"\nhalf_extents = [1e9, 1e9]",
+            "too large to sample",
+        ),
+        ("shape = \"ball\"\nradius = 1e39", "single precision"),
+        (
+            "shape = \"capsule\"\nradius = 1e11\nhalf_height = 1e11",
+            "too large to sample",
+        ),
+    ];
+    for (shape, needle) in body_cases {
+        let t0 = std::time::Instant::now();
+        let err = match Scene::from_toml_str(&with_body(shape), "t.toml")
+            .unwrap()
+            .build_coupled_2d::<f64>()
+        {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted: {shape}"),
+        };
+        println!("{shape:?} -> {err} ({:.2?})", t0.elapsed());
+        assert!(
+            err.contains(needle) && (err.contains("big") || err.contains("body[0]")),
+            "{err}"
+        );
+    }
+    // The same in 3D, where a cuboid's faces are sampled point by point.
+    let cube = r#"
+dimension = 3
+spacing = 0.02
+sound_speed = 20.0
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.1]
+[[container]]
+min = [0.0, 0.0, 0.0]
+max = [0.3, 0.3, 0.3]
+[[body]]
+name = "big"
+shape = "cuboid"
+half_extents = [1e9, 1e9, 1e9]
+position = [0.2, 0.2, 0.2]
+"#;
+    let err = Scene::from_toml_str(cube, "t.toml")
+        .unwrap()
+        .build_coupled_3d::<f32>()
+        .err()
+        .expect("a 1e9 m cube is refused")
+        .to_string();
+    assert!(err.contains("too large to sample"), "{err}");
+    // Turned-lattice and Taylor-Green blocks at a spacing of 1e-7 m: 4e12 particles.
+    for extra in ["lattice = \"turned\"", "taylor_green_speed = 1.0"] {
+        let text = GOOD
+            .replacen("spacing = 0.02", "spacing = 1e-7", 1)
+            .replace("max = [0.2, 0.2]", &format!("max = [0.2, 0.2]\n{extra}"));
+        let t0 = std::time::Instant::now();
+        let err = build_err(&text);
+        println!("{extra} -> {err} ({:.2?})", t0.elapsed());
+        assert!(
+            err.contains("particles exceed") || err.contains("MiB"),
+            "{err}"
+        );
+    }
+}
+
+/// The blow-up guards leave a consistent state: a step that fails is not counted, neither
+/// in the clock nor in the step count, and the error names the step it failed in.
+#[test]
+fn a_failed_step_is_not_counted() {
+    let scene = Scene::from_toml_str(GOOD, "t.toml").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    sim.step().unwrap();
+    let (time, steps) = (sim.time(), sim.steps());
+    let mut x = sim.field(splashdown::Field::Positions);
+    x[0] = 50.0; // far outside the tank's domain
+    sim.set_field(splashdown::Field::Positions, &x).unwrap();
+    let err = sim.step().unwrap_err().to_string();
+    println!("{err}");
+    assert!(err.contains("step 1"), "{err}");
+    assert_eq!((sim.time(), sim.steps()), (time, steps));
+    assert_eq!(sim.summary().steps, 1);
+}
+
+/// Positions far apart or near 1e300 (set by a user, in a domain without containers)
+/// neither overflow the cell arithmetic nor merge cells: two blocks exactly 2^21 cells
+/// apart (where 3D Morton keys repeat) each get the densities the block has alone.
+#[test]
+fn far_apart_particles_keep_their_own_neighbours() {
+    let d = 0.1;
+    let block = |sim: SimulationBuilder<f64, 3>, x0: f64| {
+        sim.fluid_block(
+            Vector::<f64, 3>::new(x0, 0.0, 0.0),
+            Vector::<f64, 3>::new(x0 + 0.5, 0.5, 0.5),
+        )
+    };
+    let new = || SimulationBuilder::<f64, 3>::new(d, 1000.0).gravity(Vector::<f64, 3>::zeros());
+    let mut alone = block(new(), 0.0).build().unwrap();
+    alone.refresh();
+    let cell = 2.0 * alone.params().h();
+    let mut both = block(block(new(), 0.0), (1u64 << 21) as f64 * cell)
+        .build()
+        .unwrap();
+    both.refresh();
+    let density_of = |sim: &splashdown::core::Simulation<f64, 3>, id: u32| {
+        let f = sim.fluid();
+        f.densities[f.ids.iter().position(|&k| k == id).unwrap()]
+    };
+    let n = alone.fluid().len() as u32;
+    for id in 0..n {
+        let rho = density_of(&alone, id);
+        assert!(
+            (density_of(&both, id) - rho).abs() < 1e-9 * rho,
+            "particle {id}"
+        );
+        assert!(
+            (density_of(&both, id + n) - rho).abs() < 1e-9 * rho,
+            "particle {}",
+            id + n
+        );
+    }
+    // One particle moved to near ±1e300: the step runs, the others keep their densities.
+    let mut x: Vec<Vector<f64, 3>> = alone.fluid().positions.clone();
+    x[0] = Vector::<f64, 3>::new(-1e300, 1e300, 0.0);
+    alone.set_fluid_positions(&x).unwrap();
+    alone.step().unwrap();
+    assert!(alone
+        .fluid()
+        .positions
+        .iter()
+        .all(|p| p.iter().all(|c| c.is_finite())));
+}

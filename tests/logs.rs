@@ -366,3 +366,83 @@ fn bad_output_settings_are_named() {
         assert!(!log.exists(), "no half-written log for a refused run");
     }
 }
+
+/// A hand-made log whose point cloud has only a `y` field (a log written by another tool, or
+/// damaged): `info` reads it, `replay --render` refuses it naming the missing field.
+#[test]
+fn render_refuses_frames_without_positions() {
+    use foxglove::messages::{PackedElementField, PointCloud};
+    use foxglove::Encode;
+    let path = tmp("no-x.mcap");
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(&path).unwrap(),
+    ))
+    .unwrap();
+    let scene_json = serde_json::to_string(&scene("hydrostatic_2d")).unwrap();
+    w.write_metadata(&mcap::records::Metadata {
+        name: "splashdown".into(),
+        metadata: [
+            ("version".to_string(), "test".to_string()),
+            ("scene".to_string(), scene_json),
+        ]
+        .into(),
+    })
+    .unwrap();
+    let schema = w
+        .add_schema("foxglove.PointCloud", "protobuf", b"")
+        .unwrap();
+    let channel = w
+        .add_channel(schema, "/fluid/particles", "protobuf", &Default::default())
+        .unwrap();
+    let cloud = PointCloud {
+        point_stride: 8,
+        fields: vec![PackedElementField {
+            name: "y".into(),
+            offset: 0,
+            r#type: 8,
+        }],
+        data: [0.5f64, 0.25]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<u8>>()
+            .into(),
+        ..Default::default()
+    };
+    let mut data = Vec::new();
+    cloud.encode(&mut data).unwrap();
+    w.write_to_known_channel(
+        &mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: 0,
+            log_time: 0,
+            publish_time: 0,
+        },
+        &data,
+    )
+    .unwrap();
+    w.finish().unwrap();
+    drop(w);
+    let out = bin()
+        .args(["info", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = bin()
+        .args([
+            "replay",
+            path.to_str().unwrap(),
+            "--render",
+            tmp("no-x-frames").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    println!("{err}");
+    assert!(!out.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("no `x` field"), "{err}");
+}

@@ -70,3 +70,34 @@ def test_a_scene_beyond_the_memory_limit_is_refused_with_an_estimate():
     scene = base(memory_limit_mib=1, fluid=[{"min": [0.0, 0.0], "max": [20.0, 20.0]}], container=[{"min": [0.0, 0.0], "max": [20.0, 20.0]}])
     with pytest.raises(ValueError, match=r"needs about \d+ MiB .* more than the 1 MiB"):
         sd.Simulation(scene)
+
+
+def test_positions_near_1e300_step_without_harm():
+    # A domain without containers: nothing bounds the positions a user may set.
+    scene = {"dimension": 3, "spacing": 0.1, "gravity": [0.0, 0.0, 0.0], "fluid": [{"min": [0.0, 0.0, 0.0], "max": [0.5, 0.5, 0.5]}]}
+    sim = sd.Simulation(scene)
+    before = sim.densities
+    x = sim.positions
+    x[0] = [-1e300, 1e300, 0.0]
+    sim.positions = x
+    sim.step()
+    assert np.isfinite(sim.positions).all()
+    assert sim.densities[0] < before[0]  # alone out there
+    np.testing.assert_allclose(sim.densities[1:].mean(), before[1:].mean(), rtol=0.05)
+
+
+def test_damaged_checkpoints_raise(tmp_path):
+    log = tmp_path / "run.mcap"
+    scene = base(output={"path": str(log), "compression": "none"})
+    sim = sd.Simulation(scene)
+    sim.step(3)
+    sim.stop_recording()
+    data = bytearray(log.read_bytes())
+    # Overwrite the checkpoint's header counts: the log is no longer a consistent run.
+    at = data.rfind(b'"fluid":')
+    assert at > 0
+    data[at + 8 : at + 9] = b"9"
+    broken = tmp_path / "broken.mcap"
+    broken.write_bytes(bytes(data))
+    with pytest.raises((ValueError, OSError), match=r"checkpoint|chunk|truncated|ends early"):
+        sd.Simulation.resume(broken)

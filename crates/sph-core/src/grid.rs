@@ -121,6 +121,36 @@ mod tests {
         }
     }
 
+    /// Cells 2^21 apart in 3D share a Morton key; they stay separate cells, each holding
+    /// only its own points. Points near ±1e300 neither overflow nor join a near cell.
+    #[test]
+    fn far_apart_cells_stay_apart() {
+        use crate::Vector;
+        let far = (1u64 << 21) as f64;
+        let points = vec![
+            Vector::<f64, 3>::new(0.5, 0.5, 0.5),
+            Vector::<f64, 3>::new(0.5 + far, 0.5, 0.5),
+            Vector::<f64, 3>::new(0.6, 0.5, 0.5),
+            Vector::<f64, 3>::new(-1e300, 1e300, 0.5),
+        ];
+        assert_eq!(
+            morton_key(cell_coord(&points[0], 1.0)),
+            morton_key(cell_coord(&points[1], 1.0))
+        );
+        let mut grid = CellGrid::<3>::default();
+        grid.rebuild(&points, 1.0);
+        assert_eq!(grid.cells.len(), 3);
+        let home = grid.find(&[0, 0, 0]).unwrap();
+        let mut near: Vec<u32> = grid.points_in(home).to_vec();
+        near.sort();
+        assert_eq!(near, vec![0, 2]);
+        let away = grid.find(&cell_coord(&points[1], 1.0)).unwrap();
+        assert_eq!(grid.points_in(away), &[1]);
+        let mut seen = Vec::new();
+        grid.for_each_neighbor_cell(&cell_coord(&points[3], 1.0), |c| seen.push(c));
+        assert_eq!(seen.len(), 1);
+    }
+
     /// The truncating floor agrees with `f64::floor` on both sides of zero and at integers.
     #[test]
     fn floor_to_int_matches_floor() {
@@ -301,11 +331,20 @@ pub fn cell_coord<T: Real, const D: usize>(x: &Vector<T, D>, inv_cell: f64) -> [
 /// `⌊v⌋` as an integer, by truncation and a correction below zero: `f64::floor` is a
 /// library call on baseline x86-64 (no SSE4.1 rounding instruction), made for every
 /// particle at every grid rebuild.
+///
+/// Coordinates are clamped to `±COORD_LIMIT` first, so that a point at 1e300 (or a cell
+/// index near `i64::MAX`) cannot overflow the neighbour-cell arithmetic: far points share
+/// a clamped cell, and the pair distance tests keep them apart.
 #[inline(always)]
 fn floor_to_int(v: f64) -> i64 {
+    let v = v.clamp(-COORD_LIMIT, COORD_LIMIT);
     let t = v as i64;
     t - ((t as f64) > v) as i64
 }
+
+/// Largest cell coordinate magnitude (2^60): far from `i64`'s range, so offsets of a few
+/// cells never overflow.
+const COORD_LIMIT: f64 = (1u64 << 60) as f64;
 
 impl<const D: usize> CellGrid<D> {
     /// Cell size the grid was last built with.
@@ -325,6 +364,30 @@ impl<const D: usize> CellGrid<D> {
                 .map(|(i, x)| (morton_key(cell_coord(x, inv)), i as u32)),
         );
         self.keys.par_sort_unstable();
+        // The Morton key holds `bits_per_axis` bits per axis: cells further apart than that
+        // share keys. Such point sets (far apart beyond 2^21 cells in 3D, which no tank
+        // reaches) are grouped by their exact coordinates instead, in lexicographic order.
+        let half = 1i64 << (bits_per_axis(D) - 1);
+        let injective = points
+            .par_iter()
+            .all(|x| cell_coord(x, inv).iter().all(|c| (-half..half).contains(c)));
+        if !injective {
+            let mut by_coord: Vec<([i64; D], u32)> = points
+                .par_iter()
+                .enumerate()
+                .map(|(i, x)| (cell_coord(x, inv), i as u32))
+                .collect();
+            by_coord.par_sort_unstable();
+            // Rank of each distinct coordinate as its key: keys are then injective.
+            let mut rank = 0u64;
+            self.keys.clear();
+            for (k, (c, i)) in by_coord.iter().enumerate() {
+                if k > 0 && by_coord[k - 1].0 != *c {
+                    rank += 1;
+                }
+                self.keys.push((rank, *i));
+            }
+        }
         self.order.clear();
         self.order.extend(self.keys.iter().map(|k| k.1));
         self.cells.clear();

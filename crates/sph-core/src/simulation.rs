@@ -268,32 +268,9 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
             })
             .sum::<f64>()
             + self.sets.iter().map(|s| s.1.len() as f64).sum::<f64>();
-        let max = (u32::MAX - 1) as f64;
-        for count in [n_fluid, n_boundary] {
-            if count > max {
-                return Err(SphError::TooManyParticles {
-                    count: count.min(usize::MAX as f64) as usize,
-                    max: max as usize,
-                });
-            }
-        }
+        check_particle_budget(&p, n_fluid, n_boundary)?;
         if n_fluid == 0.0 {
             return Err(SphError::EmptyFluid);
-        }
-        if let Some(limit) = p.memory_limit_bytes {
-            let needed = memory_estimate::<T, D>(
-                n_fluid as usize,
-                n_boundary as usize,
-                to_f64(p.smoothing_ratio),
-            );
-            if needed > limit {
-                return Err(SphError::OutOfMemory {
-                    needed_mib: needed >> 20,
-                    limit_mib: limit >> 20,
-                    fluid: n_fluid as usize,
-                    boundary: n_boundary as usize,
-                });
-            }
         }
         let mut x = Vec::new();
         let mut v = Vec::new();
@@ -433,6 +410,69 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
         }
         Ok(periodic)
     }
+}
+
+/// The compression `max(ρ/ρ0 − 1, 0)` the density guard and statistics read from the
+/// signed density error; a non-finite density reads as infinitely compressed (so that the
+/// guard trips on it: `f64::max` would turn a NaN into 0).
+fn compression(signed: f64) -> f64 {
+    if signed.is_finite() {
+        signed.max(0.0)
+    } else {
+        f64::INFINITY
+    }
+}
+
+#[cfg(test)]
+mod guard_tests {
+    #[test]
+    fn a_nan_density_is_not_read_as_rest_density() {
+        assert_eq!(super::compression(f64::NAN), f64::INFINITY);
+        assert_eq!(super::compression(f64::INFINITY), f64::INFINITY);
+        assert_eq!(super::compression(-0.01), 0.0);
+        assert_eq!(super::compression(0.02), 0.02);
+    }
+}
+
+/// Refuses particle counts (estimated, as `f64`, before anything is generated) beyond the
+/// `u32` index range or whose [`memory_estimate`] exceeds
+/// [`SolverParams::memory_limit_bytes`]. Callers that generate particles themselves (turned
+/// lattices, sampled bodies) call it first, so that a tiny spacing is an error, not a hang.
+pub fn check_particle_budget<T: Real, const D: usize>(
+    p: &SolverParams<T, D>,
+    n_fluid: f64,
+    n_boundary: f64,
+) -> Result<(), SphError> {
+    let max = (u32::MAX - 1) as f64;
+    for count in [n_fluid, n_boundary] {
+        // `!(count <= max)` also refuses a NaN estimate.
+        if !(count <= max) {
+            return Err(SphError::TooManyParticles {
+                count: if count.is_nan() {
+                    usize::MAX
+                } else {
+                    count.min(usize::MAX as f64) as usize
+                },
+                max: max as usize,
+            });
+        }
+    }
+    if let Some(limit) = p.memory_limit_bytes {
+        let needed = memory_estimate::<T, D>(
+            n_fluid as usize,
+            n_boundary as usize,
+            to_f64(p.smoothing_ratio),
+        );
+        if needed > limit {
+            return Err(SphError::OutOfMemory {
+                needed_mib: needed >> 20,
+                limit_mib: limit >> 20,
+                fluid: n_fluid as usize,
+                boundary: n_boundary as usize,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Estimated peak memory (bytes) for `n_fluid` and `n_boundary` particles: per-particle
@@ -667,7 +707,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .enumerate()
             .map(|(i, &r)| {
                 let signed = to_f64(r / rho0 - T::one());
-                let e = signed.max(0.0);
+                let e = compression(signed);
                 let nbr = nb.of(i);
                 let wall = !nbr.boundary.is_empty() && 2 * nbr.fluid.len() > full;
                 (e, e, wall as usize, if wall { signed } else { 0.0 })
@@ -676,6 +716,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 || (0.0, 0.0, 0, 0.0),
                 |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3),
             );
+        if max_err == f64::INFINITY {
+            return Err(self.non_finite_error());
+        }
         if max_err > to_f64(self.params.density_error_limit) {
             return Err(self.density_limit_error());
         }
@@ -843,13 +886,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 EndOfStep::of(x, v, m, domain.as_ref(), walls)
             })
             .reduce(EndOfStep::default, EndOfStep::add);
+        // A failed step is not counted: the clock and the step count stay where it began.
         if tally.non_finite > 0 {
             return Err(self.non_finite_error());
         }
-        self.time += to_f64(dt);
         if tally.escaped > 0 {
             return Err(self.escape_error());
         }
+        self.time += to_f64(dt);
         let (escaped, penetrating) = (tally.escaped, tally.penetrating);
         let (ke, p, l) = (
             tally.kinetic_energy,
@@ -1104,9 +1148,16 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let f = &self.fluid;
         let bad = |v: &Vector<T, D>| v.iter().any(|c| !to_f64(*c).is_finite());
         let at = |field: &[Vector<T, D>]| field.iter().position(bad);
-        let (i, quantity) = match at(&f.positions) {
-            Some(i) => (i, "position"),
-            None => (at(&f.velocities).unwrap_or(0), "velocity"),
+        let (i, quantity) = match (at(&f.positions), at(&f.velocities)) {
+            (Some(i), _) => (i, "position"),
+            (None, Some(i)) => (i, "velocity"),
+            (None, None) => (
+                f.densities
+                    .iter()
+                    .position(|r| !to_f64(*r).is_finite())
+                    .unwrap_or(0),
+                "density",
+            ),
         };
         SphError::NonFinite {
             step: self.steps,

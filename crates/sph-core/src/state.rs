@@ -77,6 +77,15 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 "fluid arrays of different lengths",
             ));
         }
+        let mut ids = s.ids.clone();
+        ids.sort_unstable();
+        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+            return Err(SphError::param(
+                "checkpoint",
+                w[0],
+                "particle id appears more than once (ids must be unique)",
+            ));
+        }
         let nb = self.boundary().len();
         if s.boundary_positions.len() != nb || s.boundary_velocities.len() != nb {
             return Err(SphError::param(

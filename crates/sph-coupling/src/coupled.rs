@@ -180,6 +180,18 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 }
                 _ => {}
             }
+            // Size the sampling before it runs: a huge body (or a tiny spacing) is refused
+            // with its estimated sample count, not left to exhaust memory.
+            let surface = world.surface_bound(spec.handle);
+            let estimate = layers as f64 * surface / d.powi(D as i32 - 1);
+            sph_core::simulation::check_particle_budget(&p, 0.0, estimate).map_err(|e| {
+                let measure = if D == 2 { "perimeter" } else { "surface" };
+                body_err(format!(
+                    "is too large to sample at spacing {d} m ({measure} up to {surface:.3e} \
+                     m{}): {e}",
+                    if D == 2 { "" } else { "²" }
+                ))
+            })?;
             let local = world
                 .samples(spec.handle, d, layers, gap - 0.5 * d)
                 .map_err(body_err)?;

@@ -4,6 +4,15 @@ crate::world::rapier_world!(rapier2d, 2, shapes2);
 
 use crate::shapes2;
 
+/// Perimeter bound of a shape (see `RigidWorld::surface_bound`).
+fn surface_bound(shape: &dyn rapier2d::parry::shape::Shape) -> f64 {
+    if let Some(p) = shape.as_polyline() {
+        return p.segments().map(|s| s.length() as f64).sum();
+    }
+    let e = shape.compute_local_aabb().extents();
+    2.0 * (e.x as f64 + e.y as f64)
+}
+
 fn angular_to_3(w: f32) -> Vector3<f64> {
     Vector3::new(0.0, 0.0, w as f64)
 }

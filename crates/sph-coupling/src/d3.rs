@@ -4,6 +4,16 @@ crate::world::rapier_world!(rapier3d, 3, shapes3);
 
 use crate::shapes3;
 
+/// Area bound of a shape (see `RigidWorld::surface_bound`).
+fn surface_bound(shape: &dyn rapier3d::parry::shape::Shape) -> f64 {
+    if let Some(m) = shape.as_trimesh() {
+        return m.triangles().map(|t| t.area() as f64).sum();
+    }
+    let e = shape.compute_local_aabb().extents();
+    let (x, y, z) = (e.x as f64, e.y as f64, e.z as f64);
+    2.0 * (x * y + y * z + z * x)
+}
+
 fn angular_to_3(w: Vector) -> Vector3<f64> {
     na(w)
 }

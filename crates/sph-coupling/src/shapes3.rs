@@ -131,13 +131,15 @@ pub fn sample(
             inset = solid_inset(inset, p(c.half_extents).min());
             let h = p(c.half_extents).add_scalar(-inset);
             let n: [usize; 3] = std::array::from_fn(|a| ((2.0 * h[a] / d).round() as usize).max(1));
+            // The lattice points on the faces, in the order of a full sweep (inner rows
+            // visit only their two end points): the work is the surface's, not the volume's.
             for i in 0..=n[0] {
                 for j in 0..=n[1] {
-                    for k in 0..=n[2] {
+                    let rim = i == 0 || i == n[0] || j == 0 || j == n[1];
+                    let step = if rim { 1 } else { n[2] };
+                    for k in (0..=n[2]).step_by(step) {
                         let idx = [i, j, k];
-                        if (0..3).any(|a| idx[a] == 0 || idx[a] == n[a]) {
-                            out.push(Point::<3>::from_fn(|a, _| -h[a] + 2.0 * h[a] * idx[a] as f64 / n[a] as f64));
-                        }
+                        out.push(Point::<3>::from_fn(|a, _| -h[a] + 2.0 * h[a] * idx[a] as f64 / n[a] as f64));
                     }
                 }
             }

@@ -86,6 +86,10 @@ pub trait RigidWorld<const D: usize> {
     fn inverse_inertia(&self, body: Self::Body) -> nalgebra::Matrix3<f64>;
     /// Volume (area in 2D) of the body's colliders.
     fn volume(&self, body: Self::Body) -> f64;
+    /// Surface measure (perimeter in 2D, area in 3D) bounding the body's colliders' sampled
+    /// surface: exact for polylines and triangle meshes, the bounding box's for convex
+    /// shapes (at most 1.3x theirs for a ball). Sizes the sampling before it runs.
+    fn surface_bound(&self, body: Self::Body) -> f64;
     /// Replaces the external force and torque on `body` (about its centre of mass) with the
     /// fluid load, waking it when the load is non-zero.
     fn set_fluid_load(&mut self, body: Self::Body, force: Point<D>, torque: Vector3<f64>);
@@ -206,6 +210,14 @@ macro_rules! rapier_world {
 
             fn inverse_inertia(&self, body: RigidBodyHandle) -> nalgebra::Matrix3<f64> {
                 inverse_inertia(&self.physics.bodies[body])
+            }
+
+            fn surface_bound(&self, body: RigidBodyHandle) -> f64 {
+                let rb = &self.physics.bodies[body];
+                rb.colliders()
+                    .iter()
+                    .map(|&c| surface_bound(self.physics.colliders[c].shape()))
+                    .sum()
             }
 
             fn volume(&self, body: RigidBodyHandle) -> f64 {

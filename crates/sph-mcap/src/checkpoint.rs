@@ -83,6 +83,17 @@ pub fn encode<T: Real, const D: usize>(
     out
 }
 
+/// Bytes of the arrays after the header: `8 (3 n D + n + 2 b D) + 4 n`, or `None` on
+/// overflow.
+fn array_bytes(fluid: usize, boundary: usize, dim: usize) -> Option<usize> {
+    let fluid_vectors = fluid.checked_mul(dim)?.checked_mul(3)?;
+    let boundary_vectors = boundary.checked_mul(dim)?.checked_mul(2)?;
+    let f64s = fluid_vectors
+        .checked_add(fluid)?
+        .checked_add(boundary_vectors)?;
+    f64s.checked_mul(8)?.checked_add(fluid.checked_mul(4)?)
+}
+
 /// Decodes a checkpoint of dimension `D`; `Err` names what is wrong.
 pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>, String> {
     let end = bytes
@@ -95,12 +106,25 @@ pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>,
         return Err(format!("checkpoint is {}D, expected {D}D", h.dimension));
     }
     let body = &bytes[end + 1..];
-    let need = 8 * (3 * h.fluid * D + h.fluid + 2 * h.boundary * D) + 4 * h.fluid;
+    // Counts come from the file: the size they imply is computed without overflow, and
+    // nothing is allocated before it matches the bytes present.
+    let need = array_bytes(h.fluid, h.boundary, D).ok_or_else(|| {
+        format!(
+            "checkpoint header counts ({} fluid, {} boundary) are too large",
+            h.fluid, h.boundary
+        )
+    })?;
     if body.len() != need {
         return Err(format!(
-            "checkpoint holds {} bytes of arrays, expected {need}",
-            body.len()
+            "checkpoint holds {} bytes of arrays, expected {need} for {} fluid and {} \
+             boundary particles",
+            body.len(),
+            h.fluid,
+            h.boundary
         ));
+    }
+    if !(h.time.is_finite() && h.time >= 0.0) {
+        return Err(format!("checkpoint time {} is not a finite time", h.time));
     }
     let mut at = 0usize;
     let mut f64s = |n: usize| -> Vec<f64> {
@@ -141,4 +165,69 @@ pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>,
         },
         bodies: h.bodies,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Vec<u8> {
+        let v = |k: usize| Vector::<f64, 2>::new(k as f64 * 0.1, 1.0 - k as f64 * 0.05);
+        let state = SimulationState::<f64, 2> {
+            time: 0.25,
+            steps: 7,
+            reordered_at: 5,
+            positions: (0..4).map(v).collect(),
+            velocities: (0..4).map(v).collect(),
+            accelerations: (0..4).map(v).collect(),
+            pressures: vec![1.0, 2.0, 3.0, 4.0],
+            ids: vec![3, 0, 2, 1],
+            boundary_positions: (0..3).map(v).collect(),
+            boundary_velocities: (0..3).map(v).collect(),
+        };
+        let body = BodyCheckpoint {
+            name: "box".into(),
+            translation: vec![0.5, 0.5],
+            rotation: vec![1.0, 0.0, 0.0, 1.0],
+            linear_velocity: vec![0.0, -1.0],
+            angular_velocity: vec![0.0, 0.0, 0.5],
+        };
+        encode(&state, &[body])
+    }
+
+    #[test]
+    fn round_trip() {
+        let bytes = sample();
+        let c = decode::<f64, 2>(&bytes).unwrap();
+        assert_eq!(encode(&c.state, &c.bodies), bytes);
+    }
+
+    /// Counts whose byte size overflows `usize` are refused by name, not wrapped.
+    #[test]
+    fn huge_counts_are_refused() {
+        let bytes = sample();
+        let text =
+            String::from_utf8_lossy(&bytes[..bytes.iter().position(|&b| b == b'\n').unwrap()])
+                .replace("\"fluid\":4", &format!("\"fluid\":{}", usize::MAX / 3));
+        let mut mutated = text.into_bytes();
+        mutated.push(b'\n');
+        let e = decode::<f64, 2>(&mutated).unwrap_err();
+        assert!(e.contains("too large"), "{e}");
+    }
+
+    /// Every single-byte change and every truncation of a checkpoint decodes or fails with a
+    /// message; none panics.
+    #[test]
+    fn damaged_checkpoints_never_panic() {
+        let bytes = sample();
+        for at in 0..bytes.len() {
+            for x in [0u8, 0xff, b'9', b'"', b'-'] {
+                let mut m = bytes.clone();
+                m[at] = x;
+                let _ = decode::<f64, 2>(&m);
+                let _ = decode::<f32, 3>(&m);
+            }
+            let _ = decode::<f64, 2>(&bytes[..at]);
+        }
+    }
 }

@@ -65,6 +65,12 @@ impl LogReader {
             path: p.clone(),
             source,
         })?;
+        Self::from_bytes(p, buf)
+    }
+
+    /// A log already in memory; `name` labels its errors. Fails if it is not MCAP at all.
+    pub fn from_bytes(name: impl Into<String>, buf: Vec<u8>) -> Result<Self, LogError> {
+        let p = name.into();
         if !buf.starts_with(mcap::MAGIC) {
             return Err(LogError::NotMcap {
                 path: p,
@@ -78,6 +84,11 @@ impl LogReader {
             }
         })?;
         Ok(LogReader { path: p, buf })
+    }
+
+    /// The path (or name) the log was read from.
+    pub fn path(&self) -> &str {
+        &self.path
     }
 
     fn content(&self, message: impl Into<String>) -> LogError {

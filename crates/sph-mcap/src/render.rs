@@ -216,6 +216,18 @@ pub fn render_frames(
     }
     let (ax, ay) = picture_axes(dim, opts.axis);
     let names = ["x", "y", "z"];
+    for (k, f) in frames.iter().enumerate() {
+        if let Some(missing) = names[..dim].iter().find(|n| !f.fields.contains_key(**n)) {
+            return Err(LogError::Content {
+                path: dir.display().to_string(),
+                message: format!(
+                    "frame {k} (t = {} s) has no `{missing}` field: positions are needed to \
+                     render",
+                    f.time
+                ),
+            });
+        }
+    }
     let col = |f: &Frame, a: usize| f.fields.get(names[a]).cloned().unwrap_or_default();
     let bodies = bodies(reader)?;
     // A fixed view: the box of every frame and body sample, plus a margin.
@@ -226,7 +238,9 @@ pub fn render_frames(
     };
     for f in &frames {
         for (x, y) in col(f, ax).iter().zip(col(f, ay).iter()) {
-            grow(*x, *y);
+            if x.is_finite() && y.is_finite() {
+                grow(*x, *y);
+            }
         }
     }
     let world = |name: &str, p: &Vector3<f64>, t: u64| -> Option<Vector3<f64>> {
@@ -237,7 +251,7 @@ pub fn render_frames(
     for (&t, list) in &bodies.poses {
         for (name, _, _) in list {
             for p in bodies.shapes.get(name).into_iter().flatten() {
-                if let Some(w) = world(name, p, t) {
+                if let Some(w) = world(name, p, t).filter(|w| w.iter().all(|c| c.is_finite())) {
                     grow(w[ax], w[ay]);
                 }
             }
