@@ -88,8 +88,8 @@ def test_positions_near_1e300_step_without_harm():
 
 def test_damaged_checkpoints_raise(tmp_path):
     log = tmp_path / "run.mcap"
-    scene = base(output={"path": str(log), "compression": "none"})
-    sim = sd.Simulation(scene)
+    sim = sd.Simulation(base())
+    sim.record(log, compression="none")
     sim.step(3)
     sim.stop_recording()
     data = bytearray(log.read_bytes())
@@ -99,5 +99,5 @@ def test_damaged_checkpoints_raise(tmp_path):
     data[at + 8 : at + 9] = b"9"
     broken = tmp_path / "broken.mcap"
     broken.write_bytes(bytes(data))
-    with pytest.raises((ValueError, OSError), match=r"checkpoint|chunk|truncated|ends early"):
+    with pytest.raises(ValueError, match=r"cannot resume: checkpoint holds \d+ bytes of arrays"):
         sd.Simulation.resume(broken)
