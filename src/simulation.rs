@@ -383,13 +383,13 @@ impl SceneSimulation {
             frame_step: None,
             checkpoint_step: None,
         });
-        self.write_log(false)
+        self.write_log_or_stop(false)
     }
 
     /// Ends the log, if one is open: a last frame and checkpoint of the current state
     /// (unless this step's are written already), then the file's index.
     pub fn stop_recording(&mut self) -> Result<(), RunError> {
-        self.write_log(true)?;
+        self.write_log_or_stop(true)?;
         match self.recording.take() {
             Some(r) => Ok(r.writer.finish()?),
             None => Ok(()),
@@ -399,6 +399,21 @@ impl SceneSimulation {
     /// True while a log is open.
     pub fn is_recording(&self) -> bool {
         self.recording.is_some()
+    }
+
+    /// [`Self::write_log`]; a log that cannot be written (a full disk, a file-size limit)
+    /// is abandoned, so the error comes back once and the simulation steps on unlogged:
+    /// its state is intact, to be checkpointed or recorded elsewhere. The file keeps every
+    /// chunk completed before the failure.
+    fn write_log_or_stop(&mut self, last: bool) -> Result<(), RunError> {
+        let written = self.write_log(last);
+        if written.is_err() {
+            if let Some(r) = self.recording.take() {
+                // The index cannot be written either; the file reads as a killed run's.
+                let _ = r.writer.finish();
+            }
+        }
+        written
     }
 
     fn write_log(&mut self, last: bool) -> Result<(), RunError> {
@@ -441,7 +456,7 @@ impl SceneSimulation {
                 });
             }
         }
-        self.write_log(false)?;
+        self.write_log_or_stop(false)?;
         self.wall += started.elapsed();
         Ok(self.acc.last())
     }

@@ -161,6 +161,8 @@ fn killed_run_keeps_its_frames() {
             "1000000",
             "--frame-interval",
             "0.0003",
+            "--checkpoint-interval",
+            "0.0003",
             "--out",
             log.to_str().unwrap(),
         ])
@@ -189,6 +191,77 @@ fn killed_run_keeps_its_frames() {
     assert!(frames.iter().all(|f| f.len() == 20_000));
     assert!(frames.windows(2).all(|w| w[1].time > w[0].time));
     r.last_checkpoint().expect("the first checkpoint survives");
+    // Checkpoints are as frequent as frames, so the kill most likely fell inside one: the
+    // run resumes from the last complete checkpoint before it.
+    let out = bin()
+        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// A log write that fails mid-run (a file-size limit, as a full disk would) ends the run
+/// with one clear error line; the log reads back up to its last complete chunk and resumes
+/// from its last complete checkpoint.
+#[test]
+fn a_failed_log_write_ends_the_run_cleanly() {
+    let log = tmp("limited.mcap");
+    let sc = common::scene_path("hydrostatic_2d");
+    // SIGXFSZ ignored (as it is inherited through exec): writes past the limit fail with
+    // EFBIG instead of killing the process. `ulimit -f` counts 512-byte blocks: 1 MiB.
+    let out = Command::new("sh")
+        .args([
+            "-c",
+            &format!(
+                "trap '' XFSZ; ulimit -f 2048; exec {} run {sc} --steps 100000 \
+                 --frame-interval 0.002 --checkpoint-interval 0.004 --out {}",
+                env!("CARGO_BIN_EXE_splashdown"),
+                log.display()
+            ),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    println!("{err}");
+    assert!(!out.status.success());
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("writing the log failed"), "{err}");
+    let size = std::fs::metadata(&log).unwrap().len();
+    assert!(size <= 1 << 20, "{size}");
+    let r = LogReader::open(&log).unwrap();
+    let info = r.info().unwrap();
+    println!("{} bytes, {} frames, truncated {}", info.size, info.frames, info.truncated);
+    assert!(info.truncated && info.frames >= 2);
+    r.last_checkpoint().expect("a checkpoint was completed before the limit");
+    let out = bin()
+        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// A log on a full device (`/dev/full`: every write fails) is refused as it starts; the
+/// simulation is not harmed: it steps on unlogged, and its checkpoint restores a twin that
+/// continues bitwise identically.
+#[test]
+fn a_full_device_leaves_the_simulation_intact() {
+    let sc = scene("hydrostatic_2d");
+    let mut sim = splashdown::SceneSimulation::new(&sc).unwrap();
+    sim.step().unwrap();
+    let err = sim.record("/dev/full", None).unwrap_err().to_string();
+    println!("{err}");
+    assert!(err.contains("/dev/full"), "{err}");
+    assert!(!sim.is_recording());
+    sim.step().unwrap();
+    let bytes = sim.checkpoint();
+    let mut twin = splashdown::SceneSimulation::new(&sc).unwrap();
+    twin.restore(&bytes).unwrap();
+    for _ in 0..3 {
+        sim.step().unwrap();
+        twin.step().unwrap();
+    }
+    let x = splashdown::Field::Positions;
+    assert_eq!(sim.field(x), twin.field(x));
 }
 
 /// Not an MCAP file, a truncated one, and a log without the topics: one clear error line.
