@@ -435,6 +435,68 @@ fn stress_long_hydrostatic_rest() {
     );
 }
 
+/// Resident memory of this process (kB), from `/proc/self/status`.
+fn resident_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// Soak: the shipped hydrostatic tank stepped with a log for 3,000 steps (a million in long
+/// mode, outside CI): the resident memory after the first tenth and at the end are printed
+/// and must stay flat (a leak of one allocation per step, 64 bytes, would add 64 MB over a
+/// million steps; the bound allows 10% plus 16 MiB of allocator noise), the particle count
+/// never changes, and the log reads back whole: its frames, and one `/stats` message per
+/// step.
+#[test]
+fn soak_hydrostatic_with_log() {
+    let steps: u64 = if long_mode() { 1_000_000 } else { 3_000 };
+    let mut scene = common::scene("hydrostatic_2d");
+    scene.run.end_time = None;
+    let dir = std::env::temp_dir().join(format!("splashdown-soak-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("soak.mcap");
+    let mut output = scene.output.clone();
+    // A frame every 1 s and a checkpoint every 10 s of simulated time (about 10,000 and
+    // 100,000 steps at Δt ≈ 1e-4 s), plus the first and last.
+    output.frame_interval = 1.0;
+    output.checkpoint_interval = 10.0;
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    let n = sim.fluid_len();
+    sim.record(&log, Some(output)).unwrap();
+    let started = std::time::Instant::now();
+    let mut early = None;
+    for k in 0..steps {
+        sim.step().unwrap();
+        if k + 1 == steps / 10 {
+            early = resident_kb();
+        }
+        assert_eq!(sim.fluid_len(), n);
+    }
+    let late = resident_kb();
+    sim.stop_recording().unwrap();
+    let r = splashdown::mcap::LogReader::open(&log).unwrap();
+    let info = r.info().unwrap();
+    let stats = info.topics.get("/stats").copied().unwrap_or(0);
+    println!(
+        "| soak: hydrostatic_2d with a log, {steps} steps | RSS {} kB after {} steps, {} kB \
+         at the end | log {:.1} MB, {} frames, {stats} stats | {:.0} s wall |",
+        early.unwrap_or(0),
+        steps / 10,
+        late.unwrap_or(0),
+        info.size as f64 / 1e6,
+        info.frames,
+        started.elapsed().as_secs_f64()
+    );
+    assert!(!info.truncated && info.particles == n);
+    assert_eq!(stats as u64, steps);
+    assert!(info.frames >= 2);
+    if let (Some(a), Some(b)) = (early, late) {
+        assert!(b <= a + a / 10 + 16 * 1024, "memory grew from {a} kB to {b} kB");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// The escape guard: a particle shot through a wall at 500 m/s (far beyond anything the
 /// wall's pressure can stop within a step) stops the run once it is outside the domain,
 /// naming the step, that particle and its position.
