@@ -95,6 +95,10 @@ pub struct Row {
     pub wall_time_s: f64,
     /// Name of the error metric.
     pub metric: &'static str,
+    /// Name of the second metric (empty where the scene has none).
+    pub secondary_metric: &'static str,
+    /// The second metric's value (a fraction), NaN where there is none.
+    pub secondary_error: f64,
     /// The error (a fraction: 0.01 is 1%), or NaN if the run failed.
     pub error: f64,
     /// Why the run failed (empty if it did not).
@@ -115,19 +119,33 @@ struct Case {
     full_time: f64,
     walls: bool,
     metric: &'static str,
-    /// Times at which `probe` records a value while stepping (the dam break's front).
+    secondary_metric: &'static str,
+    /// Times at which `probe` records values while stepping (the dam break's front and
+    /// column height).
     probe_times: fn(&Scene) -> Vec<f64>,
-    probe: fn(&SceneSimulation, &Scene) -> f64,
+    probe: fn(&SceneSimulation, &Scene) -> Probe,
     /// The error from the final state and the probes.
-    score: fn(&SceneSimulation, &Scene, &[f64]) -> Result<f64, String>,
+    score: Score,
+    /// The second metric, from the same.
+    secondary: Score,
 }
+
+/// Two values a case records at each probe time.
+type Probe = (f64, f64);
+
+/// A metric from the final state and the probes.
+type Score = fn(&SceneSimulation, &Scene, &[Probe]) -> Result<f64, String>;
 
 fn no_probes(_: &Scene) -> Vec<f64> {
     Vec::new()
 }
 
-fn no_probe(_: &SceneSimulation, _: &Scene) -> f64 {
-    f64::NAN
+fn no_probe(_: &SceneSimulation, _: &Scene) -> Probe {
+    (f64::NAN, f64::NAN)
+}
+
+fn no_secondary(_: &SceneSimulation, _: &Scene, _: &[Probe]) -> Result<f64, String> {
+    Ok(f64::NAN)
 }
 
 const CASES: [Case; 6] = [
@@ -140,9 +158,11 @@ const CASES: [Case; 6] = [
         full_time: 1.0,
         walls: true,
         metric: "mean floor pressure error / (rho0 g H)",
+        secondary_metric: "",
         probe_times: floor_pressure_times,
         probe: floor_pressure,
         score: hydrostatic_error,
+        secondary: no_secondary,
     },
     Case {
         scene: "poiseuille_2d",
@@ -153,9 +173,11 @@ const CASES: [Case; 6] = [
         full_time: 0.5,
         walls: true,
         metric: "velocity L2 / u_max",
+        secondary_metric: "",
         probe_times: no_probes,
         probe: no_probe,
         score: channel_error,
+        secondary: no_secondary,
     },
     Case {
         scene: "couette_2d",
@@ -166,9 +188,11 @@ const CASES: [Case; 6] = [
         full_time: 0.5,
         walls: true,
         metric: "velocity L2 / V0",
+        secondary_metric: "",
         probe_times: no_probes,
         probe: no_probe,
         score: channel_error,
+        secondary: no_secondary,
     },
     Case {
         scene: "taylor_green_2d",
@@ -178,10 +202,12 @@ const CASES: [Case; 6] = [
         quick_time: 0.1,
         full_time: 1.0,
         walls: false,
-        metric: "kinetic energy error at the end time",
+        metric: "velocity L2 / U(t) at the end time",
+        secondary_metric: "kinetic energy error at the end time",
         probe_times: no_probes,
         probe: no_probe,
-        score: taylor_green_error,
+        score: taylor_green_velocity_error,
+        secondary: taylor_green_error,
     },
     Case {
         scene: "dam_break_2d",
@@ -191,10 +217,12 @@ const CASES: [Case; 6] = [
         quick_time: 0.09,
         full_time: 0.1835,
         walls: true,
-        metric: "front RMS error (T >= 1.4; experiment lag fitted)",
+        metric: "front RMS error, every tabulated T, no fitted parameter",
+        secondary_metric: "column height RMS error, every tabulated tau",
         probe_times: dam_break_times,
         probe: dam_break_front,
         score: dam_break_error,
+        secondary: dam_break_height_error,
     },
     Case {
         scene: "floating_box_2d",
@@ -205,9 +233,11 @@ const CASES: [Case; 6] = [
         full_time: 6.0,
         walls: true,
         metric: "mean draft error vs Archimedes",
+        secondary_metric: "mean draft error vs Archimedes, from the zero-pressure level",
         probe_times: draft_times,
-        probe: draft,
+        probe: drafts,
         score: draft_error,
+        secondary: zero_pressure_draft_error,
     },
 ];
 
@@ -279,6 +309,8 @@ fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
         sim_time: 0.0,
         wall_time_s: 0.0,
         metric: case.metric,
+        secondary_metric: case.secondary_metric,
+        secondary_error: f64::NAN,
         error: f64::NAN,
         failure: String::new(),
         pareto: false,
@@ -313,7 +345,10 @@ fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
         .map_err(|e| e.to_string())
         .and_then(|_| (case.score)(&sim, scene, &probes))
     {
-        Ok(e) if e.is_finite() => row.error = e,
+        Ok(e) if e.is_finite() => {
+            row.error = e;
+            row.secondary_error = (case.secondary)(&sim, scene, &probes).unwrap_or(f64::NAN);
+        }
         Ok(e) => row.failure = format!("error metric is {e}"),
         Err(message) => row.failure = message,
     }
@@ -385,17 +420,20 @@ pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, 
 /// Writes the rows as CSV. Columns: `scene, resolution` (particles across the reference
 /// length), `spacing_m, solver, boundary, precision, particles, steps, sim_time_s,
 /// wall_time_s, metric, error` (fraction; empty if the run failed), `pareto` (0/1),
-/// `failure` (the error message of a failed run).
+/// `failure` (the error message of a failed run), `secondary_metric, secondary_error`.
 pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
-    let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure\n");
-    for r in rows {
-        let error = if r.error.is_finite() {
-            format!("{:.6e}", r.error)
+    let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure,secondary_metric,secondary_error\n");
+    let value = |e: f64| {
+        if e.is_finite() {
+            format!("{e:.6e}")
         } else {
             String::new()
-        };
+        }
+    };
+    for r in rows {
+        let error = value(r.error);
         out += &format!(
-            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},\"{}\",{},{},\"{}\"\n",
+            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},\"{}\",{},{},\"{}\",\"{}\",{}\n",
             r.scene,
             r.resolution,
             r.spacing,
@@ -409,7 +447,9 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
             r.metric,
             error,
             r.pareto as u8,
-            r.failure.replace('"', "'")
+            r.failure.replace('"', "'"),
+            r.secondary_metric,
+            value(r.secondary_error)
         );
     }
     std::fs::write(path, out)
@@ -439,7 +479,7 @@ fn mean(probes: &[f64]) -> f64 {
     probes.iter().sum::<f64>() / probes.len() as f64
 }
 
-fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
+fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> Probe {
     let (x, f) = sim.boundary_loads();
     let block = &scene.fluid[0];
     let (lo, hi) = (block.min[0], block.max[0]);
@@ -456,17 +496,20 @@ fn floor_pressure(sim: &SceneSimulation, scene: &Scene) -> f64 {
         }
         top_row += (x[1] > top_y - 1e-9) as usize;
     }
-    load / (top_row as f64 * scene.spacing * scene.wall_spacing)
+    (
+        load / (top_row as f64 * scene.spacing * scene.wall_spacing),
+        f64::NAN,
+    )
 }
 
 /// The mean floor pressure over the samples against `ρ0 g H`, `H` the fluid block's height
 /// (the column's weight per width is `ρ0 g H`). Time-averaging removes the column's
 /// acoustic oscillation (period 4 H / c = 64 ms); the central half keeps the corners out.
-fn hydrostatic_error(_: &SceneSimulation, scene: &Scene, samples: &[f64]) -> Result<f64, String> {
+fn hydrostatic_error(_: &SceneSimulation, scene: &Scene, samples: &[Probe]) -> Result<f64, String> {
     let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
     let block = &scene.fluid[0];
     let expected = scene.rest_density * g * (block.max[1] - block.min[1]);
-    let pressure = mean(samples);
+    let pressure = mean(&samples.iter().map(|p| p.0).collect::<Vec<_>>());
     if !pressure.is_finite() {
         return Err("no floor particle under the column".into());
     }
@@ -549,7 +592,7 @@ impl Channel {
     }
 }
 
-fn channel_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+fn channel_error(sim: &SceneSimulation, scene: &Scene, _: &[Probe]) -> Result<f64, String> {
     channel_profile_error(sim, scene)
 }
 
@@ -571,7 +614,7 @@ pub fn channel_profile_error(sim: &SceneSimulation, scene: &Scene) -> Result<f64
 }
 
 /// Taylor-Green vortex: `|E/E_exact − 1|` for the kinetic energy, `E_exact = E0 e^{−4νk²t}`.
-fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result<f64, String> {
+fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[Probe]) -> Result<f64, String> {
     let k = 2.0 * PI / (scene.fluid[0].max[0] - scene.fluid[0].min[0]);
     let u = scene.fluid[0]
         .taylor_green_speed
@@ -584,11 +627,60 @@ fn taylor_green_error(sim: &SceneSimulation, scene: &Scene, _: &[f64]) -> Result
     Ok((sim.stats().kinetic_energy / exact - 1.0).abs())
 }
 
+/// Taylor-Green vortex: the velocity field against the exact one at the particles,
+/// `u = U(t) (−cos kx sin ky, sin kx cos ky)`, `U(t) = U e^{−2νk²t}`:
+/// `√(mean_i |u_i − u(x_i)|²) / U(t)`. Unlike the energy, it fails a field that is
+/// distorted (or shifted in phase) with the right energy.
+fn taylor_green_velocity_error(
+    sim: &SceneSimulation,
+    scene: &Scene,
+    _: &[Probe],
+) -> Result<f64, String> {
+    let block = &scene.fluid[0];
+    let u0 = block
+        .taylor_green_speed
+        .ok_or("the scene has no Taylor-Green vortex")?;
+    let (lo, hi) = (&block.min, &block.max);
+    let k = 2.0 * PI / (hi[0] - lo[0]);
+    let amplitude = u0 * (-2.0 * scene.kinematic_viscosity * k * k * sim.time()).exp();
+    let x = field(sim, Field::Positions);
+    let v = field(sim, Field::Velocities);
+    let phase = |p: &[f64; 2], a: usize| 2.0 * PI * (p[a] - lo[a]) / (hi[a] - lo[a]);
+    let sum: f64 = x
+        .iter()
+        .zip(&v)
+        .map(|(p, v)| {
+            let (kx, ky) = (phase(p, 0), phase(p, 1));
+            let exact = [
+                -amplitude * kx.cos() * ky.sin(),
+                amplitude * kx.sin() * ky.cos(),
+            ];
+            (v[0] - exact[0]).powi(2) + (v[1] - exact[1]).powi(2)
+        })
+        .sum();
+    Ok((sum / x.len() as f64).sqrt() / amplitude)
+}
+
 /// The Martin & Moyce (1952) experiment, n² = 2: `(T, Z)` with `T = t √(2g/a)`, `Z = x/a`.
 /// Martin & Moyce's (1952) surge front for n² = 2, `(T, Z)` with `T = t √(2g/a)` and
 /// `Z = x_front/a` (tests/data/dam_break_martin_moyce_1952_n2_2.csv).
 pub fn martin_moyce() -> Vec<(f64, f64)> {
     include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2.csv")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .filter_map(|l| {
+            let mut it = l.split(',').map(|v| v.trim().parse::<f64>());
+            Some((it.next()?.ok()?, it.next()?.ok()?))
+        })
+        .collect()
+}
+
+/// Martin & Moyce's (1952) residual column height at the back wall for n² = 2,
+/// `(τ, H)` with `τ = t √(g/a)` and `H = η/(n² a)`
+/// (tests/data/dam_break_martin_moyce_1952_n2_2_height.csv).
+pub fn martin_moyce_height() -> Vec<(f64, f64)> {
+    include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2_height.csv")
         .lines()
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         .skip(1)
@@ -617,15 +709,25 @@ fn dam_break_times(scene: &Scene) -> Vec<f64> {
         .collect()
 }
 
-/// `Z`: the leading particle's outer edge (half a spacing past its centre) over `a`.
-fn dam_break_front(sim: &SceneSimulation, scene: &Scene) -> f64 {
+/// `Z`: the leading particle's outer edge (half a spacing past its centre) over `a`; and
+/// `H`: the column's top at the back wall (the highest particle within two spacings of
+/// it, plus half a spacing) over the initial height.
+fn dam_break_front(sim: &SceneSimulation, scene: &Scene) -> Probe {
     let (a, _) = dam_break_scale(scene);
-    let front = field(sim, Field::Positions)
+    let block = &scene.fluid[0];
+    let d = scene.spacing;
+    let x = field(sim, Field::Positions);
+    let front = x.iter().map(|x| x[0]).fold(f64::MIN, f64::max) + 0.5 * d;
+    let top = x
         .iter()
-        .map(|x| x[0])
+        .filter(|x| x[0] < block.min[0] + 2.0 * d)
+        .map(|x| x[1])
         .fold(f64::MIN, f64::max)
-        + 0.5 * scene.spacing;
-    (front - scene.fluid[0].min[0]) / a
+        + 0.5 * d;
+    (
+        (front - block.min[0]) / a,
+        (top - block.min[1]) / (block.max[1] - block.min[1]),
+    )
 }
 
 /// A simulated surge front against Martin & Moyce with the experiment's lag fitted.
@@ -641,6 +743,9 @@ pub struct FrontFit {
     pub early_lag: f64,
     /// `rms` without a lag.
     pub rms_unshifted: f64,
+    /// Relative RMS of `Z_sim(T) / Z_exp(T) − 1` over every tabulated `T` the history
+    /// covers, without a lag: the front's error with no fitted parameter.
+    pub rms_all: f64,
 }
 
 /// Scores a simulated front `history` (`(T, Z)`, increasing `T` from near 0 in steps of
@@ -655,14 +760,7 @@ pub struct FrontFit {
 /// [`FrontFit::early_lag`] so the fitted delay can be checked against the one the early
 /// data show.
 pub fn front_error(history: &[(f64, f64)]) -> Result<FrontFit, String> {
-    let at = |t: f64| -> Option<f64> {
-        let k = history.partition_point(|&(tk, _)| tk < t);
-        if k == 0 || k == history.len() {
-            return None;
-        }
-        let ((t0, z0), (t1, z1)) = (history[k - 1], history[k]);
-        Some(z0 + (z1 - z0) * (t - t0) / (t1 - t0))
-    };
+    let at = |t: f64| interpolate(history, t);
     let data = martin_moyce();
     // The tabulated times the history covers (a shorter run scores fewer of them).
     let end = history.last().map_or(f64::MIN, |&(t, _)| t) + 1e-9;
@@ -676,6 +774,8 @@ pub fn front_error(history: &[(f64, f64)]) -> Result<FrontFit, String> {
             .then(|| (late.iter().map(|e| e * e).sum::<f64>() / late.len() as f64).sqrt())
     };
     let rms_unshifted = rms(0.0).ok_or("the front was not sampled to T = 1.4")?;
+    let all: Vec<(f64, f64)> = data.iter().filter(|&&(t, _)| t <= end).copied().collect();
+    let rms_all = relative_rms(&all, at).ok_or("the front was not sampled")?;
     let (lag, best) = (0..=500)
         .map(|k| k as f64 * 1e-3)
         .filter_map(|lag| rms(lag).map(|r| (lag, r)))
@@ -691,17 +791,68 @@ pub fn front_error(history: &[(f64, f64)]) -> Result<FrontFit, String> {
         lag,
         early_lag: t2 - reached,
         rms_unshifted,
+        rms_all,
     })
 }
 
-fn dam_break_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+/// `√(mean (f(t)/y − 1)²)` over the points `(t, y)`; `None` if `f` misses one or there are
+/// none.
+fn relative_rms(points: &[(f64, f64)], f: impl Fn(f64) -> Option<f64>) -> Option<f64> {
+    let e: Vec<f64> = points
+        .iter()
+        .map(|&(t, y)| f(t).map(|v| v / y - 1.0))
+        .collect::<Option<_>>()?;
+    (!e.is_empty()).then(|| (e.iter().map(|e| e * e).sum::<f64>() / e.len() as f64).sqrt())
+}
+
+/// Linear interpolation in a history `(t, v)` of increasing `t`; `None` outside it.
+fn interpolate(history: &[(f64, f64)], t: f64) -> Option<f64> {
+    let k = history.partition_point(|&(tk, _)| tk < t);
+    if k == 0 || k == history.len() {
+        return None;
+    }
+    let ((t0, v0), (t1, v1)) = (history[k - 1], history[k]);
+    Some(v0 + (v1 - v0) * (t - t0) / (t1 - t0))
+}
+
+/// The column height at the back wall against Martin & Moyce: relative RMS over every
+/// tabulated `τ = t √(g/a)` the run covers, no fitted parameter. The experiment's gate
+/// delays the collapse at the start, as it delays the front.
+pub fn height_error(history: &[(f64, f64)]) -> Result<f64, String> {
+    let end = history.last().map_or(f64::MIN, |&(t, _)| t) + 1e-9;
+    let data: Vec<(f64, f64)> = martin_moyce_height()
+        .into_iter()
+        .filter(|&(t, _)| t <= end)
+        .collect();
+    relative_rms(&data, |t| interpolate(history, t))
+        .ok_or("the column height was not sampled".into())
+}
+
+/// The front against Martin & Moyce over every tabulated `T`, no fitted parameter
+/// ([`FrontFit::rms_all`]).
+fn dam_break_error(_: &SceneSimulation, scene: &Scene, probes: &[Probe]) -> Result<f64, String> {
     let (_, scale) = dam_break_scale(scene);
     let history: Vec<(f64, f64)> = dam_break_times(scene)
         .iter()
         .map(|t| t * scale)
-        .zip(probes.iter().copied())
+        .zip(probes.iter().map(|p| p.0))
         .collect();
-    Ok(front_error(&history)?.rms)
+    Ok(front_error(&history)?.rms_all)
+}
+
+/// The column height against Martin & Moyce ([`height_error`]; `τ = T/√2`).
+fn dam_break_height_error(
+    _: &SceneSimulation,
+    scene: &Scene,
+    probes: &[Probe],
+) -> Result<f64, String> {
+    let (_, scale) = dam_break_scale(scene);
+    let history: Vec<(f64, f64)> = dam_break_times(scene)
+        .iter()
+        .map(|t| t * scale / 2f64.sqrt())
+        .zip(probes.iter().map(|p| p.1))
+        .collect();
+    height_error(&history)
 }
 
 /// Floating box: the draft, sampled 40 times over the last half of the run. The box heaves
@@ -806,6 +957,20 @@ pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
     surface.filled - (body.position[1] - half[1])
 }
 
+/// The draft read from the level the fluid's volume fills, and from the level where its
+/// hydrostatic pressure extrapolates to zero ([`FreeSurface`]).
+fn drafts(sim: &SceneSimulation, scene: &Scene) -> Probe {
+    let (Some(surface), Some(body), Some(half)) = (
+        free_surface(sim, scene),
+        sim.bodies().into_iter().next(),
+        scene.body.first().and_then(|b| b.half_extents.as_ref()),
+    ) else {
+        return (f64::NAN, f64::NAN);
+    };
+    let bottom = body.position[1] - half[1];
+    (surface.filled - bottom, surface.zero_pressure - bottom)
+}
+
 /// Archimedes' draft of the scene's first body, a cuboid: its height × body density / fluid
 /// density.
 pub fn archimedes_draft(scene: &Scene) -> Result<f64, String> {
@@ -817,11 +982,25 @@ pub fn archimedes_draft(scene: &Scene) -> Result<f64, String> {
     Ok(2.0 * half_height * spec.density.ok_or("the body has no density")? / scene.rest_density)
 }
 
-/// `|mean draft / draft_Archimedes − 1|` ([`archimedes_draft`]).
-fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[f64]) -> Result<f64, String> {
+/// `|mean draft / draft_Archimedes − 1|` ([`archimedes_draft`]), the draft read from the
+/// level the fluid's volume fills.
+fn draft_error(_: &SceneSimulation, scene: &Scene, probes: &[Probe]) -> Result<f64, String> {
+    mean_draft_error(scene, &probes.iter().map(|p| p.0).collect::<Vec<_>>())
+}
+
+/// The same with the draft read from the zero-pressure level.
+fn zero_pressure_draft_error(
+    _: &SceneSimulation,
+    scene: &Scene,
+    probes: &[Probe],
+) -> Result<f64, String> {
+    mean_draft_error(scene, &probes.iter().map(|p| p.1).collect::<Vec<_>>())
+}
+
+fn mean_draft_error(scene: &Scene, drafts: &[f64]) -> Result<f64, String> {
     let archimedes = archimedes_draft(scene)?;
-    if probes.is_empty() || probes.iter().any(|p| !p.is_finite()) {
+    if drafts.is_empty() || drafts.iter().any(|p| !p.is_finite()) {
         return Err("the draft could not be sampled".into());
     }
-    Ok((mean(probes) / archimedes - 1.0).abs())
+    Ok((mean(drafts) / archimedes - 1.0).abs())
 }

@@ -6,8 +6,11 @@ use splashdown::core::Simulation;
 use splashdown::study;
 
 /// The front `Z = x_front / a` every [`study::FRONT_SAMPLE_DT`] of `T = t √(2g/a)` up to the
-/// experiment's last time, for `solver`; with the most escaped and penetrating particles.
-fn front_history<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64)>, usize, usize) {
+/// experiment's last time, for `solver`; the column height at the back wall over its
+/// initial height against `τ = T/√2`; and the most escaped and penetrating particles.
+type Histories = (Vec<(f64, f64)>, Vec<(f64, f64)>, usize, usize);
+
+fn front_history<T: splashdown::core::Real>(solver: &str) -> Histories {
     let mut scene = common::scene("dam_break_2d");
     scene.solver = solver.into();
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
@@ -16,6 +19,8 @@ fn front_history<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64)>, u
     let mut sim: Simulation<T, 2> = scene.build().unwrap();
     let scale = (2.0 * 9.81 / a).sqrt();
     let mut out = Vec::new();
+    let mut heights = Vec::new();
+    let height = scene.fluid[0].max[1] - scene.fluid[0].min[1];
     let (mut escaped, mut penetrating) = (0, 0);
     for k in 1..=(end / study::FRONT_SAMPLE_DT).ceil() as usize {
         let t = k as f64 * study::FRONT_SAMPLE_DT;
@@ -32,13 +37,43 @@ fn front_history<T: splashdown::core::Real>(solver: &str) -> (Vec<(f64, f64)>, u
             .fold(f64::MIN, f64::max)
             + 0.5 * d;
         out.push((t, front / a));
+        // The column's top at the back wall: the highest particle within 2 d of it.
+        let top = sim
+            .fluid()
+            .positions
+            .iter()
+            .filter(|x| splashdown::core::to_f64(x[0]) < scene.fluid[0].min[0] + 2.0 * d)
+            .map(|x| splashdown::core::to_f64(x[1]))
+            .fold(f64::MIN, f64::max)
+            + 0.5 * d;
+        heights.push((t / 2f64.sqrt(), (top - scene.fluid[0].min[1]) / height));
     }
-    (out, escaped, penetrating)
+    (out, heights, escaped, penetrating)
 }
 
 fn check(solver: &str) {
-    let (hist, escaped, penetrating) = front_history::<f64>(solver);
+    let (hist, heights, escaped, penetrating) = front_history::<f64>(solver);
     let fit = study::front_error(&hist).unwrap();
+    let height = study::height_error(&heights).unwrap();
+    for (tau, he) in study::martin_moyce_height() {
+        if let Some(&(_, hs)) = heights.iter().find(|h| h.0 >= tau - 1e-9) {
+            println!(
+                "{solver}: tau = {tau:.2}  H exp {he:.2}  sim {hs:.3}  ({:+.1}%)",
+                100.0 * (hs / he - 1.0)
+            );
+        }
+    }
+    println!(
+        "{solver}: no fitted parameter: front RMS {:.2}% over every tabulated T, column height RMS {:.2}%",
+        100.0 * fit.rms_all,
+        100.0 * height
+    );
+    // Ritter's ideal shallow-water release, Z = 1 + 2T (front speed 2 √(g 2a)), bounds any
+    // front from above: a real front is slowed by its non-hydrostatic tip and the floor.
+    assert!(
+        hist.iter().all(|&(t, z)| z <= 1.0 + 2.0 * t),
+        "{solver}: the front outruns Ritter's ideal release"
+    );
     for (t, ze) in study::martin_moyce() {
         let zs = hist.iter().find(|h| h.0 >= t - fit.lag - 1e-9).unwrap().1;
         println!(
@@ -87,7 +122,7 @@ fn dam_break_front_pcisph() {
 #[test]
 fn dam_break_f32_matches_f64() {
     let (h64, ..) = front_history::<f64>("wcsph");
-    let (h32, escaped, _) = front_history::<f32>("wcsph");
+    let (h32, _, escaped, _) = front_history::<f32>("wcsph");
     for ((t, z64), (_, z32)) in h64.iter().zip(&h32) {
         println!("T = {t:.2}: Z f64 {z64:.3}  f32 {z32:.3}");
         assert!(

@@ -197,7 +197,11 @@ fn killed_run_keeps_its_frames() {
         .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// A log write that fails mid-run (a file-size limit, as a full disk would) ends the run
@@ -230,14 +234,22 @@ fn a_failed_log_write_ends_the_run_cleanly() {
     assert!(size <= 1 << 20, "{size}");
     let r = LogReader::open(&log).unwrap();
     let info = r.info().unwrap();
-    println!("{} bytes, {} frames, truncated {}", info.size, info.frames, info.truncated);
+    println!(
+        "{} bytes, {} frames, truncated {}",
+        info.size, info.frames, info.truncated
+    );
     assert!(info.truncated && info.frames >= 2);
-    r.last_checkpoint().expect("a checkpoint was completed before the limit");
+    r.last_checkpoint()
+        .expect("a checkpoint was completed before the limit");
     let out = bin()
         .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// A log on a full device (`/dev/full`: every write fails) is refused as it starts; the

@@ -492,7 +492,10 @@ fn soak_hydrostatic_with_log() {
     assert_eq!(stats as u64, steps);
     assert!(info.frames >= 2);
     if let (Some(a), Some(b)) = (early, late) {
-        assert!(b <= a + a / 10 + 16 * 1024, "memory grew from {a} kB to {b} kB");
+        assert!(
+            b <= a + a / 10 + 16 * 1024,
+            "memory grew from {a} kB to {b} kB"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }
