@@ -254,6 +254,8 @@ fn quick_study() {
     assert_eq!(rows.len(), expected);
     for r in &rows {
         assert!(r.error.is_finite() && r.failure.is_empty(), "{r:?}");
+        // Where a scene has a second metric, every run reports it.
+        assert!(r.secondary_metric.is_empty() || r.secondary_error.is_finite(), "{r:?}");
     }
     assert!(rows.iter().any(|r| r.pareto));
     let path =
@@ -261,7 +263,7 @@ fn quick_study() {
     study::write_csv(&rows, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(text.lines().count(), rows.len() + 1);
-    // Every line has the header's 14 fields (commas inside quoted fields do not count).
+    // Every line has the header's 16 fields (commas inside quoted fields do not count).
     let fields = |l: &str| {
         1 + l
             .chars()
@@ -273,8 +275,8 @@ fn quick_study() {
             .count()
     };
     assert!(
-        text.lines().all(|l| fields(l) == 14),
-        "a CSV line without 14 fields"
+        text.lines().all(|l| fields(l) == 16),
+        "a CSV line without 16 fields"
     );
     std::fs::remove_file(&path).ok();
     for scene in ["hydrostatic_2d", "poiseuille_2d"] {
