@@ -96,7 +96,7 @@ fn reactions_are_the_negative_of_fluid_forces() {
     );
 }
 
-fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
+fn free_body_scene(model: BoundaryModel, solver: SolverKind) -> Coupled2<f64> {
     let d = 0.01;
     let mut world = d2::World::new();
     let body = world.physics.insert_body(
@@ -110,7 +110,7 @@ fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
     );
     // A blob flying at the body, off-centre so it spins: no gravity, no walls.
     let fluid = SimulationBuilder::<f64, 2>::new(d, 1000.0)
-        .solver(SolverKind::Wcsph)
+        .solver(solver)
         .sound_speed(30.0)
         .viscosity(0.1)
         .boundary_model(model)
@@ -137,7 +137,7 @@ fn free_body_scene(model: BoundaryModel) -> Coupled2<f64> {
 #[test]
 fn momentum_of_fluid_and_body_is_conserved() {
     for model in [BoundaryModel::Single, BoundaryModel::Multi] {
-        let mut c = free_body_scene(model);
+        let mut c = free_body_scene(model, SolverKind::Wcsph);
         let first = c.step().unwrap().fluid.clone();
         let (p0, l0) = (
             V::new(first.linear_momentum[0], first.linear_momentum[1]),
@@ -169,6 +169,42 @@ fn momentum_of_fluid_and_body_is_conserved() {
             "angular momentum drifted by {dl:e}"
         );
     }
+}
+
+/// The same under PCISPH with the strong coupling, over 1,000 steps: the body's velocity
+/// is predicted inside the pressure iteration, but the force rapier receives is still the
+/// sum of the converged pair reactions (eq. 24), each the negative of the fluid's pair
+/// term, so the total momentum drifts by rapier's f32 round-off only (same bound as above).
+#[test]
+fn momentum_is_conserved_under_strong_coupling() {
+    let mut c = free_body_scene(BoundaryModel::Single, SolverKind::pcisph(0.01));
+    assert_eq!(c.mode(), sph_coupling::CouplingMode::Strong);
+    let first = c.step().unwrap().fluid.clone();
+    let (p0, l0) = (
+        V::new(first.linear_momentum[0], first.linear_momentum[1]),
+        first.angular_momentum[2],
+    );
+    let steps = 1000;
+    let (mut dp, mut dl, mut iterations) = (0.0f64, 0.0f64, 0usize);
+    for _ in 1..steps {
+        let s = c.step().unwrap().fluid.clone();
+        dp = dp.max((V::new(s.linear_momentum[0], s.linear_momentum[1]) - p0).norm());
+        dl = dl.max((s.angular_momentum[2] - l0).abs());
+        iterations += s.iterations as usize;
+    }
+    let state = c.world().state(c.bodies()[0].handle);
+    println!(
+        "PCISPH strong: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, {:.1} iterations a step, t = {:.2} s",
+        p0.norm(),
+        l0.abs(),
+        state.linear_velocity.as_slice(),
+        iterations as f64 / (steps - 1) as f64,
+        c.fluid().time()
+    );
+    assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the body");
+    let bound = steps as f64 * 1e-7;
+    assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
+    assert!(dl <= bound * 0.3 * p0.norm(), "angular momentum drifted by {dl:e}");
 }
 
 /// The same in 3D with a ball (isotropic inertia, so rapier's rotation update keeps `I ω`
