@@ -112,3 +112,120 @@ fn light_boxes_rise_and_float() {
         );
     }
 }
+
+/// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
+/// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
+/// floor, under PCISPH with strong coupling, for `end` seconds.
+fn heavy_drop(ratios: &[f64]) -> (String, Vec<String>) {
+    let mut text = String::from(
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
+         [[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n",
+    );
+    for (k, ratio) in ratios.iter().enumerate() {
+        text += &format!(
+            "[[body]]\nname = \"box {k}\"\nshape = \"cuboid\"\nhalf_extents = [0.06, 0.03]\n\
+             position = [0.3, {}]\ndensity = {}\ncarve = true\n",
+            0.15 + 0.08 * k as f64,
+            1000.0 * ratio
+        );
+    }
+    (text, Vec::new())
+}
+
+struct Settled {
+    error: Option<String>,
+    /// Largest fluid speed over the last 0.5 s, over the free-fall speed of the drop.
+    speed_ratio: f64,
+    penetrating: usize,
+    escaped: usize,
+    capped_after_settling: u64,
+    /// Height of each box's centre over the floor at the end (m).
+    heights: Vec<f64>,
+}
+
+fn settle(ratios: &[f64], end: f64) -> Settled {
+    let (text, _) = heavy_drop(ratios);
+    let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).
+    let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
+    let cap = scene.pcisph.max_iterations;
+    let mut out = Settled {
+        error: None,
+        speed_ratio: 0.0,
+        penetrating: 0,
+        escaped: 0,
+        capped_after_settling: 0,
+        heights: Vec::new(),
+    };
+    while sim.time() < end {
+        if let Err(e) = sim.step() {
+            out.error = Some(e.to_string());
+            break;
+        }
+        let st = sim.stats();
+        out.penetrating = out.penetrating.max(st.penetrating_particles);
+        out.escaped = out.escaped.max(st.escaped_particles);
+        if sim.time() > end - 0.5 {
+            out.capped_after_settling += (st.iterations >= cap) as u64;
+            let v = sim.field(Field::Velocities);
+            let vmax = v
+                .chunks(2)
+                .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
+                .fold(0.0, f64::max);
+            out.speed_ratio = out.speed_ratio.max(vmax / v_ff);
+        }
+    }
+    out.heights = sim.bodies().iter().map(|b| b.position[1]).collect();
+    println!(
+        "heavy {ratios:?}: t = {:.2}, error {:?}, max fluid speed over the last 0.5 s {:.3} v_ff, penetrating {}, escaped {}, capped in the last 0.5 s {}, box heights {:.4?}",
+        sim.time(),
+        out.error,
+        out.speed_ratio,
+        out.penetrating,
+        out.escaped,
+        out.capped_after_settling,
+        out.heights
+    );
+    out
+}
+
+/// Heavy boxes (2, 5 and 10 times the water's density) fall through the water onto the
+/// floor, and a 5x box onto a 2x box (a stack of two), under PCISPH with strong coupling:
+/// they settle with the fluid nearly still (its fastest particle below 5% of the drop's
+/// free-fall speed over the last 0.5 s), no fluid particle behind a wall or more than d/2
+/// inside a body, no step at the iteration cap once settled, and each box resting on what
+/// is below it (its centre within a spacing of its half height plus the rest gap 1.11 d
+/// above the floor or the box below: the fluid film between the two layers, not a pinch).
+#[test]
+fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
+    let d = 0.01;
+    let rest = 0.03 + 1.11 * d;
+    // The stack settles later: its upper box lands on the lower one after 1 s.
+    for (ratios, end) in [
+        (&[2.0][..], 2.5),
+        (&[5.0], 2.5),
+        (&[10.0], 2.5),
+        (&[2.0, 5.0], 3.5),
+    ] {
+        let s = settle(ratios, end);
+        assert!(s.error.is_none(), "{ratios:?}: {:?}", s.error);
+        assert!(
+            s.speed_ratio < 0.05,
+            "{ratios:?}: fluid speed {} v_ff",
+            s.speed_ratio
+        );
+        assert_eq!((s.penetrating, s.escaped), (0, 0), "{ratios:?}");
+        assert_eq!(s.capped_after_settling, 0, "{ratios:?}: capped steps");
+        let mut below = 0.0;
+        for h in &s.heights {
+            let expected = below + rest;
+            assert!(
+                (h - expected).abs() < d,
+                "{ratios:?}: a box at {h}, expected {expected}"
+            );
+            below = h + 0.03;
+        }
+    }
+}

@@ -255,7 +255,10 @@ fn quick_study() {
     for r in &rows {
         assert!(r.error.is_finite() && r.failure.is_empty(), "{r:?}");
         // Where a scene has a second metric, every run reports it.
-        assert!(r.secondary_metric.is_empty() || r.secondary_error.is_finite(), "{r:?}");
+        assert!(
+            r.secondary_metric.is_empty() || r.secondary_error.is_finite(),
+            "{r:?}"
+        );
     }
     assert!(rows.iter().any(|r| r.pareto));
     let path =

@@ -220,13 +220,17 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             });
         }
         let sim = builder.build()?;
-        for (c, (lo, hi)) in sim.containers().iter().zip(sim.walls()) {
-            let (lo, mut hi) = (lo.map(to_f64), hi.map(to_f64));
-            if c.open_top {
-                // The side walls end at the top of the fluid region, as the SPH walls do.
-                hi[D - 1] = to_f64(c.max[D - 1]);
-            }
-            add_wall_slabs(&mut world, lo, hi, d, c.open_top);
+        for c in sim.containers() {
+            add_wall_slabs(
+                &mut world,
+                c.min.map(to_f64),
+                c.max.map(to_f64),
+                d,
+                c.open_top,
+            );
+        }
+        for b in &bodies {
+            world.set_contact_skin(b.handle, CONTACT_SKIN * d);
         }
         let mut owner = vec![NO_BODY; sim.boundary().len()];
         for (k, b) in bodies.iter().enumerate() {
@@ -302,14 +306,21 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     }
 }
 
-/// Fixed slabs just outside each face of a container's wall box `[lo, hi]` (the box its
-/// first boundary layer spans), so rapier sees the tank walls: a body's collider then
-/// rests where its surface meets the wall layer. Slabs are `10 d` thick; an open top has
-/// no lid slab, as it has no lid layer.
-///
-/// (Resting bodies on the fluid region's faces instead, `gap − d/2` off the wall layer,
-/// leaves room for a fluid particle pinched between the two layers: PCISPH then threw one
-/// at 9e4 m/s under a 10x heavy box.)
+/// Contact skin of bodies and wall slabs, in spacings: rapier keeps two colliders
+/// `2 × CONTACT_SKIN d` apart. Walls and solids carry their layers `gap − d/2` behind
+/// their faces (the slabs sit on the fluid region's faces, as solids' surfaces do), so two
+/// resting solids, or a solid on a wall, leave `2 (gap − d/2) + d = 2 gap` between their
+/// layers: one row of fluid at the rest gap from both, at rest density. With the layers
+/// closer (no skin: `2 gap − d`, 1.22 d), a row caught there is compressed beyond what any
+/// pressure can relieve, and PCISPH ran at its iteration cap under a resting 5x box,
+/// throwing a particle at 16 times the drop's free-fall speed.
+pub const CONTACT_SKIN: f64 = 0.5;
+
+/// Fixed slabs just outside each face of a container's fluid region `[lo, hi]` (where the
+/// walls push the fluid, `gap − d/2` inside their first layer), so rapier sees the tank
+/// walls, with the contact skin of [`CONTACT_SKIN`]. Slabs are `10 d` thick; an open top
+/// has no lid slab, as it has no lid layer, and its side walls end at the top of the fluid
+/// region, as the SPH walls do.
 fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(
     world: &mut W,
     lo: Point<D>,
@@ -329,7 +340,7 @@ fn add_wall_slabs<W: RigidWorld<D>, const D: usize>(
             } else {
                 slo[a] = hi[a];
             }
-            world.add_fixed_box(slo, shi);
+            world.add_fixed_box(slo, shi, CONTACT_SKIN * d);
         }
     }
 }

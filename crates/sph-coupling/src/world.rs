@@ -114,8 +114,12 @@ pub trait RigidWorld<const D: usize> {
     fn aabb(&self, body: Self::Body) -> (Point<D>, Point<D>);
     /// Signed distance from world point `x` to the body's colliders (negative inside).
     fn signed_distance(&self, body: Self::Body, x: &Point<D>) -> f64;
-    /// Adds a fixed box collider spanning `[lo, hi]` (container walls for body contacts).
-    fn add_fixed_box(&mut self, lo: Point<D>, hi: Point<D>);
+    /// Adds a fixed box collider spanning `[lo, hi]` (container walls for body contacts)
+    /// with contact skin `skin`.
+    fn add_fixed_box(&mut self, lo: Point<D>, hi: Point<D>, skin: f64);
+    /// Sets the contact skin of every collider of `body`: rapier keeps colliders the sum
+    /// of their skins apart.
+    fn set_contact_skin(&mut self, body: Self::Body, skin: f64);
 }
 
 /// Implements [`RigidWorld`] for one rapier crate; the per-dimension glue (angular
@@ -327,15 +331,26 @@ macro_rules! rapier_world {
                     .fold(f64::INFINITY, f64::min)
             }
 
-            fn add_fixed_box(&mut self, lo: Point<$D>, hi: Point<$D>) {
+            fn set_contact_skin(&mut self, body: RigidBodyHandle, skin: f64) {
+                let colliders: Vec<ColliderHandle> = self.physics.bodies[body].colliders().to_vec();
+                for c in colliders {
+                    self.physics.colliders[c].set_contact_skin(skin as f32);
+                }
+            }
+
+            fn add_fixed_box(&mut self, lo: Point<$D>, hi: Point<$D>, skin: f64) {
                 let centre = (lo + hi) * 0.5;
                 let half = (hi - lo) * 0.5;
                 let shape = SharedShape::new(Cuboid::new(glam(&half)));
                 let body = self
                     .physics
                     .insert_body(RigidBodyBuilder::fixed().translation(glam(&centre)));
-                self.physics
-                    .insert_collider(ColliderBuilder::new(shape).build(), Some(body));
+                self.physics.insert_collider(
+                    ColliderBuilder::new(shape)
+                        .contact_skin(skin as f32)
+                        .build(),
+                    Some(body),
+                );
             }
         }
     };

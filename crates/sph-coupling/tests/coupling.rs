@@ -201,10 +201,16 @@ fn momentum_is_conserved_under_strong_coupling() {
         iterations as f64 / (steps - 1) as f64,
         c.fluid().time()
     );
-    assert!(state.linear_velocity.norm() > 0.05, "the blob must have hit the body");
+    assert!(
+        state.linear_velocity.norm() > 0.05,
+        "the blob must have hit the body"
+    );
     let bound = steps as f64 * 1e-7;
     assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
-    assert!(dl <= bound * 0.3 * p0.norm(), "angular momentum drifted by {dl:e}");
+    assert!(
+        dl <= bound * 0.3 * p0.norm(),
+        "angular momentum drifted by {dl:e}"
+    );
 }
 
 /// The same in 3D with a ball (isotropic inertia, so rapier's rotation update keeps `I ω`
