@@ -782,10 +782,4 @@ fn taylor_green<T: Real, const D: usize>(
     out
 }
 
-/// Memory the machine has available, from `/proc/meminfo` (None where unknown).
-pub fn available_memory() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
-}
+pub use sph_core::simulation::available_memory;

@@ -531,3 +531,44 @@ fn render_refuses_frames_without_positions() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("no `x` field"), "{err}");
 }
+
+/// Inputs the fuzzers found crashing (tests/data/fuzz/; `fuzz/run.sh`), kept as regression
+/// cases: each reads to an error or a result, through everything `info`, `replay` and
+/// `resume` read, never a panic or an abort. `log_reader-huge-record.mcap`: a record inside
+/// a compressed chunk claiming 1.1e15 bytes, which the MCAP reader allocated.
+#[test]
+fn inputs_the_fuzzers_found_are_refused() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let bytes = std::fs::read(&path).unwrap();
+        seen += 1;
+        if let Ok(r) = LogReader::from_bytes(path.display().to_string(), bytes.clone()) {
+            let _ = r.info();
+            let _ = r.frames();
+            let _ = r.stats();
+            let _ = r.last_checkpoint();
+            if let Ok((mut scene, checkpoint)) = splashdown::SceneSimulation::resume_point_in(&r) {
+                scene.memory_limit_mib = Some(64);
+                if let Ok(mut sim) = splashdown::SceneSimulation::new(&scene) {
+                    let _ = sim.restore(&checkpoint);
+                }
+            }
+        }
+        let _ = checkpoint::decode::<f64, 2>(&bytes);
+        // And through the command line: one line on stderr whatever happens.
+        let out = bin()
+            .args(["info", path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.trim().lines().count() <= 1, "{}: {err}", path.display());
+        assert!(
+            out.status.code().is_some(),
+            "{}: killed by a signal",
+            path.display()
+        );
+    }
+    assert!(seen > 0);
+}

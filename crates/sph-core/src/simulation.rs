@@ -475,6 +475,15 @@ pub fn check_particle_budget<T: Real, const D: usize>(
     Ok(())
 }
 
+/// Memory the machine has available, from `/proc/meminfo` (None where unknown): the
+/// default bound of [`check_particle_budget`] and of what a log reader may allocate.
+pub fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// Estimated peak memory (bytes) for `n_fluid` and `n_boundary` particles: per-particle
 /// fields and grid entries plus the stored pairs and candidate lists (neighbours per
 /// particle from the kernel support volume at spacing `d`, with a 30% margin).

@@ -4,8 +4,10 @@
 use crate::{LogError, BODIES, CHECKPOINT, METADATA, PARTICLES, STATS};
 use foxglove::messages::PointCloud;
 use foxglove::Decode;
-use mcap::read::{LinearReader, MessageStream, Options};
+use mcap::io::MessageReader;
+use mcap::read::{LinearReader, Options};
 use mcap::records::Record;
+use mcap::sans_io::LinearReaderOptions;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -100,13 +102,23 @@ impl LogReader {
 
     /// Calls `f(topic, log_time_ns, data)` for every readable message; returns true if the
     /// file ended early (damaged or still being written).
+    ///
+    /// Record lengths come from the file, so they are bounded before anything is allocated
+    /// for them: by 256 times the file's size (LZ4 expands at most 255-fold) and by the
+    /// memory available. A damaged length ends the reading there, as a truncation does.
     pub fn for_each_message(&self, mut f: impl FnMut(&str, u64, &[u8])) -> Result<bool, LogError> {
-        let stream = MessageStream::new_with_options(&self.buf, Options::IgnoreEndMagic.into())
-            .map_err(|e| LogError::NotMcap {
-                path: self.path.clone(),
-                message: e.to_string(),
-            })?;
-        for m in stream {
+        let available = sph_core::simulation::available_memory()
+            .map_or(usize::MAX, |m| usize::try_from(m / 2).unwrap_or(usize::MAX));
+        let limit = self
+            .buf
+            .len()
+            .saturating_mul(256)
+            .max(1 << 20)
+            .min(available);
+        let options = LinearReaderOptions::default()
+            .with_skip_end_magic(true)
+            .with_record_length_limit(limit);
+        for m in MessageReader::new_with_options(self.buf.as_slice(), options) {
             match m {
                 Ok(m) => f(&m.channel.topic, m.log_time, &m.data),
                 Err(_) => return Ok(true),

@@ -1,0 +1,246 @@
+//! Floating stability: a floating rectangle must take the orientation hydrostatics gives
+//! it. Upright is stable when the metacentric height
+//! `GM = I_waterline / V_submerged − BG = b²/(12 s h) − h (1 − s)/2` is positive (width `b`,
+//! height `h`, density ratio `s`); an unstable body capsizes to the orientation that
+//! minimises its potential energy `y_G − y_B(θ)` (centre of gravity over centre of
+//! buoyancy, the waterline set by Archimedes at each `θ`), computed here by clipping the
+//! turned rectangle at its waterline. A spurious restoring (or tipping) moment from the
+//! boundary model would keep a mildly unstable body upright (or tip a stable one).
+//!
+//! CI runs the cases near the stability boundary at one resolution under PCISPH;
+//! `SPLASHDOWN_STRESS=long` adds a second resolution and WCSPH.
+
+use std::f64::consts::PI;
+
+/// Area and centroid of the part of polygon `p` below the line `y = c`.
+fn clipped_below(p: &[[f64; 2]], c: f64) -> (f64, [f64; 2]) {
+    let mut q: Vec<[f64; 2]> = Vec::new();
+    for k in 0..p.len() {
+        let (a, b) = (p[k], p[(k + 1) % p.len()]);
+        let (ina, inb) = (a[1] <= c, b[1] <= c);
+        if ina {
+            q.push(a);
+        }
+        if ina != inb {
+            let t = (c - a[1]) / (b[1] - a[1]);
+            q.push([a[0] + t * (b[0] - a[0]), c]);
+        }
+    }
+    let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for k in 0..q.len() {
+        let (a, b) = (q[k], q[(k + 1) % q.len()]);
+        let cross = a[0] * b[1] - b[0] * a[1];
+        area += cross;
+        cx += (a[0] + b[0]) * cross;
+        cy += (a[1] + b[1]) * cross;
+    }
+    area *= 0.5;
+    if area.abs() < 1e-300 {
+        return (0.0, [0.0, 0.0]);
+    }
+    (area, [cx / (6.0 * area), cy / (6.0 * area)])
+}
+
+/// The rectangle `b × h` centred at the origin, turned by `theta`.
+fn rectangle(b: f64, h: f64, theta: f64) -> Vec<[f64; 2]> {
+    let (s, c) = theta.sin_cos();
+    [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]
+        .iter()
+        .map(|[u, v]| {
+            let (x, y) = (u * b, v * h);
+            [c * x - s * y, s * x + c * y]
+        })
+        .collect()
+}
+
+/// Potential energy per unit weight, `y_G − y_B`, of the rectangle floating at `theta`
+/// with density ratio `ratio` (its waterline found by bisection so that the submerged
+/// area is `ratio b h`).
+fn potential(b: f64, h: f64, ratio: f64, theta: f64) -> f64 {
+    let p = rectangle(b, h, theta);
+    let (mut lo, mut hi) = (-b - h, b + h);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if clipped_below(&p, mid).0 < ratio * b * h {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (_, centroid) = clipped_below(&p, 0.5 * (lo + hi));
+    -centroid[1]
+}
+
+/// The angle in `[0, π/2]` of least potential energy (a 0.1° scan).
+fn stable_angle(b: f64, h: f64, ratio: f64) -> f64 {
+    (0..=900)
+        .map(|k| k as f64 * PI / 1800.0)
+        .map(|t| (t, potential(b, h, ratio, t)))
+        .fold((0.0, f64::INFINITY), |a, x| if x.1 < a.1 { x } else { a })
+        .0
+}
+
+/// `GM` of the upright rectangle.
+fn metacentric_height(b: f64, h: f64, ratio: f64) -> f64 {
+    b * b / (12.0 * ratio * h) - 0.5 * h * (1.0 - ratio)
+}
+
+/// The angle (folded into `[0, π/2]`: a rectangle turned by a quarter turn is the
+/// rectangle with its sides swapped) of each logged pose of the body floating in a tank.
+struct Roll {
+    /// `|θ|` folded, sampled every step after the release.
+    history: Vec<(f64, f64)>,
+    error: Option<String>,
+}
+
+fn fold(theta: f64) -> f64 {
+    let t = theta.rem_euclid(PI);
+    let t = if t > 0.5 * PI { PI - t } else { t };
+    t.abs()
+}
+
+/// The rectangle `b × h` (m) of density ratio `ratio` placed at its Archimedes draft,
+/// tilted by `tilt`, in a tank six widths wide and three heights deep, at spacing `d`,
+/// for `end` seconds.
+fn roll(b: f64, h: f64, ratio: f64, tilt: f64, d: f64, solver: &str, end: f64) -> Roll {
+    let width = 6.0 * b.max(h);
+    let depth = 3.0 * h;
+    let draft = ratio * h;
+    let c = 10.0 * (2.0 * 9.81 * depth).sqrt();
+    let text = format!(
+        "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = 0.05\nsolver = \"{solver}\"\n\
+         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {}]\n\
+         [[fluid]]\nmin = [0.0, 0.0]\nmax = [{width}, {depth}]\n\
+         [[body]]\nname = \"float\"\nshape = \"cuboid\"\nhalf_extents = [{}, {}]\n\
+         position = [{}, {}]\nrotation = [{tilt}]\ndensity = {}\ncarve = true\n",
+        depth + 2.0 * h,
+        0.5 * b,
+        0.5 * h,
+        0.5 * width,
+        depth - draft + 0.5 * h,
+        1000.0 * ratio
+    );
+    let scene = splashdown::Scene::from_toml_str(&text, "floating rectangle").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    let mut out = Roll {
+        history: Vec::new(),
+        error: None,
+    };
+    while sim.time() < end {
+        if let Err(e) = sim.step() {
+            out.error = Some(e.to_string());
+            break;
+        }
+        let theta = sim.bodies()[0].rotation[0];
+        out.history.push((sim.time(), fold(theta)));
+    }
+    out
+}
+
+struct Case {
+    b: f64,
+    h: f64,
+    ratio: f64,
+}
+
+impl Case {
+    fn gm(&self) -> f64 {
+        metacentric_height(self.b, self.h, self.ratio)
+    }
+}
+
+/// The analysis itself: the square at half density is unstable upright and floats on its
+/// diagonal (45°, the classical result); a wide box is stable upright.
+#[test]
+fn hydrostatics_of_the_floating_rectangle() {
+    assert!(metacentric_height(0.1, 0.1, 0.5) < 0.0);
+    assert!((stable_angle(0.1, 0.1, 0.5) - PI / 4.0).abs() < 0.002);
+    assert!(metacentric_height(0.2, 0.1, 0.5) > 0.0);
+    assert!(stable_angle(0.2, 0.1, 0.5) < 0.002);
+    // A square is stable upright for s < 0.211 or s > 0.789 (GM = 0 there).
+    assert!(metacentric_height(1.0, 1.0, 0.2) > 0.0 && metacentric_height(1.0, 1.0, 0.25) < 0.0);
+}
+
+/// Stable bodies stay upright and unstable ones capsize to the potential energy's minimum,
+/// including bodies near the stability boundary (|GM| 3-8% of the height).
+#[test]
+fn floating_rectangles_take_the_orientation_hydrostatics_gives() {
+    let long = std::env::var("SPLASHDOWN_STRESS").is_ok_and(|v| v == "long");
+    let h = 0.1;
+    let cases = [
+        // GM/h: +0.42 (wide, clearly stable), +0.032, −0.030 (near the boundary at
+        // b/h = 1.22), −0.083 (the square, unstable).
+        Case {
+            b: 0.2,
+            h,
+            ratio: 0.5,
+        },
+        Case {
+            b: 0.13,
+            h,
+            ratio: 0.5,
+        },
+        Case {
+            b: 0.115,
+            h,
+            ratio: 0.5,
+        },
+        Case {
+            b: 0.1,
+            h,
+            ratio: 0.5,
+        },
+    ];
+    let resolutions: &[f64] = if long { &[0.01, 0.005] } else { &[0.01] };
+    let solvers: &[&str] = if long {
+        &["pcisph", "wcsph"]
+    } else {
+        &["pcisph"]
+    };
+    let tilt = 0.05; // rad, about 3°
+    let end = 5.0;
+    let mut failures = Vec::new();
+    for &d in resolutions {
+        for &solver in solvers {
+            for case in &cases {
+                let gm = case.gm();
+                let target = stable_angle(case.b, case.h, case.ratio);
+                let r = roll(case.b, case.h, case.ratio, tilt, d, solver, end);
+                let late: Vec<f64> = r
+                    .history
+                    .iter()
+                    .filter(|(t, _)| *t > end - 1.0)
+                    .map(|p| p.1)
+                    .collect();
+                let mean_late = late.iter().sum::<f64>() / late.len().max(1) as f64;
+                let max = r.history.iter().map(|p| p.1).fold(0.0, f64::max);
+                println!(
+                    "{solver} d = {d}: b/h = {:.2}, s = {}, GM = {:+.4} m ({:+.3} h, {:+.2} d): \
+                     stable angle {:.1}°, max |θ| {:.1}°, mean |θ| over the last second {:.1}° {:?}",
+                    case.b / case.h,
+                    case.ratio,
+                    gm,
+                    gm / case.h,
+                    gm / d,
+                    target.to_degrees(),
+                    max.to_degrees(),
+                    mean_late.to_degrees(),
+                    r.error
+                );
+                // Stable: back within twice the initial tilt; unstable: within 5° of the
+                // potential energy's minimum (the readings heave and roll about it by a
+                // few degrees over the last second).
+                let ok = r.error.is_none()
+                    && if gm > 0.0 {
+                        mean_late < 2.0 * tilt
+                    } else {
+                        (mean_late - target).abs() < 5f64.to_radians()
+                    };
+                if !ok {
+                    failures.push(format!("{solver} d = {d} b/h = {:.2}", case.b / case.h));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "wrong orientation: {failures:?}");
+}
