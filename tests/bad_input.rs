@@ -601,6 +601,36 @@ position = [0.2, 0.2, 0.2]
     }
 }
 
+/// Spacings outside the precision's range (found by fuzzing: a spacing of 4e-323 made the
+/// kernel's normalisation infinite and every particle share one clamped cell, a 20 s
+/// single step) and domains too far from the origin for their spacing are refused by name.
+#[test]
+fn spacings_beyond_the_precision_are_refused() {
+    let tiny = GOOD
+        .replacen("spacing = 0.02", "spacing = 1e-200", 1)
+        .replace("[0.2, 0.2]", "[1e-198, 1e-198]")
+        .replace("[0.4, 0.4]", "[2e-198, 2e-198]");
+    let err = build_err(&tiny);
+    println!("{err}");
+    assert!(
+        err.contains("spacing") && err.contains("precision"),
+        "{err}"
+    );
+    let far = GOOD
+        .replace(
+            "min = [0.0, 0.0]\nmax = [0.2, 0.2]",
+            "min = [1e15, 0.0]\nmax = [1.0000000000002e15, 0.2]",
+        )
+        .replace(
+            "min = [0.0, 0.0]\nmax = [0.4, 0.4]",
+            "min = [1e15, 0.0]\nmax = [1.0000000000004e15, 0.4]",
+        );
+    assert!(far.contains("1e15"));
+    let err = build_err(&far);
+    println!("{err}");
+    assert!(err.contains("2^40 spacings"), "{err}");
+}
+
 /// The blow-up guards leave a consistent state: a step that fails is not counted, neither
 /// in the clock nor in the step count, and the error names the step it failed in.
 #[test]

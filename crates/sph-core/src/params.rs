@@ -226,6 +226,20 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         positive("spacing", self.spacing)?;
         positive("rest_density", self.rest_density)?;
         positive("smoothing_ratio", self.smoothing_ratio)?;
+        // The kernel's normalisation 1/h^D and the particle mass ρ0 d^D must be finite and
+        // non-zero in the run's precision (a spacing of 1e-20 underflows h³ in f32).
+        let hd = self.h().powi(D as i32);
+        let mass = self.particle_mass();
+        if !(to_f64(hd) > 0.0 && to_f64(T::one() / hd).is_finite())
+            || !(to_f64(mass) > 0.0 && to_f64(mass).is_finite())
+        {
+            return Err(SphError::param(
+                "spacing",
+                format!("{:e}", to_f64(self.spacing)),
+                "is out of this precision's range: the kernel normalisation 1/h^D or the \
+                 particle mass ρ0 d^D is not a finite non-zero number",
+            ));
+        }
         positive("sound_speed", self.sound_speed)?;
         positive("max_dt", self.max_dt)?;
         positive("density_error_limit", self.density_error_limit)?;

@@ -237,6 +237,27 @@ impl<T: Real, const D: usize> SimulationBuilder<T, D> {
                 ));
             }
         }
+        // Cell coordinates are integers of the positions over the support: a domain
+        // reaching more than 2^40 spacings from the origin would lose them to rounding (and
+        // a far point's neighbour cells to clamping), so it is refused.
+        let reach = (1u64 << 40) as f64 * to_f64(d);
+        let corners = self
+            .blocks
+            .iter()
+            .flat_map(|(lo, hi, _)| [lo, hi])
+            .chain(self.containers.iter().flat_map(|c| [&c.min, &c.max]));
+        for x in corners {
+            if x.iter().any(|c| to_f64(*c).abs() > reach) {
+                return Err(SphError::param(
+                    "fluid/container",
+                    format!("{:?}", x.as_slice()),
+                    format!(
+                        "lies more than 2^40 spacings ({reach:.3e} m) from the origin: \
+                         move the scene nearer the origin or coarsen the spacing"
+                    ),
+                ));
+            }
+        }
         let periodic = self.checked_periodic(&p, &kernel)?;
         // Estimate before sampling anything, so a huge scene fails fast without allocating.
         let lattice_count = |lo: &Vector<T, D>, hi: &Vector<T, D>| -> f64 {
