@@ -1,6 +1,7 @@
 //! Cost of one coupled step of the paper's tank (Section 8) by boundary model: the fluid
 //! step plus body placement, reactions → loads, and the rapier step (ns per fluid
-//! particle-step via criterion's elements/s).
+//! particle-step via criterion's elements/s); and under PCISPH, with the bodies coupled
+//! weakly or strongly.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use splashdown::Scene;
@@ -18,6 +19,26 @@ fn benches(c: &mut Criterion) {
         group.throughput(Throughput::Elements(sim.fluid().fluid().len() as u64));
         group.bench_function(BenchmarkId::from_parameter(model), |b| {
             b.iter(|| sim.step().map(|s| s.fluid.dt).unwrap())
+        });
+    }
+    group.finish();
+    // The same tank under PCISPH (η = 1%), bodies coupled weakly (explicit) or strongly
+    // (inside the pressure iteration): the strong coupling's extra cost per step.
+    let mut group = c.benchmark_group("paper_tank_pcisph_step_f32");
+    for mode in [
+        splashdown::coupling::CouplingMode::Weak,
+        splashdown::coupling::CouplingMode::Strong,
+    ] {
+        let mut scene = Scene::load(&path).expect("paper_tank loads");
+        scene.solver = "pcisph".into();
+        scene.coupling.mode = mode;
+        let mut sim = scene.build_coupled_2d::<f32>().expect("paper_tank builds");
+        for _ in 0..5 {
+            sim.step().expect("warm-up step");
+        }
+        group.throughput(Throughput::Elements(sim.fluid().fluid().len() as u64));
+        group.bench_function(BenchmarkId::from_parameter(mode.name()), |b| {
+            b.iter(|| sim.step().map(|s| s.fluid.iterations).unwrap())
         });
     }
     group.finish();

@@ -2,7 +2,7 @@
 //! checkpoint in both precisions, give a checkpoint or an error; one that decodes is
 //! restored into a small 2D scene with a body and into one without, which must accept it
 //! or refuse it with a message, and then step.
-//! Run: `cargo fuzz run checkpoint_decoder fuzz/corpus/checkpoint_decoder`.
+//! Run: `fuzz/run.sh 600 checkpoint_decoder` (seeds: fuzz/seeds/checkpoint_decoder).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -2,8 +2,8 @@
 //! `info`, `replay` and `resume` read (metadata, frames, statistics, the last checkpoint)
 //! or an error; a log that resumes is built (under a 64 MiB memory limit) and stepped, and
 //! its frames are rendered at a small width.
-//! Run: `cargo fuzz run log_reader fuzz/corpus/log_reader` (seeds: short logs of the
-//! shipped scenes, written by `splashdown run SCENE --steps 3 --out F`).
+//! Run: `fuzz/run.sh 600 log_reader` (seeds: fuzz/seeds/log_reader, short logs of
+//! fuzz/seeds/*.toml).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

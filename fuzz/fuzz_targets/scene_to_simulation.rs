@@ -3,7 +3,7 @@
 //! position, solver and boundary model. Every scene must build or be refused with a
 //! message (under a 64 MiB memory limit: sizes are checked before anything is generated),
 //! and one that builds steps once. A hang shows as a libFuzzer timeout.
-//! Run: `cargo fuzz run scene_to_simulation -- -timeout=10`.
+//! Run: `fuzz/run.sh 600 scene_to_simulation`.
 #![no_main]
 
 use libfuzzer_sys::arbitrary::{self, Arbitrary};

@@ -28,7 +28,7 @@ import numpy as np
 from . import _native
 from ._native import Simulation
 
-__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "__version__"]
+__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "sweep", "__version__"]
 __version__: str = _native.version()
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -201,3 +201,6 @@ def read_log(path: PathLike) -> Log:
             )
         )
     return Log(path=path, scene=scene, version=version, frames=frames, stats=stats)
+
+
+from .sweep import sweep  # noqa: E402 - needs Scene and Simulation above
