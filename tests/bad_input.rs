@@ -582,8 +582,7 @@ position = [0.2, 0.2, 0.2]
     let err = Scene::from_toml_str(cube, "t.toml")
         .unwrap()
         .build_coupled_3d::<f32>()
-        .err()
-        .expect("a 1e9 m cube is refused")
+        .expect_err("a 1e9 m cube is refused")
         .to_string();
     assert!(err.contains("too large to sample"), "{err}");
     // Turned-lattice and Taylor-Green blocks at a spacing of 1e-7 m: 4e12 particles.

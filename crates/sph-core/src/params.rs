@@ -230,8 +230,10 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         // non-zero in the run's precision (a spacing of 1e-20 underflows h³ in f32).
         let hd = self.h().powi(D as i32);
         let mass = self.particle_mass();
-        if !(to_f64(hd) > 0.0 && to_f64(T::one() / hd).is_finite())
-            || !(to_f64(mass) > 0.0 && to_f64(mass).is_finite())
+        let representable = |v: f64| v > 0.0 && v.is_finite();
+        if !(representable(to_f64(hd))
+            && representable(to_f64(T::one() / hd))
+            && representable(to_f64(mass)))
         {
             return Err(SphError::param(
                 "spacing",

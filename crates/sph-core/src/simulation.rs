@@ -466,8 +466,8 @@ pub fn check_particle_budget<T: Real, const D: usize>(
 ) -> Result<(), SphError> {
     let max = (u32::MAX - 1) as f64;
     for count in [n_fluid, n_boundary] {
-        // `!(count <= max)` also refuses a NaN estimate.
-        if !(count <= max) {
+        // A NaN estimate is refused too.
+        if count.is_nan() || count > max {
             return Err(SphError::TooManyParticles {
                 count: if count.is_nan() {
                     usize::MAX
