@@ -103,6 +103,15 @@ enum Command {
         /// The log.
         log_file: PathBuf,
     },
+    /// Export a log for other tools: VTK series for ParaView.
+    Export {
+        /// The log.
+        log_file: PathBuf,
+        /// Write the frames as VTK PolyData (one .vtp per frame, a .pvd time series for
+        /// the fluid and one for the bodies, walls.vtp) into this folder.
+        #[arg(long)]
+        vtk: PathBuf,
+    },
 }
 
 fn fail(message: impl std::fmt::Display) -> ExitCode {
@@ -203,6 +212,22 @@ fn main() -> ExitCode {
                 eprintln!("plot of fluid-boundary pairs written to {}", png.display());
             }
             ExitCode::SUCCESS
+        }
+        Command::Export { log_file, vtk } => {
+            let written = splashdown::mcap::LogReader::open(&log_file)
+                .and_then(|r| splashdown::mcap::export::export_vtk(&r, &vtk, |_, _| {}));
+            match written {
+                Ok(s) => {
+                    println!(
+                        "{} frames written to {} (open {} in ParaView)",
+                        s.frames,
+                        vtk.display(),
+                        s.fluid.display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
         }
         Command::Info { log_file } => {
             match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {

@@ -572,3 +572,121 @@ fn inputs_the_fuzzers_found_are_refused() {
     }
     assert!(seen > 0);
 }
+
+/// `splashdown export RUN.mcap --vtk DIR` on short 2D (with a body) and 3D runs: every
+/// frame's `.vtp` reads back with `vtkio` holding the log frame's particle count and field
+/// values (positions with z = 0 in 2D, velocity as a vector, density, pressure, id), the
+/// `.pvd` lists every frame with its simulation time, the bodies' series and the walls are
+/// there.
+#[test]
+fn vtk_export_reads_back() {
+    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, Vtk};
+    let body = "\n[[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [0.04, 0.04]\n\
+                position = [0.3, 0.3]\ndensity = 500.0\n";
+    let text = |name: &str| std::fs::read_to_string(common::scene_path(name)).unwrap();
+    let two_d = text("hydrostatic_2d")
+        .replace("[run]", &format!("{body}\n[run]"))
+        .replace("max = [0.5, 0.5]", "max = [0.5, 0.2]");
+    for (name, text) in [("vtk2", two_d), ("vtk3", text("hydrostatic_3d"))] {
+        let scene = write_scene(&format!("{name}.toml"), text);
+        let log = tmp(&format!("{name}.mcap"));
+        let out = bin()
+            .args([
+                "run",
+                scene.to_str().unwrap(),
+                "--steps",
+                "20",
+                "--frame-interval",
+                "1e-4",
+            ])
+            .args([
+                "--fields",
+                "velocity,density",
+                "--out",
+                log.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let dir = tmp(&format!("{name}_vtk"));
+        let out = bin()
+            .args([
+                "export",
+                log.to_str().unwrap(),
+                "--vtk",
+                dir.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let frames = LogReader::open(&log).unwrap().frames().unwrap();
+        assert!(frames.len() >= 3);
+        let pvd = std::fs::read_to_string(dir.join("fluid.pvd")).unwrap();
+        assert_eq!(pvd.matches("<DataSet").count(), frames.len());
+        for (k, f) in frames.iter().enumerate() {
+            let line = pvd
+                .lines()
+                .find(|l| l.contains(&format!("fluid_{k:05}.vtp")))
+                .unwrap();
+            let t: f64 = line.split('"').nth(1).unwrap().parse().unwrap();
+            assert_eq!(t, f.time);
+            let vtk = Vtk::import(dir.join(format!("fluid_{k:05}.vtp"))).unwrap();
+            let DataSet::PolyData { pieces, .. } = vtk.data else {
+                panic!("not polydata")
+            };
+            let Piece::Inline(piece) = &pieces[0] else {
+                panic!("not inline")
+            };
+            let n = f.len();
+            assert_eq!(piece.num_points(), n);
+            let IOBuffer::F64(points) = &piece.points else {
+                panic!("points not f64")
+            };
+            for i in (0..n).step_by(37) {
+                assert_eq!(points[3 * i], f.fields["x"][i]);
+                assert_eq!(points[3 * i + 1], f.fields["y"][i]);
+                assert_eq!(points[3 * i + 2], f.fields.get("z").map_or(0.0, |z| z[i]));
+            }
+            let array = |name: &str| {
+                piece.data.point.iter().find_map(|a| match a {
+                    Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
+                    _ => None,
+                })
+            };
+            let Some(IOBuffer::F64(density)) = array("density") else {
+                panic!("no density")
+            };
+            assert_eq!(&density, &f.fields["density"]);
+            let Some(IOBuffer::F64(v)) = array("velocity") else {
+                panic!("no velocity")
+            };
+            assert_eq!(v.len(), 3 * n);
+            assert_eq!(v[3 * (n - 1)], f.fields["vx"][n - 1]);
+            let Some(IOBuffer::U32(ids)) = array("id") else {
+                panic!("no id")
+            };
+            assert_eq!(ids[n / 2] as f64, f.fields["id"][n / 2]);
+            assert!(array("pressure").is_some());
+        }
+        assert!(dir.join("walls.vtp").exists());
+        assert_eq!(dir.join("bodies.pvd").exists(), name == "vtk2");
+        if name == "vtk2" {
+            let vtk = Vtk::import(dir.join("bodies_00000.vtp")).unwrap();
+            let DataSet::PolyData { pieces, .. } = vtk.data else {
+                panic!("not polydata")
+            };
+            let Piece::Inline(piece) = &pieces[0] else {
+                panic!("not inline")
+            };
+            assert!(piece.num_points() > 20, "the box's samples");
+        }
+    }
+}

@@ -17,6 +17,7 @@
 //! keeps everything but the chunk it was writing.
 
 pub mod checkpoint;
+pub mod export;
 pub mod reader;
 pub mod render;
 pub mod writer;

@@ -126,12 +126,13 @@ impl Default for RenderOptions {
 type Placement = (String, Vector3<f64>, UnitQuaternion<f64>);
 
 /// Body samples in their frames (from `/bodies/shapes`) and poses per log time.
-struct Bodies {
-    shapes: BTreeMap<String, Vec<Vector3<f64>>>,
-    poses: BTreeMap<u64, Vec<Placement>>,
+pub(crate) struct Bodies {
+    pub(crate) shapes: BTreeMap<String, Vec<Vector3<f64>>>,
+    pub(crate) poses: BTreeMap<u64, Vec<Placement>>,
 }
 
-fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
+/// The bodies' samples and poses of a log (render and export share them).
+pub(crate) fn bodies(reader: &LogReader) -> Result<Bodies, LogError> {
     let mut b = Bodies {
         shapes: BTreeMap::new(),
         poses: BTreeMap::new(),
