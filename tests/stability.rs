@@ -543,12 +543,10 @@ fn escape_guard_names_the_particle() {
 // density, carved out of the fluid where it overlaps. Ranges are the documented ones
 // (scenes/README.md) restricted to what a stress run can afford: 0.2-0.6 m tanks at 15-30
 // spacings across, c = 10-20 √(2 g H), α = 0.02-0.2, bodies 0.1-10 times the fluid's density
-// under WCSPH and floating ones, 0.5-0.9 times, under PCISPH. PCISPH's explicit coupling has
-// two known defects outside that band: light bodies go unstable (see
-// `stress_heavy_and_light_bodies`), and a body settling onto a wall pinches the fluid
-// particles left in the gap: the iteration hits its cap, and the particle is expelled (83
-// m/s, launching an 8x heavy ball upwards at 11 m/s, in one random scene of a 0.2 m tank at
-// d = 8 mm; 19.6 m/s with a 1.22x ball settling in a shallow layer).
+// under both solvers. (Under PCISPH's explicit coupling the band had to be 0.5-0.9: light
+// bodies went unstable, and a body settling onto a wall pinched the fluid left in the gap
+// until a particle was expelled at 83 m/s. The strong coupling and the fluid row kept
+// between resting layers, docs/modelling.md, removed both.)
 // Every scene runs 0.3 s through `stress`, with all of its checks. CI runs a fixed seed (the
 // same scenes every time); `SPLASHDOWN_STRESS=long` draws new scenes, 64 of them.
 
@@ -720,7 +718,7 @@ proptest::proptest! {
     }
 
     #[test]
-    fn stress_random_scenes_pcisph(scene in random_scene(0.5, 0.9)) {
+    fn stress_random_scenes_pcisph(scene in random_scene(0.1, 10.0)) {
         random_case(&scene, "pcisph");
     }
 }
