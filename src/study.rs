@@ -661,12 +661,9 @@ fn taylor_green_velocity_error(
     Ok((sum / x.len() as f64).sqrt() / amplitude)
 }
 
-/// The Martin & Moyce (1952) experiment, n² = 2: `(T, Z)` with `T = t √(2g/a)`, `Z = x/a`.
-/// Martin & Moyce's (1952) surge front for n² = 2, `(T, Z)` with `T = t √(2g/a)` and
-/// `Z = x_front/a` (tests/data/dam_break_martin_moyce_1952_n2_2.csv).
-pub fn martin_moyce() -> Vec<(f64, f64)> {
-    include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2.csv")
-        .lines()
+/// The rows of a two-column CSV with `#` comments and a header line.
+fn two_columns(text: &str) -> Vec<(f64, f64)> {
+    text.lines()
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         .skip(1)
         .filter_map(|l| {
@@ -676,19 +673,21 @@ pub fn martin_moyce() -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Martin & Moyce's (1952) surge front for n² = 2, `(T, Z)` with `T = t √(2g/a)` and
+/// `Z = x_front/a` (tests/data/dam_break_martin_moyce_1952_n2_2.csv).
+pub fn martin_moyce() -> Vec<(f64, f64)> {
+    two_columns(include_str!(
+        "../tests/data/dam_break_martin_moyce_1952_n2_2.csv"
+    ))
+}
+
 /// Martin & Moyce's (1952) residual column height at the back wall for n² = 2,
 /// `(τ, H)` with `τ = t √(g/a)` and `H = η/(n² a)`
 /// (tests/data/dam_break_martin_moyce_1952_n2_2_height.csv).
 pub fn martin_moyce_height() -> Vec<(f64, f64)> {
-    include_str!("../tests/data/dam_break_martin_moyce_1952_n2_2_height.csv")
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .skip(1)
-        .filter_map(|l| {
-            let mut it = l.split(',').map(|v| v.trim().parse::<f64>());
-            Some((it.next()?.ok()?, it.next()?.ok()?))
-        })
-        .collect()
+    two_columns(include_str!(
+        "../tests/data/dam_break_martin_moyce_1952_n2_2_height.csv"
+    ))
 }
 
 /// Column width `a` and the time scale `√(2g/a)` of the dam break.

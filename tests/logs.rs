@@ -147,6 +147,19 @@ fn cli_resume_continues_the_run() {
     );
 }
 
+/// `splashdown resume LOG --steps 2` succeeds (from the log's last complete checkpoint).
+fn resumes(log: &std::path::Path) {
+    let out = bin()
+        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// A run killed with SIGKILL leaves a log whose frames all read back but for the chunk it
 /// was writing.
 #[test]
@@ -193,15 +206,7 @@ fn killed_run_keeps_its_frames() {
     r.last_checkpoint().expect("the first checkpoint survives");
     // Checkpoints are as frequent as frames, so the kill most likely fell inside one: the
     // run resumes from the last complete checkpoint before it.
-    let out = bin()
-        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resumes(&log);
 }
 
 /// A log write that fails mid-run (a file-size limit, as a full disk would) ends the run
@@ -241,15 +246,7 @@ fn a_failed_log_write_ends_the_run_cleanly() {
     assert!(info.truncated && info.frames >= 2);
     r.last_checkpoint()
         .expect("a checkpoint was completed before the limit");
-    let out = bin()
-        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resumes(&log);
 }
 
 /// A log on a full device (`/dev/full`: every write fails) is refused as it starts; the

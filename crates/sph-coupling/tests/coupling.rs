@@ -129,75 +129,31 @@ fn free_body_scene(model: BoundaryModel, solver: SolverKind) -> Coupled2<f64> {
     .unwrap()
 }
 
-/// A fluid blob hits a free box in empty space: the total linear and angular momentum of
-/// fluid + body stay constant. The pair forces cancel exactly (eq. 23) and are central, so
-/// the only drift is round-off, dominated by rapier's f32 body state: each step rounds
-/// `v`, `ω` and the pose to 2^-24 relative, so over N steps the drift is bounded by about
-/// `N · 6e-8 · |p|`; we allow `N · 1e-7 · |p|` (N = 600 here: 6e-5).
-#[test]
-fn momentum_of_fluid_and_body_is_conserved() {
-    for model in [BoundaryModel::Single, BoundaryModel::Multi] {
-        let mut c = free_body_scene(model, SolverKind::Wcsph);
-        let first = c.step().unwrap().fluid.clone();
-        let (p0, l0) = (
-            V::new(first.linear_momentum[0], first.linear_momentum[1]),
-            first.angular_momentum[2],
-        );
-        let steps = 600;
-        let (mut dp, mut dl) = (0.0f64, 0.0f64);
-        let mut max_force: f64 = 0.0;
-        for _ in 1..steps {
-            let s = c.step().unwrap().fluid.clone();
-            dp = dp.max((V::new(s.linear_momentum[0], s.linear_momentum[1]) - p0).norm());
-            dl = dl.max((s.angular_momentum[2] - l0).abs());
-            max_force = max_force.max(c.bodies()[0].force.norm());
-        }
-        let state = c.world().state(c.bodies()[0].handle);
-        println!(
-            "{}: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, ω = {:.3}, max |F| = {max_force:.1} N",
-            model.name(), p0.norm(), l0.abs(), state.linear_velocity.as_slice(), state.angular_velocity.z
-        );
-        assert!(
-            state.linear_velocity.norm() > 0.05,
-            "the blob must have hit the body"
-        );
-        let bound = steps as f64 * 1e-7;
-        assert!(dp <= bound * p0.norm(), "linear momentum drifted by {dp:e}");
-        // Angular momentum about the origin: its scale is |x| |p| with |x| ~ 0.3 m.
-        assert!(
-            dl <= bound * 0.3 * p0.norm(),
-            "angular momentum drifted by {dl:e}"
-        );
-    }
-}
-
-/// The same under PCISPH with the strong coupling, over 1,000 steps: the body's velocity
-/// is predicted inside the pressure iteration, but the force rapier receives is still the
-/// sum of the converged pair reactions (eq. 24), each the negative of the fluid's pair
-/// term, so the total momentum drifts by rapier's f32 round-off only (same bound as above).
-#[test]
-fn momentum_is_conserved_under_strong_coupling() {
-    let mut c = free_body_scene(BoundaryModel::Single, SolverKind::pcisph(0.01));
-    assert_eq!(c.mode(), sph_coupling::CouplingMode::Strong);
+/// Steps `c` `steps` times and checks that the total linear and angular momentum of fluid
+/// + body stay within `steps · 1e-7` of their first values (relative to `|p|`, and to
+/// `0.3 m · |p|` for the angular momentum about the origin, |x| ~ 0.3 m), after the blob hit
+/// the body. Prints the drifts under `label`.
+fn check_momentum(label: &str, c: &mut Coupled2<f64>, steps: usize) {
     let first = c.step().unwrap().fluid.clone();
     let (p0, l0) = (
         V::new(first.linear_momentum[0], first.linear_momentum[1]),
         first.angular_momentum[2],
     );
-    let steps = 1000;
-    let (mut dp, mut dl, mut iterations) = (0.0f64, 0.0f64, 0usize);
+    let (mut dp, mut dl, mut iterations, mut max_force) = (0.0f64, 0.0f64, 0usize, 0.0f64);
     for _ in 1..steps {
         let s = c.step().unwrap().fluid.clone();
         dp = dp.max((V::new(s.linear_momentum[0], s.linear_momentum[1]) - p0).norm());
         dl = dl.max((s.angular_momentum[2] - l0).abs());
         iterations += s.iterations as usize;
+        max_force = max_force.max(c.bodies()[0].force.norm());
     }
     let state = c.world().state(c.bodies()[0].handle);
     println!(
-        "PCISPH strong: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, {:.1} iterations a step, t = {:.2} s",
+        "{label}: |p0| = {:.4}, max |Δp| = {dp:.2e}, |L0| = {:.4}, max |ΔL| = {dl:.2e}, body v = {:.3?}, ω = {:.3}, max |F| = {max_force:.1} N, {:.1} iterations a step, t = {:.2} s",
         p0.norm(),
         l0.abs(),
         state.linear_velocity.as_slice(),
+        state.angular_velocity.z,
         iterations as f64 / (steps - 1) as f64,
         c.fluid().time()
     );
@@ -211,6 +167,30 @@ fn momentum_is_conserved_under_strong_coupling() {
         dl <= bound * 0.3 * p0.norm(),
         "angular momentum drifted by {dl:e}"
     );
+}
+
+/// A fluid blob hits a free box in empty space: the total linear and angular momentum of
+/// fluid + body stay constant. The pair forces cancel exactly (eq. 23) and are central, so
+/// the only drift is round-off, dominated by rapier's f32 body state: each step rounds
+/// `v`, `ω` and the pose to 2^-24 relative, so over N steps the drift is bounded by about
+/// `N · 6e-8 · |p|`; we allow `N · 1e-7 · |p|` (N = 600 here: 6e-5).
+#[test]
+fn momentum_of_fluid_and_body_is_conserved() {
+    for model in [BoundaryModel::Single, BoundaryModel::Multi] {
+        let mut c = free_body_scene(model, SolverKind::Wcsph);
+        check_momentum(model.name(), &mut c, 600);
+    }
+}
+
+/// The same under PCISPH with the strong coupling, over 1,000 steps: the body's velocity
+/// is predicted inside the pressure iteration, but the force rapier receives is still the
+/// sum of the converged pair reactions (eq. 24), each the negative of the fluid's pair
+/// term, so the total momentum drifts by rapier's f32 round-off only (same bound as above).
+#[test]
+fn momentum_is_conserved_under_strong_coupling() {
+    let mut c = free_body_scene(BoundaryModel::Single, SolverKind::pcisph(0.01));
+    assert_eq!(c.mode(), sph_coupling::CouplingMode::Strong);
+    check_momentum("PCISPH strong", &mut c, 1000);
 }
 
 /// The same in 3D with a ball (isotropic inertia, so rapier's rotation update keeps `I ω`
