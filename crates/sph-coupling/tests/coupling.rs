@@ -129,10 +129,10 @@ fn free_body_scene(model: BoundaryModel, solver: SolverKind) -> Coupled2<f64> {
     .unwrap()
 }
 
-/// Steps `c` `steps` times and checks that the total linear and angular momentum of fluid
-/// + body stay within `steps · 1e-7` of their first values (relative to `|p|`, and to
-/// `0.3 m · |p|` for the angular momentum about the origin, |x| ~ 0.3 m), after the blob hit
-/// the body. Prints the drifts under `label`.
+/// Steps `c` `steps` times and checks that the total linear and angular momentum of the
+/// fluid and the body stay within `steps · 1e-7` of their first values (relative to `|p|`,
+/// and to `0.3 m · |p|` for the angular momentum about the origin, |x| ~ 0.3 m), after the
+/// blob hit the body. Prints the drifts under `label`.
 fn check_momentum(label: &str, c: &mut Coupled2<f64>, steps: usize) {
     let first = c.step().unwrap().fluid.clone();
     let (p0, l0) = (
