@@ -147,17 +147,19 @@ fn cli_resume_continues_the_run() {
     );
 }
 
-/// `splashdown resume LOG --steps 2` succeeds (from the log's last complete checkpoint).
-fn resumes(log: &std::path::Path) {
-    let out = bin()
-        .args(["resume", log.to_str().unwrap(), "--steps", "2", "--json"])
-        .output()
-        .unwrap();
+/// Runs the command line with `args` and asserts that it succeeds.
+fn succeeds(args: &[&str]) {
+    let out = bin().args(args).output().unwrap();
     assert!(
         out.status.success(),
-        "{}",
+        "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// `splashdown resume LOG --steps 2` succeeds (from the log's last complete checkpoint).
+fn resumes(log: &std::path::Path) {
+    succeeds(&["resume", log.to_str().unwrap(), "--steps", "2", "--json"]);
 }
 
 /// A run killed with SIGKILL leaves a log whose frames all read back but for the chunk it
@@ -587,43 +589,16 @@ fn vtk_export_reads_back() {
     for (name, text) in [("vtk2", two_d), ("vtk3", text("hydrostatic_3d"))] {
         let scene = write_scene(&format!("{name}.toml"), text);
         let log = tmp(&format!("{name}.mcap"));
-        let out = bin()
-            .args([
-                "run",
-                scene.to_str().unwrap(),
-                "--steps",
-                "20",
-                "--frame-interval",
-                "1e-4",
-            ])
-            .args([
-                "--fields",
-                "velocity,density",
-                "--out",
-                log.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        let (scene, log_path) = (scene.to_str().unwrap(), log.to_str().unwrap());
+        succeeds(
+            &["run", scene, "--steps", "20", "--frame-interval", "1e-4"]
+                .iter()
+                .chain(&["--fields", "velocity,density", "--out", log_path])
+                .copied()
+                .collect::<Vec<_>>(),
         );
         let dir = tmp(&format!("{name}_vtk"));
-        let out = bin()
-            .args([
-                "export",
-                log.to_str().unwrap(),
-                "--vtk",
-                dir.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeds(&["export", log_path, "--vtk", dir.to_str().unwrap()]);
         let frames = LogReader::open(&log).unwrap().frames().unwrap();
         assert!(frames.len() >= 3);
         let pvd = std::fs::read_to_string(dir.join("fluid.pvd")).unwrap();
