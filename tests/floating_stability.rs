@@ -285,3 +285,27 @@ fn tank_size_and_the_unstable_body() {
         );
     }
 }
+
+/// Measurement (run with `--ignored`): the same bodies at 20 spacings per body height.
+#[test]
+#[ignore]
+fn second_resolution() {
+    for b in [0.15, 0.13, 0.115, 0.1] {
+        let r = roll(b, 0.1, 0.5, 0.05, 0.005, "pcisph", 5.0, TANK);
+        let late: Vec<f64> = r
+            .history
+            .iter()
+            .filter(|(t, _)| *t > 4.0)
+            .map(|p| p.1)
+            .collect();
+        let mean = late.iter().sum::<f64>() / late.len().max(1) as f64;
+        println!(
+            "d = h/20: b/h = {:.2}, GM = {:+.2} d, stable angle {:.1}°, mean |θ| over the last second {:.1}° {:?}",
+            b / 0.1,
+            metacentric_height(b, 0.1, 0.5) / 0.005,
+            stable_angle(b, 0.1, 0.5).to_degrees(),
+            mean.to_degrees(),
+            r.error
+        );
+    }
+}
