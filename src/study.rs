@@ -946,14 +946,7 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
 /// own readings are off it by a fraction of `d` ([`FreeSurface`]), and it does not heave
 /// with the tank's sloshing.
 pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
-    let (Some(surface), Some(body), Some(half)) = (
-        free_surface(sim, scene),
-        sim.bodies().into_iter().next(),
-        scene.body.first().and_then(|b| b.half_extents.as_ref()),
-    ) else {
-        return f64::NAN;
-    };
-    surface.filled - (body.position[1] - half[1])
+    drafts(sim, scene).0
 }
 
 /// The draft read from the level the fluid's volume fills, and from the level where its

@@ -93,6 +93,19 @@ struct Roll {
     error: Option<String>,
 }
 
+impl Roll {
+    /// Mean folded `|θ|` over the samples after `from` (s).
+    fn mean_after(&self, from: f64) -> f64 {
+        let late: Vec<f64> = self
+            .history
+            .iter()
+            .filter(|(t, _)| *t > from)
+            .map(|p| p.1)
+            .collect();
+        late.iter().sum::<f64>() / late.len().max(1) as f64
+    }
+}
+
 fn fold(theta: f64) -> f64 {
     let t = theta.rem_euclid(PI);
     let t = if t > 0.5 * PI { PI - t } else { t };
@@ -210,13 +223,7 @@ fn floating_rectangles_take_the_orientation_hydrostatics_gives() {
                 let gm = case.gm();
                 let target = stable_angle(case.b, case.h, case.ratio);
                 let r = roll(case.b, case.h, case.ratio, tilt, d, solver, end, TANK);
-                let late: Vec<f64> = r
-                    .history
-                    .iter()
-                    .filter(|(t, _)| *t > end - 1.0)
-                    .map(|p| p.1)
-                    .collect();
-                let mean_late = late.iter().sum::<f64>() / late.len().max(1) as f64;
+                let mean_late = r.mean_after(end - 1.0);
                 let max = r.history.iter().map(|p| p.1).fold(0.0, f64::max);
                 println!(
                     "{solver} d = {d}: b/h = {:.2}, s = {}, GM = {:+.4} m ({:+.3} h, {:+.2} d): \
@@ -265,13 +272,7 @@ fn tank_size_and_the_unstable_body() {
         .flat_map(|b| [(4.0, 2.5), (4.0, 3.0), (6.0, 2.5), (6.0, 3.0), (8.0, 3.0)].map(|t| (b, t)))
     {
         let r = roll(b, 0.1, 0.5, 0.05, 0.01, "pcisph", 5.0, tank);
-        let late: Vec<f64> = r
-            .history
-            .iter()
-            .filter(|(t, _)| *t > 4.0)
-            .map(|p| p.1)
-            .collect();
-        let mean = late.iter().sum::<f64>() / late.len().max(1) as f64;
+        let mean = r.mean_after(4.0);
         let at = |t0: f64| {
             r.history
                 .iter()
@@ -292,13 +293,7 @@ fn tank_size_and_the_unstable_body() {
 fn second_resolution() {
     for b in [0.15, 0.13, 0.115, 0.1] {
         let r = roll(b, 0.1, 0.5, 0.05, 0.005, "pcisph", 5.0, TANK);
-        let late: Vec<f64> = r
-            .history
-            .iter()
-            .filter(|(t, _)| *t > 4.0)
-            .map(|p| p.1)
-            .collect();
-        let mean = late.iter().sum::<f64>() / late.len().max(1) as f64;
+        let mean = r.mean_after(4.0);
         println!(
             "d = h/20: b/h = {:.2}, GM = {:+.2} d, stable angle {:.1}°, mean |θ| over the last second {:.1}° {:?}",
             b / 0.1,

@@ -116,23 +116,15 @@ fn resume_is_bitwise() {
 fn cli_resume_continues_the_run() {
     let sc = common::scene_path("dam_break_2d");
     let (a, b) = (tmp("dam_a.mcap"), tmp("dam_b.mcap"));
-    assert!(bin()
-        .args(["run", &sc, "--steps", "100", "--out", a.to_str().unwrap()])
-        .status()
-        .unwrap()
-        .success());
-    assert!(bin()
-        .args([
-            "resume",
-            a.to_str().unwrap(),
-            "--steps",
-            "100",
-            "--out",
-            b.to_str().unwrap()
-        ])
-        .status()
-        .unwrap()
-        .success());
+    succeeds(&["run", &sc, "--steps", "100", "--out", a.to_str().unwrap()]);
+    succeeds(&[
+        "resume",
+        a.to_str().unwrap(),
+        "--steps",
+        "100",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
     let resumed =
         checkpoint::decode::<f64, 2>(&LogReader::open(&b).unwrap().last_checkpoint().unwrap())
             .unwrap()
@@ -281,18 +273,14 @@ fn bad_logs_are_refused() {
     let text = tmp("not.mcap");
     std::fs::write(&text, "dimension = 2\n").unwrap();
     let good = tmp("good.mcap");
-    assert!(bin()
-        .args([
-            "run",
-            &common::scene_path("hydrostatic_2d"),
-            "--steps",
-            "5",
-            "--out",
-            good.to_str().unwrap()
-        ])
-        .status()
-        .unwrap()
-        .success());
+    succeeds(&[
+        "run",
+        &common::scene_path("hydrostatic_2d"),
+        "--steps",
+        "5",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
     let bytes = std::fs::read(&good).unwrap();
     let cut = tmp("cut.mcap");
     std::fs::write(&cut, &bytes[..40]).unwrap();
@@ -351,18 +339,14 @@ max = [0.5, 0.1]
         tmp("two_blocks_frames"),
         tmp("two_blocks_pairs.png"),
     );
-    assert!(bin()
-        .args([
-            "run",
-            sc.to_str().unwrap(),
-            "--frame-interval",
-            "0.001",
-            "--out",
-            log.to_str().unwrap()
-        ])
-        .status()
-        .unwrap()
-        .success());
+    succeeds(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--frame-interval",
+        "0.001",
+        "--out",
+        log.to_str().unwrap(),
+    ]);
     let st = bin()
         .args([
             "replay",

@@ -116,7 +116,7 @@ fn light_boxes_rise_and_float() {
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
 /// floor, under PCISPH with strong coupling, for `end` seconds.
-fn heavy_drop(ratios: &[f64]) -> (String, Vec<String>) {
+fn heavy_drop(ratios: &[f64]) -> String {
     let mut text = String::from(
         "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
          gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
@@ -130,7 +130,7 @@ fn heavy_drop(ratios: &[f64]) -> (String, Vec<String>) {
             1000.0 * ratio
         );
     }
-    (text, Vec::new())
+    text
 }
 
 struct Settled {
@@ -145,7 +145,7 @@ struct Settled {
 }
 
 fn settle(ratios: &[f64], end: f64) -> Settled {
-    let (text, _) = heavy_drop(ratios);
+    let text = heavy_drop(ratios);
     let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).

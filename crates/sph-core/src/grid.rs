@@ -356,22 +356,23 @@ impl<const D: usize> CellGrid<D> {
     pub fn rebuild<T: Real>(&mut self, points: &[Vector<T, D>], cell_size: f64) {
         self.cell_size = cell_size;
         let inv = 1.0 / cell_size;
-        self.keys.clear();
-        self.keys.par_extend(
-            points
-                .par_iter()
-                .enumerate()
-                .map(|(i, x)| (morton_key(cell_coord(x, inv)), i as u32)),
-        );
-        self.keys.par_sort_unstable();
         // The Morton key holds `bits_per_axis` bits per axis: cells further apart than that
         // share keys. Such point sets (far apart beyond 2^21 cells in 3D, which no tank
         // reaches) are grouped by their exact coordinates instead, in lexicographic order.
+        // Whether any coordinate leaves the key's range is noted in the key pass itself.
         let half = 1i64 << (bits_per_axis(D) - 1);
-        let injective = points
-            .par_iter()
-            .all(|x| cell_coord(x, inv).iter().all(|c| (-half..half).contains(c)));
-        if !injective {
+        let out_of_range = std::sync::atomic::AtomicBool::new(false);
+        self.keys.clear();
+        self.keys
+            .par_extend(points.par_iter().enumerate().map(|(i, x)| {
+                let c = cell_coord(x, inv);
+                if c.iter().any(|c| !(-half..half).contains(c)) {
+                    out_of_range.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+                (morton_key(c), i as u32)
+            }));
+        self.keys.par_sort_unstable();
+        if out_of_range.into_inner() {
             let mut by_coord: Vec<([i64; D], u32)> = points
                 .par_iter()
                 .enumerate()

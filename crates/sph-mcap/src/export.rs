@@ -31,24 +31,29 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> LogError {
     }
 }
 
-/// Points as one vertex cell each (how ParaView shows a particle set).
-fn point_cloud(points: Vec<f64>, data: Attributes) -> Vtk {
-    let n = points.len() as u64 / 3;
+/// One PolyData piece as a VTK file.
+fn poly_data(piece: PolyDataPiece) -> Vtk {
     Vtk {
         version: Version::new((1, 0)),
         title: String::from("splashdown"),
         byte_order: ByteOrder::LittleEndian,
         file_path: None,
-        data: DataSet::inline(PolyDataPiece {
-            points: IOBuffer::F64(points),
-            verts: Some(VertexNumbers::XML {
-                connectivity: (0..n).collect(),
-                offsets: (1..=n).collect(),
-            }),
-            data,
-            ..Default::default()
-        }),
+        data: DataSet::inline(piece),
     }
+}
+
+/// Points as one vertex cell each (how ParaView shows a particle set).
+fn point_cloud(points: Vec<f64>, data: Attributes) -> Vtk {
+    let n = points.len() as u64 / 3;
+    poly_data(PolyDataPiece {
+        points: IOBuffer::F64(points),
+        verts: Some(VertexNumbers::XML {
+            connectivity: (0..n).collect(),
+            offsets: (1..=n).collect(),
+        }),
+        data,
+        ..Default::default()
+    })
 }
 
 fn write(vtk: Vtk, path: &Path) -> Result<(), LogError> {
@@ -157,20 +162,14 @@ fn walls(scene: &serde_json::Value) -> Option<Vtk> {
         }
     }
     let lines = connectivity.len() as u64 / 2;
-    Some(Vtk {
-        version: Version::new((1, 0)),
-        title: String::from("splashdown walls"),
-        byte_order: ByteOrder::LittleEndian,
-        file_path: None,
-        data: DataSet::inline(PolyDataPiece {
-            points: IOBuffer::F64(points),
-            lines: Some(VertexNumbers::XML {
-                connectivity,
-                offsets: (1..=lines).map(|k| 2 * k).collect(),
-            }),
-            ..Default::default()
+    Some(poly_data(PolyDataPiece {
+        points: IOBuffer::F64(points),
+        lines: Some(VertexNumbers::XML {
+            connectivity,
+            offsets: (1..=lines).map(|k| 2 * k).collect(),
         }),
-    })
+        ..Default::default()
+    }))
 }
 
 /// Writes the log's frames into `dir` as VTK series (see the module docs); `progress` is
