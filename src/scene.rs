@@ -708,7 +708,7 @@ impl Scene {
                         .product::<f64>()
                 })
                 .sum();
-            sph_core::simulation::check_particle_budget(b.params_mut(), count, 0.0).map_err(
+            sph_core::budget::check_particle_budget(b.params_mut(), count, 0.0).map_err(
                 |source| SceneError::Solver {
                     path: self.origin(),
                     source,
@@ -782,4 +782,4 @@ fn taylor_green<T: Real, const D: usize>(
     out
 }
 
-pub use sph_core::simulation::available_memory;
+pub use sph_core::budget::available_memory;

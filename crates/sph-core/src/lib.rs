@@ -25,6 +25,8 @@
 //! ```
 
 pub mod boundary;
+pub mod budget;
+pub mod builder;
 pub mod diagnostics;
 pub mod error;
 pub mod fluid;
@@ -35,6 +37,7 @@ pub mod neighbors;
 pub mod params;
 pub mod pcisph;
 pub mod periodic;
+pub mod pressure_solve;
 pub mod rigid;
 pub mod sampling;
 pub mod simulation;
@@ -45,6 +48,7 @@ pub mod wall_pressure;
 pub mod wcsph;
 
 pub use boundary::{BoundaryModel, BoundaryParticles, BoundarySetInfo};
+pub use builder::SimulationBuilder;
 pub use error::SphError;
 pub use fluid::FluidParticles;
 pub use kernel::CubicSpline;
@@ -52,7 +56,7 @@ pub use nalgebra::SVector;
 pub use params::{DensityNorm, SolverKind, SolverParams};
 pub use periodic::Periodic;
 pub use rigid::RigidBody;
-pub use simulation::{Simulation, SimulationBuilder};
+pub use simulation::Simulation;
 pub use state::SimulationState;
 pub use stats::StepStats;
 pub use wall_pressure::BoundaryPressure;

@@ -21,10 +21,11 @@
 //! gradients stored by the neighbour search, so an iteration costs two passes over the
 //! stored pairs and no kernel evaluation.
 
-use crate::forces::pressure_acceleration;
 use crate::kernel::CubicSpline;
 use crate::neighbors::{NeighborSearch, Neighbors};
 use crate::params::DensityNorm;
+pub use crate::pressure_solve::Solve;
+use crate::pressure_solve::{Iteration, Source};
 use crate::rigid::RigidCoupling;
 use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
@@ -113,15 +114,6 @@ pub fn diagonal_sum<T: Real, const D: usize>(
     sum.norm_squared() + sum_sq
 }
 
-/// Outcome of one pressure solve.
-pub struct Solve<T> {
-    /// Iterations performed.
-    pub iterations: u32,
-    /// The predicted compressions `max(ρ*_i/ρ0 − 1, 0)` at the last iteration, in the
-    /// problem's norm.
-    pub density_error: T,
-}
-
 /// Inputs of one PCISPH pressure solve.
 pub struct Problem<'a, T: Real, const D: usize> {
     /// Pairs with stored gradients.
@@ -138,9 +130,9 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub boundary_positions: &'a [Vector<T, D>],
     /// Gravity (for the bodies' predicted velocities under strong coupling).
     pub gravity: Vector<T, D>,
-    /// Boundary velocities `v_b` and effective masses `m̂_b`.
+    /// Boundary velocities `v_b`.
     pub boundary_velocities: &'a [Vector<T, D>],
-    /// Effective boundary masses.
+    /// Effective boundary masses `m̂_b`.
     pub boundary_masses: &'a [T],
     /// Fluid particle mass.
     pub mass: T,
@@ -175,8 +167,8 @@ impl<T: Real> PcisphState<T> {
     /// Solves for pressures. On return `pressures` holds `p_i`, `p_over_rho2` holds
     /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`.
     ///
-    /// An iteration is three parallel passes: the accelerations from the current
-    /// pressures, the predicted density errors (the predicted velocities
+    /// An iteration of [`Iteration`] is three parallel passes: the accelerations from the
+    /// current pressures, the predicted density errors (the predicted velocities
     /// `v*_j = v_j + Δt a_j` formed on the fly), and the pressure correction with the
     /// stop criterion's reduction. The iteration updates `P_i` alone, clamped where
     /// `p_i` reaches the pressure floor; `p_i` follows once at the end.
@@ -186,11 +178,10 @@ impl<T: Real> PcisphState<T> {
         pressures: &mut [T],
         p_over_rho2: &mut [T],
         accelerations: &mut [Vector<T, D>],
-        mut wall: Option<&mut WallPressure<T>>,
-        mut rigid: Option<&mut RigidCoupling<T, D>>,
+        wall: Option<&mut WallPressure<T>>,
+        rigid: Option<&mut RigidCoupling<T, D>>,
     ) -> Solve<T> {
         let n = pb.velocities.len();
-        self.density_error.resize(n, T::zero());
         let rho0_sq = pb.rest_density * pb.rest_density;
         let inv_rho0_sq = T::one() / rho0_sq;
         // Start from `γ p` of the previous step (γ = 0: Solenthaler & Pajarola's cold start).
@@ -206,67 +197,6 @@ impl<T: Real> PcisphState<T> {
             .for_each(|(q, p)| {
                 *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
             });
-        // With extrapolated wall pressures ([`crate::wall_pressure`]) the walls follow the
-        // current iterate: `P_b = (Σ_i P_i W_ib + g·Σ_i ρ_i x_bi W_ib / ρ0²) / Σ_i W_ib`,
-        // clamped like `P_i`, before every pass that reads it.
-        let least = (pb.pressure_floor + pb.background_pressure) * inv_rho0_sq;
-        let active = pb.active_boundary;
-        let accelerate = |accelerations: &mut [Vector<T, D>],
-                          q: &[T],
-                          wall: &mut Option<&mut WallPressure<T>>| {
-            let wall_q: &[T] = match wall {
-                Some(w) => {
-                    w.extrapolate(pb.nb, active, q, inv_rho0_sq, |v| {
-                        let q = v.max(least);
-                        (q * rho0_sq - pb.background_pressure, q)
-                    });
-                    &w.p_over_rho2
-                }
-                None => &[],
-            };
-            pb.nb.par_map(accelerations, |i, nbr| {
-                pb.non_pressure[i]
-                    + pressure_acceleration(i, &nbr, pb.mass, q, pb.boundary_masses, wall_q)
-            });
-        };
-        if gamma == T::zero() && pb.background_pressure == T::zero() && wall.is_none() {
-            // A cold start without background pressure and wall pressures: every `P_i` is
-            // zero, and so are the pressure accelerations; no pass over the pairs needed.
-            accelerations
-                .par_iter_mut()
-                .zip(pb.non_pressure.par_iter())
-                .for_each(|(a, np)| *a = *np);
-        } else {
-            accelerate(accelerations, p_over_rho2, &mut wall);
-        }
-        // Strong coupling ([`crate::rigid`]): the bodies' predicted velocities follow every
-        // pressure-acceleration pass.
-        let spacing = crate::to_f64(pb.mass / pb.rest_density).powf(1.0 / D as f64);
-        let (rho0_f, dt_f) = (crate::to_f64(pb.rest_density), crate::to_f64(pb.dt));
-        let move_bodies =
-            |rigid: &mut RigidCoupling<T, D>, q: &[T], wall: &Option<&mut WallPressure<T>>| {
-                let wall_q: &[T] = wall.as_ref().map_or(&[], |w| &w.p_over_rho2);
-                rigid.update(
-                    pb.nb,
-                    pb.mass,
-                    q,
-                    wall_q,
-                    pb.boundary_masses,
-                    pb.boundary_positions,
-                    rho0_f,
-                    dt_f,
-                    &pb.gravity,
-                )
-            };
-        let mut body_residual = 0.0;
-        if let Some(r) = rigid.as_deref_mut() {
-            r.begin(
-                pb.boundary_velocities,
-                pb.boundary_positions,
-                pb.active_boundary,
-            );
-            body_residual = move_bodies(r, p_over_rho2, &wall);
-        }
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
         self.gain.resize(n, T::zero());
         pb.nb.par_map(&mut self.gain, |_, nbr| {
@@ -275,58 +205,43 @@ impl<T: Real> PcisphState<T> {
             let sum = own.max(pb.prototype_sum);
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
-        let offset = pb.target_density - pb.rest_density;
-        let mut iterations = 0;
-        let mut err = T::zero();
-        while iterations < pb.max_iterations {
-            // Predicted density errors from the predicted velocities.
-            let (a, v, dt) = (&*accelerations, pb.velocities, pb.dt);
-            let vb: &[Vector<T, D>] = rigid
-                .as_deref()
-                .map_or(pb.boundary_velocities, |r| &r.velocities);
-            pb.nb.par_map(&mut self.density_error, |i, nbr| {
-                let vi = v[i] + a[i] * dt;
-                let mut div = T::zero();
-                for (j, _, g) in nbr.fluid.iter() {
-                    div += pb.mass * (vi - v[j] - a[j] * dt).dot(g);
-                }
-                for (b, _, g) in nbr.boundary.iter() {
-                    div += pb.boundary_masses[b] * (vi - vb[b]).dot(g);
-                }
-                pb.densities[i] + dt * div - pb.target_density
-            });
-            // Pressure correction and the norm of the compressions `max(ρ*_i/ρ0 − 1, 0)`.
-            let corrections = p_over_rho2
-                .par_iter_mut()
-                .zip(self.density_error.par_iter())
-                .zip(self.gain.par_iter());
-            let compressions = corrections.map(|((q, &e), &gain)| {
-                *q = (*q + gain * e).max(least);
-                (e + offset).max(T::zero())
-            });
-            err = match pb.norm {
-                DensityNorm::Max => compressions.reduce(T::zero, T::max),
-                DensityNorm::Mean => {
-                    compressions.reduce(T::zero, |a, b| a + b) / real::<T>(n.max(1) as f64)
-                }
-            } / pb.rest_density;
-            iterations += 1;
-            accelerate(accelerations, p_over_rho2, &mut wall);
-            if let Some(r) = rigid.as_deref_mut() {
-                body_residual = move_bodies(r, p_over_rho2, &wall);
-            }
-            let bodies_settled = body_residual * dt_f < crate::to_f64(pb.eta) * spacing;
-            if iterations >= pb.min_iterations && err < pb.eta && bodies_settled {
-                break;
-            }
-        }
+        let iteration = Iteration {
+            nb: pb.nb,
+            velocities: pb.velocities,
+            non_pressure: Some(pb.non_pressure),
+            source: Source::Density {
+                densities: pb.densities,
+                target: pb.target_density,
+            },
+            gain: &self.gain,
+            active_boundary: pb.active_boundary,
+            boundary_positions: pb.boundary_positions,
+            boundary_velocities: pb.boundary_velocities,
+            boundary_masses: pb.boundary_masses,
+            body_acceleration: pb.gravity,
+            mass: pb.mass,
+            rest_density: pb.rest_density,
+            dt: pb.dt,
+            eta: pb.eta,
+            norm: pb.norm,
+            background_pressure: pb.background_pressure,
+            pressure_floor: pb.pressure_floor,
+            min_iterations: pb.min_iterations,
+            max_iterations: pb.max_iterations,
+        };
+        let zero_start = gamma == T::zero() && pb.background_pressure == T::zero();
+        let solve = iteration.run(
+            p_over_rho2,
+            accelerations,
+            &mut self.density_error,
+            zero_start,
+            wall,
+            rigid,
+        );
         pressures
             .par_iter_mut()
             .zip(p_over_rho2.par_iter())
             .for_each(|(p, q)| *p = *q * rho0_sq - pb.background_pressure);
-        Solve {
-            iterations,
-            density_error: err,
-        }
+        solve
     }
 }

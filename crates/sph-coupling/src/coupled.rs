@@ -184,7 +184,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             // with its estimated sample count, not left to exhaust memory.
             let surface = world.surface_bound(spec.handle);
             let estimate = layers as f64 * surface / d.powi(D as i32 - 1);
-            sph_core::simulation::check_particle_budget(&p, 0.0, estimate).map_err(|e| {
+            sph_core::budget::check_particle_budget(&p, 0.0, estimate).map_err(|e| {
                 let measure = if D == 2 { "perimeter" } else { "surface" };
                 body_err(format!(
                     "is too large to sample at spacing {d} m ({measure} up to {surface:.3e} \

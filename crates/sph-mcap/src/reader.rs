@@ -107,7 +107,7 @@ impl LogReader {
     /// for them: by 256 times the file's size (LZ4 expands at most 255-fold) and by the
     /// memory available. A damaged length ends the reading there, as a truncation does.
     pub fn for_each_message(&self, mut f: impl FnMut(&str, u64, &[u8])) -> Result<bool, LogError> {
-        let available = sph_core::simulation::available_memory()
+        let available = sph_core::budget::available_memory()
             .map_or(usize::MAX, |m| usize::try_from(m / 2).unwrap_or(usize::MAX));
         let limit = self
             .buf
