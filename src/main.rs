@@ -57,7 +57,7 @@ enum Command {
         #[arg(long)]
         time: Option<f64>,
         /// Pressure solver (overrides the scene).
-        #[arg(long, value_parser = ["wcsph", "pcisph"])]
+        #[arg(long, value_parser = ["wcsph", "pcisph", "dfsph"])]
         solver: Option<String>,
         /// Boundary model (overrides the scene).
         #[arg(long, value_parser = ["single", "single-uncorrected", "multi"])]

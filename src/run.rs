@@ -52,8 +52,10 @@ pub struct Summary {
     pub wall_time_per_sim_second: f64,
     /// Mean Δt (s).
     pub mean_dt: f64,
-    /// Mean pressure iterations per step.
+    /// Mean pressure iterations per step (DFSPH: of the constant-density solve).
     pub mean_iterations: f64,
+    /// DFSPH: mean iterations of the divergence-free solve per step (0 otherwise).
+    pub mean_divergence_iterations: f64,
     /// Mean fluid-fluid pairs per step.
     pub mean_fluid_fluid_pairs: f64,
     /// Mean fluid-boundary pairs per step.
@@ -83,6 +85,7 @@ pub struct Accumulator {
     n: u64,
     dt: f64,
     iterations: f64,
+    divergence_iterations: f64,
     ff: f64,
     fb: f64,
     active: f64,
@@ -100,6 +103,7 @@ impl Accumulator {
         self.n += 1;
         self.dt += s.dt;
         self.iterations += s.iterations as f64;
+        self.divergence_iterations += s.divergence_iterations as f64;
         self.ff += s.fluid_fluid_pairs as f64;
         self.fb += s.fluid_boundary_pairs as f64;
         self.active += s.active_boundary as f64;
@@ -122,6 +126,7 @@ impl Accumulator {
         out.steps = self.n;
         out.mean_dt = self.dt / n;
         out.mean_iterations = self.iterations / n;
+        out.mean_divergence_iterations = self.divergence_iterations / n;
         out.mean_fluid_fluid_pairs = self.ff / n;
         out.mean_fluid_boundary_pairs = self.fb / n;
         out.mean_active_boundary = self.active / n;

@@ -83,6 +83,52 @@ impl Default for PcisphConfig {
     }
 }
 
+/// DFSPH settings (`[dfsph]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DfsphConfig {
+    /// Target mean (or max) density error η of the constant-density solve (fraction).
+    pub eta: f64,
+    /// Bound η_v on the density change per step `Δt Dρ/Dt / ρ0` of the divergence-free
+    /// solve (fraction).
+    pub divergence_eta: f64,
+    /// The norm both bounds apply to: `"mean"` (default) or `"max"`.
+    pub norm: String,
+    /// Minimum iterations of each solve.
+    pub min_iterations: u32,
+    /// Maximum iterations of the constant-density solve.
+    pub max_iterations: u32,
+    /// Maximum iterations of the divergence-free solve (0: no divergence-free solve).
+    pub divergence_max_iterations: u32,
+    /// Fraction of the previous step's pressures both solves start from, in [0, 1].
+    pub warm_start: f64,
+}
+
+impl Default for DfsphConfig {
+    fn default() -> Self {
+        match SolverKind::dfsph(0.001) {
+            SolverKind::Dfsph {
+                eta,
+                divergence_eta,
+                min_iterations,
+                max_iterations,
+                divergence_max_iterations,
+                warm_start,
+                ..
+            } => DfsphConfig {
+                eta,
+                divergence_eta,
+                norm: "mean".into(),
+                min_iterations,
+                max_iterations,
+                divergence_max_iterations,
+                warm_start,
+            },
+            _ => unreachable!("SolverKind::dfsph builds DFSPH settings"),
+        }
+    }
+}
+
 /// Fluid-body coupling (`[coupling]`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -294,7 +340,7 @@ pub struct Scene {
     /// Gravity ramp time (s).
     #[serde(default)]
     pub gravity_ramp: f64,
-    /// `"wcsph"` or `"pcisph"`.
+    /// `"wcsph"`, `"pcisph"` or `"dfsph"`.
     #[serde(default = "default_solver")]
     pub solver: String,
     /// `"single"`, `"single-uncorrected"` or `"multi"`.
@@ -323,6 +369,9 @@ pub struct Scene {
     /// PCISPH settings.
     #[serde(default)]
     pub pcisph: PcisphConfig,
+    /// DFSPH settings.
+    #[serde(default)]
+    pub dfsph: DfsphConfig,
     /// Fluid-body coupling.
     #[serde(default)]
     pub coupling: CouplingConfig,
@@ -459,9 +508,23 @@ impl Scene {
                 max_iterations: self.pcisph.max_iterations,
                 warm_start: self.pcisph.warm_start,
             }),
+            "dfsph" => Ok(SolverKind::Dfsph {
+                eta: self.dfsph.eta,
+                divergence_eta: self.dfsph.divergence_eta,
+                norm: DensityNorm::from_name(&self.dfsph.norm).ok_or_else(|| {
+                    self.invalid(
+                        "dfsph.norm",
+                        format!("`{}` is not one of \"max\", \"mean\"", self.dfsph.norm),
+                    )
+                })?,
+                min_iterations: self.dfsph.min_iterations,
+                max_iterations: self.dfsph.max_iterations,
+                divergence_max_iterations: self.dfsph.divergence_max_iterations,
+                warm_start: self.dfsph.warm_start,
+            }),
             s => Err(self.invalid(
                 "solver",
-                format!("`{s}` is not one of \"wcsph\", \"pcisph\""),
+                format!("`{s}` is not one of \"wcsph\", \"pcisph\", \"dfsph\""),
             )),
         }
     }

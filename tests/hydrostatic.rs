@@ -1,4 +1,4 @@
-//! Water at rest in a closed tank (WCSPH and PCISPH in 2D, PCISPH in 3D): pressure follows
+//! Water at rest in a closed tank (WCSPH, PCISPH and DFSPH in 2D, PCISPH and DFSPH in 3D): pressure follows
 //! ρ0 g (H − y), the column keeps its height, walls neither starve nor spike the density next
 //! to them, no particle crosses a wall, and the motion of the loading transient dies out.
 
@@ -18,6 +18,8 @@ struct Report {
     ke_peak: f64,
     ke_end: f64,
     max_density_error_last: f64,
+    mean_density_error_last: f64,
+    divergence_error_last: f64,
     solver_density_error: f64,
 }
 
@@ -43,6 +45,7 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
     let (mut ke_peak, mut ke_end) = (0.0f64, 0.0);
     let mut penetrating = 0;
     let mut max_err_last: f64 = 0.0;
+    let (mut mean_err_last, mut div_err_last) = (0.0f64, 0.0f64);
     let mut solver_err: f64 = 0.0;
     common::run_until(&mut sim, end, |s| {
         let st = s.stats();
@@ -56,6 +59,8 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
             samples += 1.0;
             ke_end += st.kinetic_energy;
             max_err_last = max_err_last.max(st.max_density_error);
+            mean_err_last = mean_err_last.max(st.mean_density_error);
+            div_err_last = div_err_last.max(st.divergence_error);
             solver_err = solver_err.max(st.solver_density_error);
         }
     });
@@ -70,7 +75,7 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
             .collect()
     };
     let top = (0..n).map(|i| pos(i)[D - 1]).fold(f64::MIN, f64::max) + 0.5 * d;
-    let incompressible = matches!(sim.params().solver, SolverKind::Pcisph { .. });
+    let incompressible = sim.params().solver.is_incompressible();
     let (mut err_sum, mut err_n) = (0.0, 0.0);
     let (mut wall_p, mut wall_exact) = (0.0, 0.0);
     let mut worst_wall_density: f64 = 0.0;
@@ -139,21 +144,46 @@ fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Rep
         ke_peak,
         ke_end,
         max_density_error_last: max_err_last,
+        mean_density_error_last: mean_err_last,
+        divergence_error_last: div_err_last,
         solver_density_error: solver_err,
     }
 }
 
-fn check(name: &str, r: &Report, eta: Option<f64>) {
+/// What the incompressible solver promises at rest: the norm its stop test bounds by `η`.
+enum Promise {
+    /// WCSPH: nothing (its compression follows the equation of state).
+    None,
+    /// PCISPH in the max norm: every particle's compression below `η`.
+    Max(f64),
+    /// DFSPH in the mean norm: the mean compression below `η`, and the divergence-free
+    /// solve's density change per step below `η_v`.
+    Mean { eta: f64, divergence_eta: f64 },
+}
+
+fn check(name: &str, r: &Report, promise: Promise) {
     println!(
         "{name}: interior |p - rho0 g (H-y)| / (rho0 g H) = {:.4}, near-wall p / exact = {:.4}, height error {:.3} d, \
-         worst near-wall density error {:.5}, wall gaps {:.3}..{:.3} d, KE peak {:.4e} end {:.4e}, max density error {:.5}, solver error {:.5}",
+         worst near-wall density error {:.5}, wall gaps {:.3}..{:.3} d, KE peak {:.4e} end {:.4e}, max density error {:.5}, \
+         mean {:.2e}, solver error {:.5}, divergence error {:.2e}",
         r.interior_pressure_error, r.wall_pressure_ratio, r.height_error_in_d, r.worst_wall_density, r.min_gap, r.max_gap,
-        r.ke_peak, r.ke_end, r.max_density_error_last, r.solver_density_error
+        r.ke_peak, r.ke_end, r.max_density_error_last, r.mean_density_error_last, r.solver_density_error,
+        r.divergence_error_last
     );
     // 2% of ρ0 g H: the symmetric SPH pressure gradient at h = d carries a lattice-sum error
     // of about 1.3% (computed for the square lattice), plus the residual of the ring-down.
+    // DFSPH's pressure also holds the divergence-free solve's, which corrects only
+    // compressing velocity fields, so its noise at rest adds a positive part: in 2D 1.84%
+    // without that solve and 2.12% with it (3D: 1.89%); reporting the constant-density
+    // pressure alone, which leaves part of the load to the divergence-free solve, read 5.4%
+    // in 3D. The bound for DFSPH is 2.5%.
+    let bound = if matches!(promise, Promise::Mean { .. }) {
+        0.025
+    } else {
+        0.02
+    };
     assert!(
-        r.interior_pressure_error < 0.02,
+        r.interior_pressure_error < bound,
         "{name}: interior pressure error {}",
         r.interior_pressure_error
     );
@@ -180,35 +210,80 @@ fn check(name: &str, r: &Report, eta: Option<f64>) {
         r.ke_end,
         r.ke_peak
     );
-    if let Some(eta) = eta {
-        // PCISPH stops iterating once the predicted max density error is below η; the
-        // measured densities at the next step then stay below η as well.
-        assert!(
-            r.max_density_error_last < eta,
-            "{name}: max density error {} >= eta {eta}",
-            r.max_density_error_last
-        );
+    match promise {
+        Promise::None => {}
+        Promise::Max(eta) => {
+            // PCISPH stops iterating once the predicted max density error is below η; the
+            // measured densities at the next step then stay below η as well.
+            assert!(
+                r.max_density_error_last < eta,
+                "{name}: max density error {} >= eta {eta}",
+                r.max_density_error_last
+            );
+        }
+        Promise::Mean {
+            eta,
+            divergence_eta,
+        } => {
+            // DFSPH stops once the predicted mean compression is below η: the measured
+            // mean at the next step stays below 1.05 η, the linearisation's miss measured
+            // on the collapsing column (`pcisph_and_dfsph_realise_the_predicted_compression`;
+            // 3D at rest: 1.013 η). The divergence-free solve stops once its mean density
+            // change per step is below η_v; the reported value is that of its last
+            // iteration.
+            assert!(
+                r.mean_density_error_last < 1.05 * eta,
+                "{name}: mean density error {} >= eta {eta}",
+                r.mean_density_error_last
+            );
+            assert!(
+                r.divergence_error_last < divergence_eta,
+                "{name}: divergence error {} >= {divergence_eta}",
+                r.divergence_error_last
+            );
+        }
     }
 }
 
 #[test]
 fn hydrostatic_2d_wcsph() {
     let r = hydrostatic::<f64, 2>("hydrostatic_2d", Some("wcsph"));
-    check("2D WCSPH", &r, None);
+    check("2D WCSPH", &r, Promise::None);
 }
 
 #[test]
 fn hydrostatic_2d_pcisph() {
     let eta = common::scene("hydrostatic_2d").pcisph.eta;
     let r = hydrostatic::<f64, 2>("hydrostatic_2d", Some("pcisph"));
-    check("2D PCISPH", &r, Some(eta));
+    check("2D PCISPH", &r, Promise::Max(eta));
 }
 
 #[test]
 fn hydrostatic_3d_pcisph() {
     let eta = common::scene("hydrostatic_3d").pcisph.eta;
     let r = hydrostatic::<f64, 3>("hydrostatic_3d", None);
-    check("3D PCISPH", &r, Some(eta));
+    check("3D PCISPH", &r, Promise::Max(eta));
+}
+
+fn dfsph_promise(name: &str) -> Promise {
+    let c = common::scene(name).dfsph;
+    assert_eq!(c.norm, "mean");
+    Promise::Mean {
+        eta: c.eta,
+        divergence_eta: c.divergence_eta,
+    }
+}
+
+#[test]
+fn hydrostatic_2d_dfsph() {
+    let r = hydrostatic::<f64, 2>("hydrostatic_2d", Some("dfsph"));
+    check("2D DFSPH", &r, dfsph_promise("hydrostatic_2d"));
+}
+
+#[test]
+fn hydrostatic_3d_dfsph() {
+    let r = hydrostatic::<f64, 3>("hydrostatic_3d", Some("dfsph"));
+    check("3D DFSPH", &r, dfsph_promise("hydrostatic_3d"));
 }
 
 /// The compression PCISPH predicts is the one the step realises, in either norm of its
@@ -221,15 +296,27 @@ fn hydrostatic_3d_pcisph() {
 /// (measured 1.002). One particle hit by the front at the far wall misses by more: the max
 /// stays below `1.5 η` (measured 1.29, at t = 0.07 s; the stress suite's impacts show the
 /// same miss).
+///
+/// DFSPH's constant-density solve makes the same promise in its mean norm, after the
+/// divergence-free solve has moved the velocities; the same bound holds.
 #[test]
-fn pcisph_realises_the_predicted_compression() {
-    for (norm, factor) in [("max", 1.5), ("mean", 1.05)] {
+fn pcisph_and_dfsph_realise_the_predicted_compression() {
+    for (solver, norm, factor) in [
+        ("pcisph", "max", 1.5),
+        ("pcisph", "mean", 1.05),
+        ("dfsph", "mean", 1.05),
+    ] {
         let mut scene = common::scene("dam_break_2d");
-        scene.solver = "pcisph".into();
+        scene.solver = solver.into();
         scene.pcisph.norm = norm.into();
         scene.pcisph.eta = 0.01;
-        let eta = scene.pcisph.eta;
-        let max_iterations = scene.pcisph.max_iterations;
+        scene.dfsph.eta = 0.01;
+        let eta = 0.01;
+        let max_iterations = if solver == "dfsph" {
+            scene.dfsph.max_iterations
+        } else {
+            scene.pcisph.max_iterations
+        };
         let mut sim: Simulation<f64, 2> = scene.build().unwrap();
         let (mut promised, mut worst, mut steps) = (false, 0.0f64, 0);
         common::run_until(&mut sim, 0.1, |s| {
@@ -244,7 +331,7 @@ fn pcisph_realises_the_predicted_compression() {
             if promised {
                 assert!(
                     measured < factor * eta,
-                    "{norm}: step {} measures {measured:.3e} >= {factor} eta",
+                    "{solver} {norm}: step {} measures {measured:.3e} >= {factor} eta",
                     st.step
                 );
                 worst = worst.max(measured / eta);
@@ -253,8 +340,8 @@ fn pcisph_realises_the_predicted_compression() {
             promised = st.iterations < max_iterations;
             assert!(promised || st.solver_density_error >= eta);
         });
-        println!("{norm}: {steps} steps checked, worst measured / eta = {worst:.3}");
-        assert!(steps > 100, "{norm}: only {steps} steps checked");
+        println!("{solver} {norm}: {steps} steps checked, worst measured / eta = {worst:.3}");
+        assert!(steps > 100, "{solver} {norm}: only {steps} steps checked");
     }
 }
 
@@ -289,7 +376,7 @@ fn pcisph_converges_on_one_sided_neighbourhoods_3d() {
         .unwrap();
     let max_iterations = match sim.params().solver {
         SolverKind::Pcisph { max_iterations, .. } => max_iterations,
-        SolverKind::Wcsph => unreachable!("built with PCISPH"),
+        _ => unreachable!("built with PCISPH"),
     };
     let (mut worst_max, mut worst_mean, mut most) = (0.0f64, 0.0f64, 0);
     common::run_until(&mut sim, 1.5, |s| {

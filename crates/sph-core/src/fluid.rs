@@ -53,10 +53,6 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
     /// Permutes every per-particle array so that particle `k` becomes the old `order[k]`
     /// (`order` may also be a subset: the particles not in it are dropped).
     pub fn reorder(&mut self, order: &[u32]) {
-        fn permute<X: Copy>(v: &mut Vec<X>, order: &[u32]) {
-            let p: Vec<X> = order.iter().map(|&i| v[i as usize]).collect();
-            *v = p;
-        }
         permute(&mut self.positions, order);
         permute(&mut self.velocities, order);
         permute(&mut self.densities, order);
@@ -64,4 +60,10 @@ impl<T: Real, const D: usize> FluidParticles<T, D> {
         permute(&mut self.accelerations, order);
         permute(&mut self.ids, order);
     }
+}
+
+/// `v[k] ← v[order[k]]`: a per-particle field follows a reordering of the particles.
+pub(crate) fn permute<X: Copy>(v: &mut Vec<X>, order: &[u32]) {
+    let p: Vec<X> = order.iter().map(|&i| v[i as usize]).collect();
+    *v = p;
 }

@@ -27,6 +27,7 @@
 pub mod boundary;
 pub mod budget;
 pub mod builder;
+pub mod dfsph;
 pub mod diagnostics;
 pub mod error;
 pub mod fluid;

@@ -24,6 +24,25 @@ pub enum SolverKind {
         /// [`crate::pcisph`]; 0, the cold start of Solenthaler & Pajarola, by default).
         warm_start: f64,
     },
+    /// Divergence-free SPH (Bender & Koschier 2015, 2017): a divergence-free solve on the
+    /// velocities and a constant-density solve per step ([`crate::dfsph`]).
+    Dfsph {
+        /// Target density error `η` of the constant-density solve, in the norm `norm`.
+        eta: f64,
+        /// Bound `η_v` on the density change per step, `Δt Dρ/Dt / ρ0`, of the
+        /// divergence-free solve, in the norm `norm`.
+        divergence_eta: f64,
+        /// Norm of both stop tests (the mean in Bender & Koschier).
+        norm: DensityNorm,
+        /// Iterations always performed by each solve.
+        min_iterations: u32,
+        /// Iterations never exceeded by the constant-density solve.
+        max_iterations: u32,
+        /// Iterations never exceeded by the divergence-free solve (0 turns it off).
+        divergence_max_iterations: u32,
+        /// Fraction `γ ∈ [0, 1]` of the previous step's pressures both solves start from.
+        warm_start: f64,
+    },
 }
 
 /// The norm of the predicted compressions `e_i = max(ρ*_i/ρ0 − 1, 0)` that PCISPH's stop
@@ -62,11 +81,55 @@ impl SolverKind {
         }
     }
 
+    /// DFSPH with target `eta` on the mean norm, `η_v` = `eta`, iteration bounds 2..=100
+    /// for both solves and a warm start of ½.
+    pub fn dfsph(eta: f64) -> Self {
+        SolverKind::Dfsph {
+            eta,
+            divergence_eta: eta,
+            norm: DensityNorm::Mean,
+            min_iterations: 2,
+            max_iterations: 100,
+            divergence_max_iterations: 100,
+            warm_start: 0.5,
+        }
+    }
+
+    /// True for the solvers that iterate on pressures (PCISPH, DFSPH): their step is bounded
+    /// by the flow's speed, not the sound speed.
+    pub fn is_incompressible(&self) -> bool {
+        !matches!(self, SolverKind::Wcsph)
+    }
+
+    /// The constant-density iteration's `(η, norm, min_iterations, max_iterations,
+    /// warm_start)`; WCSPH iterates nothing (`η = ∞`, no iterations).
+    pub fn pressure_iteration(&self) -> (f64, DensityNorm, u32, u32, f64) {
+        match *self {
+            SolverKind::Wcsph => (f64::INFINITY, DensityNorm::Max, 0, 0, 0.0),
+            SolverKind::Pcisph {
+                eta,
+                norm,
+                min_iterations,
+                max_iterations,
+                warm_start,
+            }
+            | SolverKind::Dfsph {
+                eta,
+                norm,
+                min_iterations,
+                max_iterations,
+                warm_start,
+                ..
+            } => (eta, norm, min_iterations, max_iterations, warm_start),
+        }
+    }
+
     /// Name used in scenes and on the command line.
     pub fn name(&self) -> &'static str {
         match self {
             SolverKind::Wcsph => "wcsph",
             SolverKind::Pcisph { .. } => "pcisph",
+            SolverKind::Dfsph { .. } => "dfsph",
         }
     }
 }
@@ -198,7 +261,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
     pub fn skin(&self) -> T {
         let ratio = self.neighbor_skin.unwrap_or_else(|| match self.solver {
             SolverKind::Wcsph => crate::real(0.3),
-            SolverKind::Pcisph { .. } => T::zero(),
+            SolverKind::Pcisph { .. } | SolverKind::Dfsph { .. } => T::zero(),
         });
         ratio * self.spacing
     }
@@ -304,6 +367,43 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                     "pcisph.max_iterations",
                     max_iterations,
                     "must be >= 1 and >= pcisph.min_iterations",
+                ));
+            }
+        }
+        if let SolverKind::Dfsph {
+            eta,
+            divergence_eta,
+            min_iterations,
+            max_iterations,
+            divergence_max_iterations,
+            warm_start,
+            ..
+        } = self.solver
+        {
+            if !(0.0..=1.0).contains(&warm_start) {
+                return Err(SphError::param(
+                    "dfsph.warm_start",
+                    warm_start,
+                    "must lie in [0, 1]",
+                ));
+            }
+            for (key, v) in [("dfsph.eta", eta), ("dfsph.divergence_eta", divergence_eta)] {
+                if !(v > 0.0 && v < 1.0) {
+                    return Err(SphError::param(key, v, "must lie in (0, 1)"));
+                }
+            }
+            if max_iterations == 0 || min_iterations > max_iterations {
+                return Err(SphError::param(
+                    "dfsph.max_iterations",
+                    max_iterations,
+                    "must be >= 1 and >= dfsph.min_iterations",
+                ));
+            }
+            if divergence_max_iterations != 0 && min_iterations > divergence_max_iterations {
+                return Err(SphError::param(
+                    "dfsph.divergence_max_iterations",
+                    divergence_max_iterations,
+                    "must be 0 (no divergence-free solve) or >= dfsph.min_iterations",
                 ));
             }
         }

@@ -22,14 +22,11 @@
 //! stored pairs and no kernel evaluation.
 
 use crate::kernel::CubicSpline;
-use crate::neighbors::{NeighborSearch, Neighbors};
-use crate::params::DensityNorm;
-pub use crate::pressure_solve::Solve;
-use crate::pressure_solve::{Iteration, Source};
+use crate::neighbors::Neighbors;
+pub use crate::pressure_solve::{Problem, Solve};
 use crate::rigid::RigidCoupling;
 use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
-use rayon::prelude::*;
 
 /// The largest fraction of a Jacobi step on a particle's own diagonal ([`diagonal_sum`])
 /// that its correction may take. The prototype's `δ` is ½ of one for a full neighbourhood
@@ -114,134 +111,40 @@ pub fn diagonal_sum<T: Real, const D: usize>(
     sum.norm_squared() + sum_sq
 }
 
-/// Inputs of one PCISPH pressure solve.
-pub struct Problem<'a, T: Real, const D: usize> {
-    /// Pairs with stored gradients.
-    pub nb: &'a NeighborSearch<T, D>,
-    /// Current velocities `v_i`.
-    pub velocities: &'a [Vector<T, D>],
-    /// Non-pressure accelerations `a_i^np` (viscosity, gravity).
-    pub non_pressure: &'a [Vector<T, D>],
-    /// Densities `ρ_i` (15) at the current positions.
-    pub densities: &'a [T],
-    /// Active boundary particles (eq. 26).
-    pub active_boundary: &'a [u32],
-    /// Boundary positions (for the bodies' torques under strong coupling).
-    pub boundary_positions: &'a [Vector<T, D>],
-    /// Gravity (for the bodies' predicted velocities under strong coupling).
-    pub gravity: Vector<T, D>,
-    /// Boundary velocities `v_b`.
-    pub boundary_velocities: &'a [Vector<T, D>],
-    /// Effective boundary masses `m̂_b`.
-    pub boundary_masses: &'a [T],
-    /// Fluid particle mass.
-    pub mass: T,
-    /// Rest density `ρ0`: the stop criterion `max (ρ*_i/ρ0 − 1) < η` measures against it.
-    pub rest_density: T,
-    /// The density the pressure correction drives to: the full lattice's, `ρ0` times
-    /// [`lattice_density_ratio`].
-    pub target_density: T,
-    /// Step.
-    pub dt: T,
-    /// The prototype's sum from [`prototype_sum`]; `δ_i` is [`delta`] of the larger of it
-    /// and the particle's [`diagonal_sum`] over `2 MAX_RELAXATION`.
-    pub prototype_sum: T,
-    /// Target `η`.
-    pub eta: T,
-    /// The norm of the compressions that must fall below `η`.
-    pub norm: DensityNorm,
-    /// Background pressure `p_b` (Pa).
-    pub background_pressure: T,
-    /// The least pressure `p` ([`crate::SolverParams::pressure_floor`]): `−p_b`, or
-    /// unbounded without a free surface.
-    pub pressure_floor: T,
-    /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
-    pub warm_start: T,
-    /// Minimum iterations.
-    pub min_iterations: u32,
-    /// Maximum iterations.
-    pub max_iterations: u32,
-}
-
 impl<T: Real> PcisphState<T> {
-    /// Solves for pressures. On return `pressures` holds `p_i`, `p_over_rho2` holds
-    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`.
-    ///
-    /// An iteration of [`Iteration`] is three parallel passes: the accelerations from the
-    /// current pressures, the predicted density errors (the predicted velocities
-    /// `v*_j = v_j + Δt a_j` formed on the fly), and the pressure correction with the
-    /// stop criterion's reduction. The iteration updates `P_i` alone, clamped where
-    /// `p_i` reaches the pressure floor; `p_i` follows once at the end.
+    /// Solves for pressures with the gain `δ_i/ρ0²` of [`delta`] on the larger of
+    /// `prototype_sum` ([`prototype_sum`]) and the particle's [`diagonal_sum`] over
+    /// `2 MAX_RELAXATION`. On return `pressures` holds `p_i`, `p_over_rho2` holds
+    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`
+    /// ([`Problem::solve_density`]).
     pub fn solve<const D: usize>(
         &mut self,
         pb: &Problem<'_, T, D>,
+        prototype_sum: T,
         pressures: &mut [T],
         p_over_rho2: &mut [T],
         accelerations: &mut [Vector<T, D>],
         wall: Option<&mut WallPressure<T>>,
         rigid: Option<&mut RigidCoupling<T, D>>,
     ) -> Solve<T> {
-        let n = pb.velocities.len();
-        let rho0_sq = pb.rest_density * pb.rest_density;
-        let inv_rho0_sq = T::one() / rho0_sq;
-        // Start from `γ p` of the previous step (γ = 0: Solenthaler & Pajarola's cold start).
-        // A PCISPH pressure holds, besides the physical pressure, the correction that removed
-        // last step's density error within that step; carried over, that part overshoots, so
-        // a warm start (IISPH uses γ = ½) saves iterations in fast flows (27 -> 16 per step on
-        // the 20k dam break) but feeds energy into a column at rest. γ = 1 would also
-        // integrate the lattice's rest-density offset (+0.08% at h = d in 2D) without bound.
-        let gamma = pb.warm_start;
-        p_over_rho2
-            .par_iter_mut()
-            .zip(pressures.par_iter())
-            .for_each(|(q, p)| {
-                *q = (gamma * *p + pb.background_pressure) * inv_rho0_sq;
-            });
+        let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
-        self.gain.resize(n, T::zero());
+        self.gain.resize(pb.velocities.len(), T::zero());
         pb.nb.par_map(&mut self.gain, |_, nbr| {
             let own =
                 diagonal_sum(&nbr, pb.mass, pb.boundary_masses) / real::<T>(2.0 * MAX_RELAXATION);
-            let sum = own.max(pb.prototype_sum);
+            let sum = own.max(prototype_sum);
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
-        let iteration = Iteration {
-            nb: pb.nb,
-            velocities: pb.velocities,
-            non_pressure: Some(pb.non_pressure),
-            source: Source::Density {
-                densities: pb.densities,
-                target: pb.target_density,
-            },
-            gain: &self.gain,
-            active_boundary: pb.active_boundary,
-            boundary_positions: pb.boundary_positions,
-            boundary_velocities: pb.boundary_velocities,
-            boundary_masses: pb.boundary_masses,
-            body_acceleration: pb.gravity,
-            mass: pb.mass,
-            rest_density: pb.rest_density,
-            dt: pb.dt,
-            eta: pb.eta,
-            norm: pb.norm,
-            background_pressure: pb.background_pressure,
-            pressure_floor: pb.pressure_floor,
-            min_iterations: pb.min_iterations,
-            max_iterations: pb.max_iterations,
-        };
-        let zero_start = gamma == T::zero() && pb.background_pressure == T::zero();
-        let solve = iteration.run(
+        pb.solve_density(
+            &self.gain,
+            false,
+            &mut self.density_error,
+            pressures,
             p_over_rho2,
             accelerations,
-            &mut self.density_error,
-            zero_start,
             wall,
             rigid,
-        );
-        pressures
-            .par_iter_mut()
-            .zip(p_over_rho2.par_iter())
-            .for_each(|(p, q)| *p = *q * rho0_sq - pb.background_pressure);
-        solve
+        )
     }
 }

@@ -7,7 +7,7 @@
 //!
 //! leave no compression behind. The iteration is a relaxed Jacobi method on that condition:
 //! predict the source `s_i` from the current `P`, correct `P_i += g_i s_i` (each solver
-//! chooses its gain `g_i`), clamped at the pressure floor, recompute the accelerations, and
+//! chooses its gain `g_i`, and whether only positive `s_i` correct), clamped at the pressure floor, recompute the accelerations, and
 //! stop once the norm of the compressions is below `η`. The source is either
 //!
 //! - the predicted density error `ρ_i + Δt [Σ_j m (v*_i − v*_j)·∇W_ij + Σ_b m̂_b (v*_i − v*_b)·∇W_ib] − ρ_target`
@@ -54,6 +54,129 @@ pub enum Source<'a, T> {
     Divergence,
 }
 
+/// Inputs of one incompressible pressure solve (PCISPH, DFSPH).
+pub struct Problem<'a, T: Real, const D: usize> {
+    /// Pairs with stored gradients.
+    pub nb: &'a NeighborSearch<T, D>,
+    /// Current velocities `v_i`.
+    pub velocities: &'a [Vector<T, D>],
+    /// Non-pressure accelerations `a_i^np` (viscosity, gravity).
+    pub non_pressure: &'a [Vector<T, D>],
+    /// Densities `ρ_i` (15) at the current positions.
+    pub densities: &'a [T],
+    /// Active boundary particles (eq. 26).
+    pub active_boundary: &'a [u32],
+    /// Boundary positions (for the bodies' torques under strong coupling).
+    pub boundary_positions: &'a [Vector<T, D>],
+    /// Gravity (for the bodies' predicted velocities under strong coupling).
+    pub gravity: Vector<T, D>,
+    /// Boundary velocities `v_b`.
+    pub boundary_velocities: &'a [Vector<T, D>],
+    /// Effective boundary masses `m̂_b`.
+    pub boundary_masses: &'a [T],
+    /// Fluid particle mass.
+    pub mass: T,
+    /// Rest density `ρ0`: the stop criterion measures compressions `ρ*_i/ρ0 − 1` against it.
+    pub rest_density: T,
+    /// The density the pressure correction drives to: the full lattice's, `ρ0` times
+    /// [`crate::pcisph::lattice_density_ratio`].
+    pub target_density: T,
+    /// Step.
+    pub dt: T,
+    /// Target `η`.
+    pub eta: T,
+    /// The norm of the compressions that must fall below `η`.
+    pub norm: DensityNorm,
+    /// Background pressure `p_b` (Pa).
+    pub background_pressure: T,
+    /// The least pressure `p` ([`crate::SolverParams::pressure_floor`]): `−p_b`, or
+    /// unbounded without a free surface.
+    pub pressure_floor: T,
+    /// Fraction `γ ∈ [0, 1)` of the previous step's pressures the iteration starts from.
+    pub warm_start: T,
+    /// Minimum iterations.
+    pub min_iterations: u32,
+    /// Maximum iterations.
+    pub max_iterations: u32,
+}
+
+impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
+    /// The constant-density solve with the per-particle `gain` (and `monotone` as in
+    /// [`Iteration::monotone`]): starts from `γ p` of the
+    /// previous step (`pressures` on entry), runs the [`Iteration`] on the predicted
+    /// density error, and returns with `pressures` holding `p_i`, `p_over_rho2` holding
+    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`. The
+    /// iteration updates `P_i` alone, clamped where `p_i` reaches the pressure floor; `p_i`
+    /// follows once at the end.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_density(
+        &self,
+        gain: &[T],
+        monotone: bool,
+        residual: &mut Vec<T>,
+        pressures: &mut [T],
+        p_over_rho2: &mut [T],
+        accelerations: &mut [Vector<T, D>],
+        wall: Option<&mut WallPressure<T>>,
+        rigid: Option<&mut RigidCoupling<T, D>>,
+    ) -> Solve<T> {
+        let rho0_sq = self.rest_density * self.rest_density;
+        let inv_rho0_sq = T::one() / rho0_sq;
+        // Start from `γ p` of the previous step (γ = 0: a cold start). A pressure of the
+        // incompressible solvers holds, besides the physical pressure, the correction that
+        // removed last step's density error within that step; carried over, that part
+        // overshoots, so a warm start (IISPH uses γ = ½) saves iterations in fast flows
+        // (PCISPH: 27 -> 16 per step on the 20k dam break) but feeds energy into a column at
+        // rest.
+        let gamma = self.warm_start;
+        p_over_rho2
+            .par_iter_mut()
+            .zip(pressures.par_iter())
+            .for_each(|(q, p)| {
+                *q = (gamma * *p + self.background_pressure) * inv_rho0_sq;
+            });
+        let iteration = Iteration {
+            nb: self.nb,
+            velocities: self.velocities,
+            non_pressure: Some(self.non_pressure),
+            source: Source::Density {
+                densities: self.densities,
+                target: self.target_density,
+            },
+            gain,
+            monotone,
+            active_boundary: self.active_boundary,
+            boundary_positions: self.boundary_positions,
+            boundary_velocities: self.boundary_velocities,
+            boundary_masses: self.boundary_masses,
+            body_acceleration: self.gravity,
+            mass: self.mass,
+            rest_density: self.rest_density,
+            dt: self.dt,
+            eta: self.eta,
+            norm: self.norm,
+            background_pressure: self.background_pressure,
+            pressure_floor: self.pressure_floor,
+            min_iterations: self.min_iterations,
+            max_iterations: self.max_iterations,
+        };
+        let zero_start = gamma == T::zero() && self.background_pressure == T::zero();
+        let solve = iteration.run(
+            p_over_rho2,
+            accelerations,
+            residual,
+            zero_start,
+            wall,
+            rigid,
+        );
+        pressures
+            .par_iter_mut()
+            .zip(p_over_rho2.par_iter())
+            .for_each(|(p, q)| *p = *q * rho0_sq - self.background_pressure);
+        solve
+    }
+}
+
 /// Inputs of one pressure iteration.
 pub struct Iteration<'a, T: Real, const D: usize> {
     /// Pairs with stored gradients.
@@ -66,6 +189,10 @@ pub struct Iteration<'a, T: Real, const D: usize> {
     pub source: Source<'a, T>,
     /// Gain `g_i` of the correction `P_i += g_i s_i`.
     pub gain: &'a [T],
+    /// True where only positive sources correct (`P_i += g_i max(s_i, 0)`: pressures grow
+    /// monotonically within the solve, Bender & Koschier's DFSPH); false where the correction
+    /// may also lower `P_i` (PCISPH).
+    pub monotone: bool,
     /// Active boundary particles (eq. 26).
     pub active_boundary: &'a [u32],
     /// Boundary positions (for the bodies' torques under strong coupling).
@@ -219,8 +346,10 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
                 .par_iter_mut()
                 .zip(residual.par_iter())
                 .zip(self.gain.par_iter());
+            let monotone = self.monotone;
             let compressions = corrections.map(|((q, &e), &gain)| {
-                *q = (*q + gain * e).max(least);
+                let step = if monotone { e.max(T::zero()) } else { e };
+                *q = (*q + gain * step).max(least);
                 (e + offset).max(T::zero())
             });
             err = match self.norm {

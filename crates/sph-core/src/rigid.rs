@@ -134,6 +134,16 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
         }
     }
 
+    /// Makes the bodies' current predictions their velocities at the start of the next
+    /// solve of this step (DFSPH: the divergence-free solve's impulse is kept for the
+    /// constant-density solve).
+    pub(crate) fn carry_over(&mut self) {
+        for (body, (v, w)) in self.bodies.iter_mut().zip(&self.predicted) {
+            body.linear_velocity = *v;
+            body.angular_velocity = *w;
+        }
+    }
+
     /// One update of the bodies' predictions from the pressures `P_i` (`p_over_rho2`) and
     /// `P_b` (`wall`, empty for eq. 16); returns the largest change of a sample's predicted
     /// velocity (m/s).

@@ -3,6 +3,7 @@
 //! assemble accelerations (29) and boundary reactions (24), choose `Δt` (32), integrate (33).
 
 use crate::boundary::BoundaryParticles;
+use crate::dfsph::{DfsphState, DivergenceSettings};
 use crate::error::SphError;
 use crate::fluid::FluidParticles;
 use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscosity};
@@ -11,6 +12,7 @@ use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
 use crate::pcisph::{self, PcisphState, Problem};
 use crate::periodic::Periodic;
+use crate::pressure_solve::Solve;
 use crate::rigid::{RigidBody, RigidCoupling};
 use crate::sampling;
 use crate::stats::StepStats;
@@ -56,6 +58,7 @@ pub struct Simulation<T: Real, const D: usize> {
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
     pcisph: PcisphState<T>,
+    dfsph: DfsphState<T, D>,
     /// Extrapolated boundary pressures ([`crate::wall_pressure`]); empty for eq. (16).
     wall_pressure: WallPressure<T>,
     /// Bodies moving inside the pressure solve ([`crate::rigid`]); empty: weak coupling.
@@ -118,12 +121,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
         let pcisph_target =
             params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
-        if let SolverKind::Pcisph {
-            eta,
-            norm: crate::DensityNorm::Max,
-            ..
-        } = params.solver
-        {
+        if let (eta, crate::DensityNorm::Max, ..) = params.solver.pressure_iteration() {
             // At rest the fluid sits at the lattice density, which reads above ρ0 by this
             // much (h = d in 2D: 8.6e-4), and the stop test measures compressions against
             // ρ0: in the max norm an η at or below it can never be met, and every step would
@@ -156,6 +154,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             p_over_rho2: vec![T::zero(); n],
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             pcisph: PcisphState::default(),
+            dfsph: DfsphState::default(),
             wall_pressure: WallPressure::default(),
             rigid: RigidCoupling::default(),
             pcisph_prototype,
@@ -189,6 +188,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 .rebuild(&self.fluid.positions, to_f64(self.kernel.support() + skin));
             let order = std::mem::take(&mut self.nb.fluid_grid.order);
             self.fluid.reorder(&order);
+            self.dfsph.reorder(&order);
             self.nb.fluid_grid.order = order;
             self.reordered_at = self.steps;
         }
@@ -325,6 +325,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 );
             }
         }
+        let divergence = self.divergence_free(dt);
         let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
         let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
             if visc.is_off() {
@@ -343,13 +344,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
             }
-            SolverKind::Pcisph {
-                eta,
-                norm,
-                min_iterations,
-                max_iterations,
-                warm_start,
-            } => {
+            solver => {
+                let (eta, norm, min_iterations, max_iterations, warm_start) =
+                    solver.pressure_iteration();
                 self.nb
                     .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
@@ -366,7 +363,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     rest_density: rho0,
                     target_density: self.pcisph_target,
                     dt,
-                    prototype_sum: self.pcisph_prototype,
                     eta: real(eta),
                     norm,
                     background_pressure: self.params.background_pressure,
@@ -375,14 +371,21 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     min_iterations,
                     max_iterations,
                 };
-                let s = self.pcisph.solve(
-                    &problem,
+                let wall = extrapolated.then_some(&mut self.wall_pressure);
+                let rigid = (!self.rigid.is_empty()).then_some(&mut self.rigid);
+                let (pressures, q, a) = (
                     &mut self.fluid.pressures,
                     &mut self.p_over_rho2,
                     &mut self.fluid.accelerations,
-                    extrapolated.then_some(&mut self.wall_pressure),
-                    (!self.rigid.is_empty()).then_some(&mut self.rigid),
                 );
+                let s = if let SolverKind::Dfsph { .. } = solver {
+                    self.dfsph
+                        .density_solve(&problem, pressures, q, a, wall, rigid)
+                } else {
+                    let prototype = self.pcisph_prototype;
+                    self.pcisph
+                        .solve(&problem, prototype, pressures, q, a, wall, rigid)
+                };
                 (s.iterations, to_f64(s.density_error))
             }
         };
@@ -450,6 +453,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             dt: to_f64(dt),
             iterations,
             solver_density_error: solver_err,
+            divergence_iterations: divergence.iterations,
+            divergence_error: to_f64(divergence.density_error),
             fluid_fluid_pairs: self.nb.fluid_fluid_pairs(),
             fluid_boundary_pairs: self.nb.fluid_boundary_pairs(),
             active_boundary: self.boundary.active().len(),
@@ -469,6 +474,60 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         };
         self.steps += 1;
         Ok(())
+    }
+
+    /// DFSPH's first two steps ([`crate::dfsph`]): the factors for `dt` and the
+    /// divergence-free solve on the fluid velocities. Nothing for the other solvers.
+    fn divergence_free(&mut self, dt: T) -> Solve<T> {
+        let SolverKind::Dfsph {
+            divergence_eta,
+            norm,
+            min_iterations,
+            divergence_max_iterations,
+            warm_start,
+            ..
+        } = self.params.solver
+        else {
+            return Solve::default();
+        };
+        self.dfsph.factors(
+            &self.nb,
+            self.fluid.mass,
+            &self.boundary.masses,
+            self.pcisph_prototype,
+            dt,
+        );
+        let problem = Problem {
+            nb: &self.nb,
+            velocities: &[],
+            non_pressure: &[],
+            densities: &[],
+            boundary_velocities: &self.boundary.velocities,
+            boundary_masses: &self.boundary.masses,
+            active_boundary: self.boundary.active(),
+            boundary_positions: &self.boundary.positions,
+            gravity: Vector::<T, D>::zeros(),
+            mass: self.fluid.mass,
+            rest_density: self.params.rest_density,
+            target_density: self.pcisph_target,
+            dt,
+            eta: T::zero(),
+            norm,
+            background_pressure: T::zero(),
+            pressure_floor: T::zero(),
+            warm_start: real(warm_start),
+            min_iterations,
+            max_iterations: divergence_max_iterations,
+        };
+        let settings = DivergenceSettings {
+            eta: real(divergence_eta),
+            min_iterations,
+            max_iterations: divergence_max_iterations,
+            clamp: self.params.free_surface,
+        };
+        let rigid = (!self.rigid.is_empty()).then_some(&mut self.rigid);
+        self.dfsph
+            .divergence_solve(&problem, &settings, &mut self.fluid.velocities, rigid)
     }
 
     /// Places the particles of the moving boundary set `set` at world `positions` with
@@ -631,6 +690,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.p_over_rho2 = vec![T::zero(); n];
         self.non_pressure = vec![Vector::<T, D>::zeros(); n];
         self.pcisph = PcisphState::default();
+        self.dfsph.reset();
         self.refresh();
         Ok(())
     }
@@ -661,6 +721,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         self.p_over_rho2 = vec![T::zero(); n];
         self.non_pressure = vec![Vector::<T, D>::zeros(); n];
         self.pcisph = PcisphState::default();
+        self.dfsph.reset();
         self.boundary.positions.clone_from(&s.boundary_positions);
         self.boundary.velocities.clone_from(&s.boundary_velocities);
         let moving: Vec<usize> = (0..self.boundary.sets.len())

@@ -9,11 +9,16 @@ pub struct StepStats {
     pub time: f64,
     /// Step size `Δt` (s).
     pub dt: f64,
-    /// Pressure iterations (PCISPH; 1 for WCSPH).
+    /// Pressure iterations (PCISPH, DFSPH's constant-density solve; 1 for WCSPH).
     pub iterations: u32,
-    /// PCISPH: predicted density error at the last iteration, in the stop criterion's norm
+    /// PCISPH, DFSPH: predicted density error at the last iteration, in the stop criterion's norm
     /// (`pcisph.norm`: max or mean; 0 for WCSPH).
     pub solver_density_error: f64,
+    /// DFSPH: iterations of the divergence-free solve (0 for the other solvers).
+    pub divergence_iterations: u32,
+    /// DFSPH: the divergence-free solve's `max(Δt Dρ/Dt, 0)/ρ0` at its last iteration, in
+    /// the stop criterion's norm.
+    pub divergence_error: f64,
     /// Fluid-fluid pairs evaluated (ordered pairs, self excluded).
     pub fluid_fluid_pairs: usize,
     /// Fluid-boundary pairs evaluated.

@@ -7,12 +7,12 @@ use crate::{Real, Vector};
 /// The bounds that set one step's `Δt`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepBounds<T: Real> {
-    /// CFL bound (30): `C_cfl h / (c + max|v|)` for WCSPH; `C_cfl h / max|v|` for PCISPH,
+    /// CFL bound (30): `C_cfl h / (c + max|v|)` for WCSPH; `C_cfl h / max|v|` for PCISPH and DFSPH,
     /// whose pressure iteration, not the sound speed, enforces incompressibility.
     pub cfl: T,
     /// Viscous bound (31): `C_ν h² / ν_max`.
     pub viscous: T,
-    /// PCISPH only: force bound `C_f √(h / max|a|)` (Ihmsen et al. 2010).
+    /// PCISPH and DFSPH only: force bound `C_f √(h / max|a|)` (Ihmsen et al. 2010).
     pub force: T,
     /// The chosen step (32), also bounded by `max_dt`.
     pub dt: T,
@@ -49,7 +49,7 @@ pub fn step_bounds<T: Real, const D: usize>(
     };
     let (cfl, force) = match params.solver {
         SolverKind::Wcsph => (params.cfl * h / (params.sound_speed + vmax), inf),
-        SolverKind::Pcisph { .. } => {
+        SolverKind::Pcisph { .. } | SolverKind::Dfsph { .. } => {
             let amax = accelerations
                 .par_iter()
                 .map(|a| a.norm())

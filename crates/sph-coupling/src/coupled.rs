@@ -465,11 +465,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     /// Under strong coupling, gives the fluid's pressure solve every dynamic body near the
     /// fluid as plain data (mass, inverse inertia, centre of mass, velocities, volume).
     fn hand_over_bodies(&mut self) -> Result<(), CouplingError> {
-        let strong = self.mode == CouplingMode::Strong
-            && matches!(
-                self.sim.params().solver,
-                sph_core::SolverKind::Pcisph { .. }
-            );
+        let strong =
+            self.mode == CouplingMode::Strong && self.sim.params().solver.is_incompressible();
         let bodies: Vec<sph_core::RigidBody> = if strong {
             self.bodies
                 .iter()

@@ -83,7 +83,9 @@ pub enum LogError {
 pub fn stats_json(s: &sph_core::StepStats) -> serde_json::Value {
     serde_json::json!({
         "step": s.step, "time": s.time, "dt": s.dt, "iterations": s.iterations,
-        "solver_density_error": s.solver_density_error, "fluid_fluid_pairs": s.fluid_fluid_pairs,
+        "solver_density_error": s.solver_density_error,
+        "divergence_iterations": s.divergence_iterations, "divergence_error": s.divergence_error,
+        "fluid_fluid_pairs": s.fluid_fluid_pairs,
         "fluid_boundary_pairs": s.fluid_boundary_pairs, "active_boundary": s.active_boundary,
         "max_density_error": s.max_density_error, "mean_density_error": s.mean_density_error,
         "near_wall_particles": s.near_wall_particles, "near_wall_density_error": s.near_wall_density_error,
