@@ -116,6 +116,17 @@ fn dam_break_front_pcisph() {
     check("pcisph");
 }
 
+/// DFSPH's front runs ahead of the experiment: the lag the fit needs (0.205) is above the
+/// early data's (0.200), and the front error without a fitted parameter is 10.5% (PCISPH:
+/// 8.8%). Its divergence-free solve, which corrects only compressing velocity fields, pushes
+/// the front (8.8% with it turned off). A known gap (docs/known-gaps.md), run with
+/// `cargo test --test dam_break -- --ignored`.
+#[test]
+#[ignore = "known gap: DFSPH's dam-break front runs ahead of Martin & Moyce (docs/known-gaps.md)"]
+fn dam_break_front_dfsph() {
+    check("dfsph");
+}
+
 /// Single precision follows double precision: the same scene in f32 gives the same front
 /// within 2% of the travelled distance at every tabulated time (f32 round-off over 5,000
 /// steps perturbs individual particles, not the bulk flow).

@@ -174,7 +174,7 @@ fn check(name: &str, r: &Report, promise: Promise) {
     // of about 1.3% (computed for the square lattice), plus the residual of the ring-down.
     // DFSPH's pressure also holds the divergence-free solve's, which corrects only
     // compressing velocity fields, so its noise at rest adds a positive part: in 2D 1.84%
-    // without that solve and 2.12% with it (3D: 1.89%); reporting the constant-density
+    // without that solve and 2.12% with it (3D: 2.15%); reporting the constant-density
     // pressure alone, which leaves part of the load to the divergence-free solve, read 5.4%
     // in 3D. The bound for DFSPH is 2.5%.
     let bound = if matches!(promise, Promise::Mean { .. }) {

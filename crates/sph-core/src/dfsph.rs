@@ -55,11 +55,18 @@ use rayon::prelude::*;
 /// push against).
 const LONE_PARTICLE: f64 = 1e-3;
 
+/// The fraction of a full support's neighbours below which a particle takes no part in the
+/// divergence-free solve (SPlisHSPlasH: 7 of 12 in 2D, 20 of 32 in 3D at this support).
+pub const DEFICIENT: f64 = 0.6;
+
 /// Scratch arrays and the previous step's pressures, kept between steps.
 #[derive(Clone, Debug, Default)]
 pub struct DfsphState<T: Real, const D: usize> {
-    /// `α_i/Δt²`: the gain of both solves.
+    /// `α_i/Δt²`: the gain of the constant-density solve.
     gain: Vec<T>,
+    /// The same, zero where the neighbourhood is deficient ([`DEFICIENT`]): the
+    /// divergence-free solve's.
+    divergence_gain: Vec<T>,
     /// Sources of the last iteration.
     residual: Vec<T>,
     /// `P^v_i` of this step's divergence-free solve.
@@ -87,26 +94,41 @@ pub struct DivergenceSettings<T> {
 
 impl<T: Real, const D: usize> DfsphState<T, D> {
     /// Step 1: the factors `α_i/Δt²` for the step `dt` (`prototype` is the filled lattice's
-    /// `S`, [`crate::pcisph::prototype_sum`]).
+    /// `S`, [`crate::pcisph::prototype_sum`]; `full_support` the neighbours of a particle
+    /// inside a filled lattice).
+    ///
+    /// As in SPlisHSPlasH, the divergence-free solve leaves particles with fewer than
+    /// [`DEFICIENT`] of `full_support` neighbours (fluid and boundary) alone: at a free
+    /// surface or a front, only compressing velocity fields are corrected, and correcting a
+    /// partly filled support pushes the surface outwards. On the Martin & Moyce dam break
+    /// the divergence-free solve sped the front up (RMS error against the experiment at every
+    /// tabulated time 8.8% without it, 10.9% with it on every particle, 10.5% with this rule).
     pub fn factors(
         &mut self,
         nb: &NeighborSearch<T, D>,
         mass: T,
         boundary_masses: &[T],
         prototype: T,
+        full_support: usize,
         dt: T,
     ) {
-        self.gain.resize(nb.n_fluid(), T::zero());
+        let n = nb.n_fluid();
+        self.gain.resize(n, T::zero());
+        self.divergence_gain.resize(n, T::zero());
         let lone = prototype * real::<T>(LONE_PARTICLE);
         let scale = T::one() / (mass * mass * dt * dt);
-        nb.par_map(&mut self.gain, |_, nbr| {
-            let s = diagonal_sum(&nbr, mass, boundary_masses);
-            if s > lone {
-                scale / s
-            } else {
-                T::zero()
-            }
-        });
+        let enough = (DEFICIENT * full_support as f64).ceil() as usize;
+        self.gain
+            .par_iter_mut()
+            .zip(self.divergence_gain.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (g, gv))| {
+                let nbr = nb.of(i);
+                let s = diagonal_sum(&nbr, mass, boundary_masses);
+                *g = if s > lone { scale / s } else { T::zero() };
+                let count = nbr.fluid.len() + nbr.boundary.len();
+                *gv = if count >= enough { *g } else { T::zero() };
+            });
     }
 
     /// Step 2: the divergence-free solve on `velocities` (replaced by
@@ -148,7 +170,7 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             velocities,
             non_pressure: None,
             source: Source::Divergence,
-            gain: &self.gain,
+            gain: &self.divergence_gain,
             monotone: true,
             active_boundary: pb.active_boundary,
             boundary_positions: pb.boundary_positions,

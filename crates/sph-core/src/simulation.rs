@@ -495,6 +495,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.fluid.mass,
             &self.boundary.masses,
             self.pcisph_prototype,
+            self.full_support,
             dt,
         );
         let problem = Problem {
