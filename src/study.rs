@@ -26,18 +26,18 @@ pub enum Mode {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverSetting {
     /// Label in the CSV: `wcsph-c1`, `wcsph-c2` (twice the scene's sound speed),
-    /// `pcisph-1%`, `pcisph-0.1%`.
+    /// `pcisph-1%`, `pcisph-0.1%`, `dfsph-1%`, `dfsph-0.1%`.
     pub label: &'static str,
-    /// `wcsph` or `pcisph`.
+    /// `wcsph`, `pcisph` or `dfsph`.
     pub solver: &'static str,
     /// Factor on the scene's sound speed.
     pub sound_speed_factor: f64,
-    /// PCISPH η.
+    /// PCISPH η; DFSPH's η and η_v.
     pub eta: f64,
 }
 
 /// The solver settings every scene runs with.
-pub const SOLVERS: [SolverSetting; 4] = [
+pub const SOLVERS: [SolverSetting; 6] = [
     SolverSetting {
         label: "wcsph-c1",
         solver: "wcsph",
@@ -59,6 +59,18 @@ pub const SOLVERS: [SolverSetting; 4] = [
     SolverSetting {
         label: "pcisph-0.1%",
         solver: "pcisph",
+        sound_speed_factor: 1.0,
+        eta: 0.001,
+    },
+    SolverSetting {
+        label: "dfsph-1%",
+        solver: "dfsph",
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "dfsph-0.1%",
+        solver: "dfsph",
         sound_speed_factor: 1.0,
         eta: 0.001,
     },
@@ -279,6 +291,9 @@ pub fn run(
                 scene.solver = setting.solver.into();
                 scene.sound_speed *= setting.sound_speed_factor;
                 scene.pcisph.eta = setting.eta;
+                // DFSPH: both solves to η, in the mean norm (the speed settings at 1%).
+                scene.dfsph.eta = setting.eta;
+                scene.dfsph.divergence_eta = setting.eta;
                 scene.boundary = boundary.into();
                 scene.precision = precision.into();
                 scene.run.end_time = Some(if mode == Mode::Quick {

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Side by side with SPlisHSPlasH: the dam breaks of scenes/dam_break_2d_20k.toml and
+scenes/dam_break_3d.toml, ours and SPlisHSPlasH's DFSPH at 1% mean density error (its
+Python wheel, through the harness in ../shared/peers/splishsplash), alternating on one
+machine, printed as the markdown table of docs/results.md.
+
+usage: python3 benches/peers.py [--threads 2] [--peers ../shared/peers/splishsplash]
+(builds `cargo build --release` first; about 5 minutes on 2 cores)
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+OURS = os.path.join(ROOT, "target", "release", "splashdown")
+
+# (case, our scene, simulated seconds, peer scene)
+CASES = [
+    ("2D dam break, 20k", "dam_break_2d_20k", 0.5, "2d_dfsph1pct"),
+    ("2D dam break, 20k", "dam_break_2d_20k", 1.0, "2d_dfsph1pct"),
+    ("3D dam break, 64k", "dam_break_3d", 0.5, "3d_dfsph1pct"),
+]
+# our solver settings per case: (label, extra CLI arguments)
+SOLVERS = [("DFSPH (scene's [dfsph])", ["--solver", "dfsph"])]
+
+
+def ours(scene, time, threads, extra):
+    cmd = [OURS, "run", os.path.join(ROOT, "scenes", scene + ".toml"), "--time", str(time),
+           "--threads", str(threads), "--json"] + extra
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    s = json.loads(out.strip().splitlines()[-1])
+    return {
+        "particles": s["fluid_particles"], "steps": s["steps"],
+        "wall": s["wall_time_s"], "per_sim_s": s["wall_time_per_sim_second"],
+        "ns": s["ns_per_particle_step"],
+        "its": f'{s["mean_divergence_iterations"]:.1f} + {s["mean_iterations"]:.1f}',
+        "mean_err": f'{100 * s["mean_density_error"]:.2f}%',
+        "max_err": f'{100 * s["max_density_error"]:.1f}%',
+    }
+
+
+def peer(peers, scene, time, threads):
+    out = subprocess.run(["bash", os.path.join(peers, "run.sh"), scene, "--stop", str(time),
+                          "--threads", str(threads)], capture_output=True, text=True, check=True).stdout
+    line = next(l for l in out.splitlines() if l.startswith("RESULT"))
+    if "failed" in line:
+        sys.exit(f"SPlisHSPlasH failed on {scene}: {line}")
+    kv = dict(re.findall(r"(\w+)=(\S+)", line))
+    wall = float(kv["run_wall_s"])
+    return {
+        "particles": int(kv["fluid_particles"]), "steps": int(kv["steps"]), "wall": wall,
+        "per_sim_s": wall / float(kv["sim_time"]), "ns": float(kv["ns_per_particle_step"]),
+        "its": "", "mean_err": "≤ 1% (its bound)", "max_err": "",
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--peers", default=os.path.join(ROOT, "..", "shared", "peers", "splishsplash"))
+    args = ap.parse_args()
+    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {args.threads} threads per run\n")
+    print("| case | code | fluid particles | steps | wall s per simulated s | ns per particle-step "
+          "| iterations (div + density) | mean density error | max density error | SPlisHSPlasH / ours per particle |")
+    print("| --- | --- | ---: | ---: | ---: | ---: | --- | --- | --- | ---: |")
+    for case, scene, time, peer_scene in CASES:
+        ref = peer(args.peers, peer_scene, time, args.threads)
+        rows = [("SPlisHSPlasH 2.19 DFSPH 1%", ref)]
+        for label, extra in SOLVERS:
+            rows.append((label, ours(scene, time, args.threads, extra)))
+        for label, r in rows:
+            ratio = (ref["per_sim_s"] / ref["particles"]) / (r["per_sim_s"] / r["particles"])
+            print(f"| {case}, first {time} s | {label} | {r['particles']:,} | {r['steps']} | "
+                  f"{r['per_sim_s']:.1f} | {r['ns']:.0f} | {r['its']} | {r['mean_err']} | {r['max_err']} | "
+                  f"{ratio:.2f}x |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
