@@ -44,7 +44,7 @@
 use crate::neighbors::NeighborSearch;
 use crate::params::DensityNorm;
 use crate::pcisph::diagonal_sum;
-use crate::pressure_solve::{Iteration, Problem, Solve, Source};
+use crate::pressure_solve::{Iteration, Problem, Scratch, Solve, Source};
 use crate::rigid::RigidCoupling;
 use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
@@ -67,8 +67,8 @@ pub struct DfsphState<T: Real, const D: usize> {
     /// The same, zero where the neighbourhood is deficient ([`DEFICIENT`]): the
     /// divergence-free solve's.
     divergence_gain: Vec<T>,
-    /// Sources of the last iteration.
-    residual: Vec<T>,
+    /// The iteration's scratch arrays.
+    scratch: Scratch<T, D>,
     /// `P^v_i` of this step's divergence-free solve.
     divergence: Vec<T>,
     /// `Δt P^v_i` of the last step, for the warm start.
@@ -190,7 +190,7 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
         let solve = iteration.run(
             &mut self.divergence,
             &mut self.acceleration,
-            &mut self.residual,
+            &mut self.scratch,
             !warm,
             None,
             rigid.as_deref_mut(),
@@ -234,7 +234,7 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
         let solve = pb.solve_density(
             &self.gain,
             true,
-            &mut self.residual,
+            &mut self.scratch,
             &mut self.constant_density,
             p_over_rho2,
             accelerations,

@@ -23,6 +23,7 @@
 
 use crate::kernel::CubicSpline;
 use crate::neighbors::Neighbors;
+use crate::pressure_solve::Scratch;
 pub use crate::pressure_solve::{Problem, Solve};
 use crate::rigid::RigidCoupling;
 use crate::wall_pressure::WallPressure;
@@ -38,9 +39,9 @@ pub const MAX_RELAXATION: f64 = 0.75;
 
 /// Scratch array of the iteration, kept between steps.
 #[derive(Clone, Debug, Default)]
-pub struct PcisphState<T: Real> {
-    /// `ρ*_i − ρ_target` per particle of the last iteration.
-    density_error: Vec<T>,
+pub struct PcisphState<T: Real, const D: usize> {
+    /// The iteration's scratch arrays.
+    scratch: Scratch<T, D>,
     /// `δ_i/ρ0²` per particle: the gain of the correction on `P_i`.
     gain: Vec<T>,
 }
@@ -111,13 +112,13 @@ pub fn diagonal_sum<T: Real, const D: usize>(
     sum.norm_squared() + sum_sq
 }
 
-impl<T: Real> PcisphState<T> {
+impl<T: Real, const D: usize> PcisphState<T, D> {
     /// Solves for pressures with the gain `δ_i/ρ0²` of [`delta`] on the larger of
     /// `prototype_sum` ([`prototype_sum`]) and the particle's [`diagonal_sum`] over
     /// `2 MAX_RELAXATION`. On return `pressures` holds `p_i`, `p_over_rho2` holds
     /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`
     /// ([`Problem::solve_density`]).
-    pub fn solve<const D: usize>(
+    pub fn solve(
         &mut self,
         pb: &Problem<'_, T, D>,
         prototype_sum: T,
@@ -139,7 +140,7 @@ impl<T: Real> PcisphState<T> {
         pb.solve_density(
             &self.gain,
             false,
-            &mut self.density_error,
+            &mut self.scratch,
             pressures,
             p_over_rho2,
             accelerations,

@@ -39,6 +39,16 @@ pub struct Solve<T> {
     pub density_error: T,
 }
 
+/// Scratch arrays of the iteration, kept between steps by each solver.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch<T: Real, const D: usize> {
+    /// The sources `s_i` of the last iteration.
+    pub residual: Vec<T>,
+    /// The predicted velocities `v*_i = v_i + Δt a_i`, formed once per iteration so the
+    /// source pass reads one array per neighbour.
+    predicted: Vec<Vector<T, D>>,
+}
+
 /// What the iteration drives to zero (see the module documentation).
 #[derive(Clone, Copy, Debug)]
 pub enum Source<'a, T> {
@@ -113,7 +123,7 @@ impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
         &self,
         gain: &[T],
         monotone: bool,
-        residual: &mut Vec<T>,
+        scratch: &mut Scratch<T, D>,
         pressures: &mut [T],
         p_over_rho2: &mut [T],
         accelerations: &mut [Vector<T, D>],
@@ -161,14 +171,7 @@ impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
             max_iterations: self.max_iterations,
         };
         let zero_start = gamma == T::zero() && self.background_pressure == T::zero();
-        let solve = iteration.run(
-            p_over_rho2,
-            accelerations,
-            residual,
-            zero_start,
-            wall,
-            rigid,
-        );
+        let solve = iteration.run(p_over_rho2, accelerations, scratch, zero_start, wall, rigid);
         pressures
             .par_iter_mut()
             .zip(p_over_rho2.par_iter())
@@ -227,7 +230,7 @@ pub struct Iteration<'a, T: Real, const D: usize> {
 impl<T: Real, const D: usize> Iteration<'_, T, D> {
     /// Runs the iteration from the pressures `q` (`P_i`; all zero and no walls' pressures
     /// when `zero_start`, which skips the first pressure pass). On return `q` holds the
-    /// last `P_i` and `accelerations` the total `a_i^np + a_i^p`; `residual` is scratch.
+    /// last `P_i` and `accelerations` the total `a_i^np + a_i^p`.
     /// With `wall`, the walls' pressures are extrapolated from the current iterate before
     /// every pass that reads them ([`crate::wall_pressure`]); with `rigid`, the bodies move
     /// inside the iteration.
@@ -235,13 +238,18 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
         &self,
         q: &mut [T],
         accelerations: &mut [Vector<T, D>],
-        residual: &mut Vec<T>,
+        scratch: &mut Scratch<T, D>,
         zero_start: bool,
         mut wall: Option<&mut WallPressure<T>>,
         mut rigid: Option<&mut RigidCoupling<T, D>>,
     ) -> Solve<T> {
         let n = self.velocities.len();
+        let Scratch {
+            residual,
+            predicted,
+        } = scratch;
         residual.resize(n, T::zero());
+        predicted.resize(n, Vector::<T, D>::zeros());
         let rho0_sq = self.rest_density * self.rest_density;
         let inv_rho0_sq = T::one() / rho0_sq;
         // `P_b = (Σ_i P_i W_ib + g·Σ_i ρ_i x_bi W_ib / ρ0²) / Σ_i W_ib`, clamped like `P_i`.
@@ -323,16 +331,21 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
         while iterations < self.max_iterations {
             // The sources from the predicted velocities.
             let (a, v, dt) = (&*accelerations, self.velocities, self.dt);
+            predicted
+                .par_iter_mut()
+                .zip(v.par_iter().zip(a.par_iter()))
+                .for_each(|(p, (v, a))| *p = v + a * dt);
             let vb: &[Vector<T, D>] = rigid
                 .as_deref()
                 .map_or(self.boundary_velocities, |r| &r.velocities);
-            let mb = self.boundary_masses;
+            let (mb, m, vs) = (self.boundary_masses, self.mass, &*predicted);
             self.nb.par_map(residual, |i, nbr| {
-                let vi = v[i] + a[i] * dt;
-                let mut div = T::zero();
+                let vi = vs[i];
+                let mut fluid = T::zero();
                 for (j, _, g) in nbr.fluid.iter() {
-                    div += self.mass * (vi - v[j] - a[j] * dt).dot(g);
+                    fluid += (vi - vs[j]).dot(g);
                 }
+                let mut div = m * fluid;
                 for (b, _, g) in nbr.boundary.iter() {
                     div += mb[b] * (vi - vb[b]).dot(g);
                 }

@@ -57,7 +57,7 @@ pub struct Simulation<T: Real, const D: usize> {
     domain: Option<(Vector<T, D>, Vector<T, D>)>,
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
-    pcisph: PcisphState<T>,
+    pcisph: PcisphState<T, D>,
     dfsph: DfsphState<T, D>,
     /// Extrapolated boundary pressures ([`crate::wall_pressure`]); empty for eq. (16).
     wall_pressure: WallPressure<T>,
