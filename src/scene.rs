@@ -133,7 +133,7 @@ impl Default for DfsphConfig {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CouplingConfig {
-    /// `"strong"` (default: bodies inside the PCISPH pressure solve; WCSPH couples weakly
+    /// `"strong"` (default: bodies inside the PCISPH or DFSPH pressure solve; WCSPH couples weakly
     /// either way) or `"weak"` (explicit, staggered).
     pub mode: sph_coupling::CouplingMode,
 }

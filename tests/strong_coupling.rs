@@ -1,4 +1,4 @@
-//! Bodies inside the PCISPH pressure solve (strong coupling, `sph_core::rigid`): boxes lighter
+//! Bodies inside the PCISPH and DFSPH pressure solves (strong coupling, `sph_core::rigid`): boxes lighter
 //! than the water, released from rest fully submerged, rise, surface and float, where the
 //! explicit (weak) coupling goes unstable.
 
@@ -6,9 +6,9 @@ use splashdown::Field;
 
 /// A 2:1 box (0.16 x 0.08 m, 16 x 8 spacings) of density `ratio ρ0`, carved 0.18 m deep into
 /// a 0.3 m column in a 0.6 m tank, released at rest.
-fn light_box_scene(ratio: f64, mode: &str) -> splashdown::Scene {
+fn light_box_scene(ratio: f64, mode: &str, solver: &str) -> splashdown::Scene {
     let text = format!(
-        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
          gravity_ramp = 0.2\n[coupling]\nmode = \"{mode}\"\n\
          [[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n\
          [[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [0.08, 0.04]\nposition = [0.3, 0.12]\n\
@@ -43,13 +43,17 @@ fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) ->
     on as f64 * m
 }
 
-fn release(ratio: f64, mode: &str, end: f64) -> Outcome {
-    let scene = light_box_scene(ratio, mode);
+fn release(ratio: f64, mode: &str, solver: &str, end: f64) -> Outcome {
+    let scene = light_box_scene(ratio, mode, solver);
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     let half = scene.body[0].half_extents.clone().unwrap();
     let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
     let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
-    let cap = scene.pcisph.max_iterations;
+    let cap = if solver == "dfsph" {
+        scene.dfsph.max_iterations
+    } else {
+        scene.pcisph.max_iterations
+    };
     let mut error = None;
     let mut nan = false;
     while sim.time() < end {
@@ -77,7 +81,7 @@ fn release(ratio: f64, mode: &str, end: f64) -> Outcome {
         nan,
     };
     println!(
-        "ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), capped steps after 1 s {}",
+        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), capped steps after 1 s {}",
         sim.time(), out.error, out.draft_error, out.capped_after_release
     );
     out
@@ -94,16 +98,34 @@ fn release(ratio: f64, mode: &str, end: f64) -> Outcome {
 /// this test shows what the strong coupling changes.
 #[test]
 fn light_boxes_rise_and_float() {
-    let weak = release(0.1, "weak", 0.5);
+    let weak = release(0.1, "weak", "pcisph", 0.5);
     assert!(
         weak.error.is_some(),
         "the weak coupling no longer fails at ratio 0.1"
     );
     for ratio in [0.05, 0.1, 0.2, 0.5] {
-        let o = release(ratio, "strong", 3.0);
+        let o = release(ratio, "strong", "pcisph", 3.0);
         assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
         assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
         // The draft in spacings: Archimedes' is 8 ratio d (0.4 d at ratio 0.05).
+        let off_in_d = o.draft_error * ratio * 8.0;
+        assert!(
+            off_in_d.abs() < 0.5,
+            "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
+            o.draft_error
+        );
+    }
+}
+
+/// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
+/// and a moderate one (0.5) rise and float without error, NaN or capped steps, with the
+/// same half-spacing bound on the draft.
+#[test]
+fn light_boxes_rise_and_float_under_dfsph() {
+    for ratio in [0.1, 0.5] {
+        let o = release(ratio, "strong", "dfsph", 3.0);
+        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
         let off_in_d = o.draft_error * ratio * 8.0;
         assert!(
             off_in_d.abs() < 0.5,

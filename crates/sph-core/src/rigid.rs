@@ -1,4 +1,4 @@
-//! Rigid bodies inside the pressure solve: strong fluid-rigid coupling for PCISPH.
+//! Rigid bodies inside the pressure solve: strong fluid-rigid coupling for PCISPH and DFSPH.
 //!
 //! With the explicit (weak) coupling the fluid steps with the bodies' samples moving at
 //! their velocities of the step's start, and the body learns the fluid's pressure only

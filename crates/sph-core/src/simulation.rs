@@ -582,8 +582,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(())
     }
 
-    /// Couples `bodies` strongly with the PCISPH pressure solve from the next step on (see
-    /// [`crate::rigid`]): their samples move inside the iteration. An empty list returns to
+    /// Couples `bodies` strongly with the PCISPH or DFSPH pressure solves from the next step
+    /// on (see [`crate::rigid`]): their samples move inside the iteration. An empty list returns to
     /// the weak coupling. WCSPH steps ignore them (its explicit pressure needs no
     /// iteration). Each body's set must be a moving one, each at most once, with a finite
     /// positive mass and finite state.

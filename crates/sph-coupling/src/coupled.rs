@@ -109,7 +109,7 @@ pub struct CoupledStats {
     serde(rename_all = "kebab-case")
 )]
 pub enum CouplingMode {
-    /// Under PCISPH, dynamic bodies move inside the pressure iteration
+    /// Under PCISPH and DFSPH, dynamic bodies move inside the pressure iteration
     /// ([`sph_core::rigid`]); under WCSPH, as [`CouplingMode::Weak`]. The default.
     #[default]
     Strong,
