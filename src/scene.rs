@@ -106,7 +106,10 @@ pub struct DfsphConfig {
 
 impl Default for DfsphConfig {
     fn default() -> Self {
-        match SolverKind::dfsph(0.001) {
+        // 1%: the study's choice (docs/results.md: η = 0.1% sits on no Pareto front, and
+        // near the lattice-density floor of the mean compression it ran into the iteration
+        // cap in the stress suite's 50-across tank).
+        match SolverKind::dfsph(0.01) {
             SolverKind::Dfsph {
                 eta,
                 divergence_eta,

@@ -50,7 +50,7 @@ fuzz_target!(|input: Input| {
         "dimension = {d}\nspacing = {}\nsound_speed = 10.0\nmemory_limit_mib = 64\n\
          solver = \"{}\"\nboundary = \"{}\"\n",
         f(input.spacing),
-        ["wcsph", "pcisph"][input.solver as usize % 2],
+        ["wcsph", "pcisph", "dfsph"][input.solver as usize % 3],
         ["single", "multi", "akinci"][input.boundary as usize % 3],
     );
     text += &format!(

@@ -39,7 +39,11 @@
 //! - Bodies coupled strongly ([`crate::rigid`]) move inside both solves; the impulse of the
 //!   divergence-free solve is carried into the constant-density solve's start, and the
 //!   reactions handed to the rigid solver after the step are those of `P^v + P^ρ`, which
-//!   together moved the fluid.
+//!   together moved the fluid. Leaving the bodies out of the divergence-free solve made a
+//!   light box (0.1 ρ0) in the stress suite's tank compress the fluid by 90% and let it
+//!   through a wall; with them in, two heavy boxes stacked on the floor, held there by
+//!   rapier's contact, which the prediction does not know, reach a 38% compression
+//!   (6% without). A known gap (docs/known-gaps.md).
 
 use crate::neighbors::NeighborSearch;
 use crate::params::DensityNorm;
@@ -195,6 +199,9 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             None,
             rigid.as_deref_mut(),
         );
+        if let Some(r) = rigid {
+            r.carry_over();
+        }
         let dt = pb.dt;
         velocities
             .par_iter_mut()
@@ -205,9 +212,6 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             .par_iter_mut()
             .zip(self.divergence.par_iter())
             .for_each(|(j, q)| *j = *q * dt);
-        if let Some(r) = rigid {
-            r.carry_over();
-        }
         solve
     }
 

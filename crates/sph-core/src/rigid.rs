@@ -135,8 +135,7 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
     }
 
     /// Makes the bodies' current predictions their velocities at the start of the next
-    /// solve of this step (DFSPH: the divergence-free solve's impulse is kept for the
-    /// constant-density solve).
+    /// solve of this step.
     pub(crate) fn carry_over(&mut self) {
         for (body, (v, w)) in self.bodies.iter_mut().zip(&self.predicted) {
             body.linear_velocity = *v;
