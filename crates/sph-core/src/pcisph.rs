@@ -118,6 +118,7 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
     /// `2 MAX_RELAXATION`. On return `pressures` holds `p_i`, `p_over_rho2` holds
     /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`
     /// ([`Problem::solve_density`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
         pb: &Problem<'_, T, D>,
