@@ -495,18 +495,19 @@ impl Scene {
         })
     }
 
+    /// The density norm named `name` at scene key `key`.
+    fn density_norm(&self, key: &str, name: &str) -> Result<DensityNorm, SceneError> {
+        DensityNorm::from_name(name)
+            .ok_or_else(|| self.invalid(key, format!("`{name}` is not one of \"max\", \"mean\"")))
+    }
+
     /// The solver choice with its settings.
     pub fn solver_kind(&self) -> Result<SolverKind, SceneError> {
         match self.solver.as_str() {
             "wcsph" => Ok(SolverKind::Wcsph),
             "pcisph" => Ok(SolverKind::Pcisph {
                 eta: self.pcisph.eta,
-                norm: DensityNorm::from_name(&self.pcisph.norm).ok_or_else(|| {
-                    self.invalid(
-                        "pcisph.norm",
-                        format!("`{}` is not one of \"max\", \"mean\"", self.pcisph.norm),
-                    )
-                })?,
+                norm: self.density_norm("pcisph.norm", &self.pcisph.norm)?,
                 min_iterations: self.pcisph.min_iterations,
                 max_iterations: self.pcisph.max_iterations,
                 warm_start: self.pcisph.warm_start,
@@ -514,12 +515,7 @@ impl Scene {
             "dfsph" => Ok(SolverKind::Dfsph {
                 eta: self.dfsph.eta,
                 divergence_eta: self.dfsph.divergence_eta,
-                norm: DensityNorm::from_name(&self.dfsph.norm).ok_or_else(|| {
-                    self.invalid(
-                        "dfsph.norm",
-                        format!("`{}` is not one of \"max\", \"mean\"", self.dfsph.norm),
-                    )
-                })?,
+                norm: self.density_norm("dfsph.norm", &self.dfsph.norm)?,
                 min_iterations: self.dfsph.min_iterations,
                 max_iterations: self.dfsph.max_iterations,
                 divergence_max_iterations: self.dfsph.divergence_max_iterations,

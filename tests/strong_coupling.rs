@@ -104,17 +104,23 @@ fn light_boxes_rise_and_float() {
         "the weak coupling no longer fails at ratio 0.1"
     );
     for ratio in [0.05, 0.1, 0.2, 0.5] {
-        let o = release(ratio, "strong", "pcisph", 3.0);
-        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
-        assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
-        // The draft in spacings: Archimedes' is 8 ratio d (0.4 d at ratio 0.05).
-        let off_in_d = o.draft_error * ratio * 8.0;
-        assert!(
-            off_in_d.abs() < 0.5,
-            "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
-            o.draft_error
-        );
+        floats(ratio, "pcisph");
     }
+}
+
+/// A box of density `ratio ρ0` under `solver` with strong coupling rises and floats: no
+/// error, no NaN, no capped step after the rise, the draft within half a spacing.
+fn floats(ratio: f64, solver: &str) {
+    let o = release(ratio, "strong", solver, 3.0);
+    assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+    assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
+    // The draft in spacings: Archimedes' is 8 ratio d (0.4 d at ratio 0.05).
+    let off_in_d = o.draft_error * ratio * 8.0;
+    assert!(
+        off_in_d.abs() < 0.5,
+        "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
+        o.draft_error
+    );
 }
 
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
@@ -123,15 +129,7 @@ fn light_boxes_rise_and_float() {
 #[test]
 fn light_boxes_rise_and_float_under_dfsph() {
     for ratio in [0.1, 0.5] {
-        let o = release(ratio, "strong", "dfsph", 3.0);
-        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
-        assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
-        let off_in_d = o.draft_error * ratio * 8.0;
-        assert!(
-            off_in_d.abs() < 0.5,
-            "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
-            o.draft_error
-        );
+        floats(ratio, "dfsph");
     }
 }
 
