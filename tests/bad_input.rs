@@ -88,6 +88,31 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nwarm_start = 1.5",
+            "dfsph.warm_start",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ndivergence_eta = 0.0",
+            "dfsph.divergence_eta",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nnorm = \"l2\"",
+            "dfsph.norm",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nmin_iterations = 5\nmax_iterations = 3",
+            "dfsph.max_iterations",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nnorm = \"max\"\neta = 0.0005",
+            "`dfsph.eta`",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nboundary_pressure = \"two-sided\"",
             "boundary_pressure",
         ),

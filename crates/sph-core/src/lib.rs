@@ -90,3 +90,12 @@ pub fn to_f64<T: Real>(x: T) -> f64 {
 
 /// A point or vector in `D` dimensions.
 pub type Vector<T, const D: usize> = SVector<T, D>;
+
+/// `v` in three dimensions, in f64 (2D: `z = 0`).
+pub(crate) fn lift<T: Real, const D: usize>(v: &Vector<T, D>) -> nalgebra::Vector3<f64> {
+    let mut o = nalgebra::Vector3::zeros();
+    for a in 0..D.min(3) {
+        o[a] = to_f64(v[a]);
+    }
+    o
+}

@@ -37,8 +37,7 @@
 //! filled by the coupling crate each step.
 
 use crate::neighbors::NeighborSearch;
-use crate::simulation::lift;
-use crate::{real, Real, Vector};
+use crate::{lift, real, Real, Vector};
 use nalgebra::{Matrix3, Vector3};
 
 /// What the pressure solve needs of a rigid body whose samples are one boundary set.
