@@ -22,6 +22,7 @@ def built_hydrostatic() -> sd.Scene:
         sd.Scene(dimension=2, spacing=0.01, name="hydrostatic_2d")
         .set(rest_density=1000.0, sound_speed=31.3, viscosity=0.1, gravity=[0.0, -9.81], gravity_ramp=0.3)
         .set(solver="wcsph", boundary="single", run={"end_time": 2.0})
+        .set(dfsph={"eta": 0.001, "divergence_eta": 0.001})
         .add_fluid([0.0, 0.0], [0.5, 0.5])
         .add_container([0.0, 0.0], [0.5, 0.8])
     )
