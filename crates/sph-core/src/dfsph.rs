@@ -48,9 +48,8 @@
 use crate::neighbors::NeighborSearch;
 use crate::params::DensityNorm;
 use crate::pcisph::diagonal_sum;
-use crate::pressure_solve::{Iteration, Problem, Scratch, Solve, Source};
+use crate::pressure_solve::{Iteration, Problem, Scratch, Solve, Source, Unknowns};
 use crate::rigid::RigidCoupling;
-use crate::wall_pressure::WallPressure;
 use crate::{real, Real, Vector};
 use rayon::prelude::*;
 
@@ -215,36 +214,33 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
         solve
     }
 
-    /// Step 4: the constant-density solve. On return `accelerations` holds the total
-    /// `a^np_i + a^p_i(P^ρ)`, `p_over_rho2` the `P^v_i + P^ρ_i` that together moved the
+    /// Step 4: the constant-density solve. On return `out.accelerations` holds the total
+    /// `a^np_i + a^p_i(P^ρ)`, `out.p_over_rho2` the `P^v_i + P^ρ_i` that together moved the
     /// fluid in this step, whose reactions (eq. 24) the walls and bodies receive, and
-    /// `pressures` its `p_i`: at rest the two solves share the load of gravity (a pressure
+    /// `out.pressures` its `p_i`: at rest the two solves share the load of gravity (a pressure
     /// field the constant-density solve leaves short, the divergence-free solve makes up at
     /// the next step), so neither alone is the fluid's pressure. The warm start reads the
     /// constant-density part, kept here (or `pressures` after a [`Self::reset`]).
-    pub fn density_solve(
-        &mut self,
-        pb: &Problem<'_, T, D>,
-        pressures: &mut [T],
-        p_over_rho2: &mut [T],
-        accelerations: &mut [Vector<T, D>],
-        wall: Option<&mut WallPressure<T>>,
-        rigid: Option<&mut RigidCoupling<T, D>>,
-    ) -> Solve<T> {
-        if self.constant_density.len() != pressures.len() {
-            self.constant_density.clear();
-            self.constant_density.extend_from_slice(pressures);
-        }
-        let solve = pb.solve_density(
-            &self.gain,
-            true,
-            &mut self.scratch,
-            &mut self.constant_density,
+    pub fn density_solve(&mut self, pb: &Problem<'_, T, D>, out: Unknowns<'_, T, D>) -> Solve<T> {
+        let Unknowns {
+            pressures,
             p_over_rho2,
             accelerations,
             wall,
             rigid,
-        );
+        } = out;
+        if self.constant_density.len() != pressures.len() {
+            self.constant_density.clear();
+            self.constant_density.extend_from_slice(pressures);
+        }
+        let constant_density = Unknowns {
+            pressures: &mut self.constant_density,
+            p_over_rho2: &mut *p_over_rho2,
+            accelerations,
+            wall,
+            rigid,
+        };
+        let solve = pb.solve_density(&self.gain, true, &mut self.scratch, constant_density);
         let rho0_sq = pb.rest_density * pb.rest_density;
         let divergence = (self.divergence.len() == p_over_rho2.len()).then_some(&self.divergence);
         p_over_rho2

@@ -24,9 +24,7 @@
 use crate::kernel::CubicSpline;
 use crate::neighbors::Neighbors;
 use crate::pressure_solve::Scratch;
-pub use crate::pressure_solve::{Problem, Solve};
-use crate::rigid::RigidCoupling;
-use crate::wall_pressure::WallPressure;
+pub use crate::pressure_solve::{Problem, Solve, Unknowns};
 use crate::{real, Real, Vector};
 
 /// The largest fraction of a Jacobi step on a particle's own diagonal ([`diagonal_sum`])
@@ -115,19 +113,12 @@ pub fn diagonal_sum<T: Real, const D: usize>(
 impl<T: Real, const D: usize> PcisphState<T, D> {
     /// Solves for pressures with the gain `δ_i/ρ0²` of [`delta`] on the larger of
     /// `prototype_sum` ([`prototype_sum`]) and the particle's [`diagonal_sum`] over
-    /// `2 MAX_RELAXATION`. On return `pressures` holds `p_i`, `p_over_rho2` holds
-    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`
-    /// ([`Problem::solve_density`]).
-    #[allow(clippy::too_many_arguments)]
+    /// `2 MAX_RELAXATION`, filling `out` ([`Problem::solve_density`]).
     pub fn solve(
         &mut self,
         pb: &Problem<'_, T, D>,
         prototype_sum: T,
-        pressures: &mut [T],
-        p_over_rho2: &mut [T],
-        accelerations: &mut [Vector<T, D>],
-        wall: Option<&mut WallPressure<T>>,
-        rigid: Option<&mut RigidCoupling<T, D>>,
+        out: Unknowns<'_, T, D>,
     ) -> Solve<T> {
         let inv_rho0_sq = T::one() / (pb.rest_density * pb.rest_density);
         // `δ_i (ρ*_i − ρ_target)` enters `P_i` divided by `ρ0²`.
@@ -138,15 +129,6 @@ impl<T: Real, const D: usize> PcisphState<T, D> {
             let sum = own.max(prototype_sum);
             delta(sum, pb.mass, pb.rest_density, pb.dt) * inv_rho0_sq
         });
-        pb.solve_density(
-            &self.gain,
-            false,
-            &mut self.scratch,
-            pressures,
-            p_over_rho2,
-            accelerations,
-            wall,
-            rigid,
-        )
+        pb.solve_density(&self.gain, false, &mut self.scratch, out)
     }
 }

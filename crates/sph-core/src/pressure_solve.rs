@@ -39,6 +39,22 @@ pub struct Solve<T> {
     pub density_error: T,
 }
 
+/// What a constant-density solve writes (`pressures` holding the previous step's `p_i` on
+/// entry, for the warm start) and the couplings it drives: the walls' extrapolated
+/// pressures ([`crate::wall_pressure`]) and the strongly coupled bodies ([`crate::rigid`]).
+pub struct Unknowns<'s, T: Real, const D: usize> {
+    /// `p_i` (Pa, relative to `p_b`).
+    pub pressures: &'s mut [T],
+    /// `P_i = (p_i + p_b)/ρ0²`.
+    pub p_over_rho2: &'s mut [T],
+    /// The total `a_i^np + a_i^p`.
+    pub accelerations: &'s mut [Vector<T, D>],
+    /// Wall pressures extrapolated inside the iteration, or eq. (16).
+    pub wall: Option<&'s mut WallPressure<T>>,
+    /// Bodies moving inside the iteration, or none (weak coupling).
+    pub rigid: Option<&'s mut RigidCoupling<T, D>>,
+}
+
 /// Scratch arrays of the iteration, kept between steps by each solver.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch<T: Real, const D: usize> {
@@ -113,23 +129,23 @@ pub struct Problem<'a, T: Real, const D: usize> {
 impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
     /// The constant-density solve with the per-particle `gain` (and `monotone` as in
     /// [`Iteration::monotone`]): starts from `γ p` of the
-    /// previous step (`pressures` on entry), runs the [`Iteration`] on the predicted
-    /// density error, and returns with `pressures` holding `p_i`, `p_over_rho2` holding
-    /// `P_i = (p_i + p_b)/ρ0²` and `accelerations` the total `a_i^np + a_i^p`. The
-    /// iteration updates `P_i` alone, clamped where `p_i` reaches the pressure floor; `p_i`
-    /// follows once at the end.
-    #[allow(clippy::too_many_arguments)]
+    /// previous step (`out.pressures` on entry), runs the [`Iteration`] on the predicted
+    /// density error, and fills `out` ([`Unknowns`]). The iteration updates `P_i` alone,
+    /// clamped where `p_i` reaches the pressure floor; `p_i` follows once at the end.
     pub fn solve_density(
         &self,
         gain: &[T],
         monotone: bool,
         scratch: &mut Scratch<T, D>,
-        pressures: &mut [T],
-        p_over_rho2: &mut [T],
-        accelerations: &mut [Vector<T, D>],
-        wall: Option<&mut WallPressure<T>>,
-        rigid: Option<&mut RigidCoupling<T, D>>,
+        out: Unknowns<'_, T, D>,
     ) -> Solve<T> {
+        let Unknowns {
+            pressures,
+            p_over_rho2,
+            accelerations,
+            wall,
+            rigid,
+        } = out;
         let rho0_sq = self.rest_density * self.rest_density;
         let inv_rho0_sq = T::one() / rho0_sq;
         // Start from `γ p` of the previous step (γ = 0: a cold start). A pressure of the

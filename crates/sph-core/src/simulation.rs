@@ -12,7 +12,7 @@ use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
 use crate::pcisph::{self, PcisphState, Problem};
 use crate::periodic::Periodic;
-use crate::pressure_solve::Solve;
+use crate::pressure_solve::{Solve, Unknowns};
 use crate::rigid::{RigidBody, RigidCoupling};
 use crate::sampling;
 use crate::stats::StepStats;
@@ -357,20 +357,17 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     min_iterations,
                     max_iterations,
                 };
-                let wall = extrapolated.then_some(&mut self.wall_pressure);
-                let rigid = (!self.rigid.is_empty()).then_some(&mut self.rigid);
-                let (pressures, q, a) = (
-                    &mut self.fluid.pressures,
-                    &mut self.p_over_rho2,
-                    &mut self.fluid.accelerations,
-                );
+                let out = Unknowns {
+                    pressures: &mut self.fluid.pressures,
+                    p_over_rho2: &mut self.p_over_rho2,
+                    accelerations: &mut self.fluid.accelerations,
+                    wall: extrapolated.then_some(&mut self.wall_pressure),
+                    rigid: (!self.rigid.is_empty()).then_some(&mut self.rigid),
+                };
                 let s = if let SolverKind::Dfsph { .. } = solver {
-                    self.dfsph
-                        .density_solve(&problem, pressures, q, a, wall, rigid)
+                    self.dfsph.density_solve(&problem, out)
                 } else {
-                    let prototype = self.pcisph_prototype;
-                    self.pcisph
-                        .solve(&problem, prototype, pressures, q, a, wall, rigid)
+                    self.pcisph.solve(&problem, self.pcisph_prototype, out)
                 };
                 (s.iterations, to_f64(s.density_error))
             }
