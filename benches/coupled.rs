@@ -11,7 +11,7 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper_tank_step_f32");
     for model in ["single", "single-uncorrected", "multi"] {
         let mut scene = Scene::load(&path).expect("paper_tank loads");
-        scene.boundary = model.into();
+        scene.boundary = splashdown::scene::parse_name(model).unwrap();
         let mut sim = scene.build_coupled_2d::<f32>().expect("paper_tank builds");
         for _ in 0..5 {
             sim.step().expect("warm-up step");
@@ -30,7 +30,7 @@ fn benches(c: &mut Criterion) {
         splashdown::coupling::CouplingMode::Strong,
     ] {
         let mut scene = Scene::load(&path).expect("paper_tank loads");
-        scene.solver = "pcisph".into();
+        scene.solver = splashdown::scene::Solver::Pcisph;
         scene.coupling.mode = mode;
         let mut sim = scene.build_coupled_2d::<f32>().expect("paper_tank builds");
         for _ in 0..5 {

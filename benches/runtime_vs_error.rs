@@ -1,12 +1,12 @@
 //! The runtime-vs-error study (full mode): `cargo bench --bench runtime_vs_error`.
 //!
 //! Writes `benches/results/study.csv` (one row per run, columns in
-//! `splashdown::study::write_csv`), `benches/results/orders.csv` (observed order of
+//! `sph_study::write_csv`), `benches/results/orders.csv` (observed order of
 //! convergence per configuration), then draws one PNG per scene (wall time against error,
 //! Pareto front marked) with `benches/plot_study.py`. `--quick` runs the test suite's
 //! quick mode instead.
 
-use splashdown::study::{self, Mode};
+use sph_study::{self as study, Mode};
 use std::path::Path;
 
 fn main() {

@@ -1,13 +1,14 @@
 //! The floating 2:1 box of `scenes/floating_box_2d.toml` at a chosen resolution: its mean
 //! draft over the second half of a run against Archimedes, sampled every 0.01 s with
-//! `splashdown::study::draft`, as the study measures it but at resolutions the study does
+//! `sph_study::draft`, as the study measures it but at resolutions the study does
 //! not run for their cost.
 //!
 //! `cargo run --release --example floating_draft -- N [f64|f32] [wcsph|pcisph] [END_TIME]`
 //! (N particles across the reference length 0.5 m, so spacing 0.5/N; defaults f64, wcsph, 6 s as the study).
 
+use sph_study as study;
 use splashdown::simulation::SceneSimulation;
-use splashdown::{study, Scene};
+use splashdown::Scene;
 
 // `!(x >= bound)` on purpose: a NaN argument must fail the check too.
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -37,8 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "/scenes/floating_box_2d.toml"
     ))?;
     scene.spacing = 0.5 / n;
-    scene.precision = args.get(1).cloned().unwrap_or_else(|| "f64".into());
-    scene.solver = args.get(2).cloned().unwrap_or_else(|| "wcsph".into());
+    scene.precision = args.get(1).map_or(Ok(Default::default()), |s| s.parse())?;
+    scene.solver = args.get(2).map_or(Ok(Default::default()), |s| s.parse())?;
     let archimedes = study::archimedes_draft(&scene)?;
     let mut sim = SceneSimulation::new(&scene)?;
     let (mut sum, mut samples, mut k) = (0.0, 0u32, 0u32);

@@ -1,11 +1,12 @@
 //! # splashdown
 //!
 //! Fast, accurate SPH fluids with single-layer, volume-corrected boundary particles
-//! (Hrytsyshyn & Trushevskyy 2025), in WCSPH and PCISPH, 2D and 3D, `f32` and `f64`.
+//! (Hrytsyshyn & Trushevskyy 2025), in WCSPH, PCISPH and DFSPH, 2D and 3D, `f32` and `f64`.
 //!
-//! This crate re-exports the solver ([`core`], the `sph-core` crate) and the rigid-body
-//! coupling ([`coupling`], the `sph-coupling` crate, with rapier), reads scene files
-//! ([`Scene`]) and runs them ([`run()`]). A scene can be built in code as well:
+//! This crate re-exports the solver ([`core`], the `sph-core` crate), the rigid-body
+//! coupling ([`coupling`], the `sph-coupling` crate, with rapier) and the logs ([`mcap`]),
+//! reads scene files ([`Scene`]), builds them ([`SceneSimulation`]) and runs them
+//! ([`run()`]). A scene can be built in code as well:
 //!
 //! ```
 //! use splashdown::core::{SimulationBuilder, SolverKind};
@@ -22,16 +23,25 @@
 //! println!("max density error {:.4}", sim.stats().max_density_error);
 //! # Ok::<(), splashdown::core::SphError>(())
 //! ```
+//!
+//! Modules, each depending only on those above it: [`scene`] (the data of a scene file),
+//! `build` (a simulation from a scene), [`stepper`] (plain or coupled stepping),
+//! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`run`].
 
-pub mod bodies;
+mod build;
+pub mod error;
 pub mod run;
 pub mod scene;
 pub mod simulation;
-pub mod study;
+pub mod stepper;
+pub mod summary;
 
-pub use run::{run, RunError, RunOptions, Summary};
+pub use error::RunError;
+pub use run::{run, RunOptions, Span};
 pub use scene::{Scene, SceneError};
-pub use simulation::{BodyReport, Field, SceneSimulation, Span};
+pub use simulation::{Field, SceneSimulation};
 pub use sph_core as core;
 pub use sph_coupling as coupling;
 pub use sph_mcap as mcap;
+pub use stepper::BodyReport;
+pub use summary::Summary;

@@ -1,6 +1,9 @@
 //! The `splashdown` command line.
 
 use clap::{Parser, Subcommand};
+use splashdown::core::BoundaryModel;
+use splashdown::mcap::Compression;
+use splashdown::scene::{parse_name, LogField, Solver};
 use splashdown::{RunError, RunOptions, Scene};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -30,12 +33,12 @@ struct LogArgs {
     #[arg(long)]
     checkpoint_interval: Option<f64>,
     /// Chunk compression of the log (overrides output.compression).
-    #[arg(long, value_parser = ["lz4", "zstd", "none"])]
-    compression: Option<String>,
+    #[arg(long, value_parser = parse_name::<Compression>)]
+    compression: Option<Compression>,
     /// Point-cloud fields beyond positions, comma-separated from `velocity,density`
     /// (overrides output.fields; an empty value logs positions only).
-    #[arg(long, value_delimiter = ',')]
-    fields: Option<Vec<String>>,
+    #[arg(long, value_delimiter = ',', value_parser = log_field)]
+    fields: Option<Vec<Option<LogField>>>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -57,11 +60,11 @@ enum Command {
         #[arg(long)]
         time: Option<f64>,
         /// Pressure solver (overrides the scene).
-        #[arg(long, value_parser = ["wcsph", "pcisph", "dfsph"])]
-        solver: Option<String>,
+        #[arg(long, value_parser = parse_name::<Solver>)]
+        solver: Option<Solver>,
         /// Boundary model (overrides the scene).
-        #[arg(long, value_parser = ["single", "single-uncorrected", "multi"])]
-        boundary: Option<String>,
+        #[arg(long, value_parser = parse_name::<BoundaryModel>)]
+        boundary: Option<BoundaryModel>,
         #[command(flatten)]
         log: LogArgs,
     },
@@ -112,6 +115,15 @@ enum Command {
         #[arg(long)]
         vtk: PathBuf,
     },
+}
+
+/// A `--fields` entry; an empty one (`--fields ""`) stands for none.
+fn log_field(s: &str) -> Result<Option<LogField>, String> {
+    if s.is_empty() {
+        Ok(None)
+    } else {
+        parse_name(s).map(Some)
+    }
 }
 
 fn fail(message: impl std::fmt::Display) -> ExitCode {
@@ -293,16 +305,37 @@ fn execute(
         sc.output.compression = c;
     }
     if let Some(f) = log.fields {
-        sc.output.fields = f.into_iter().filter(|s| !s.is_empty()).collect();
+        sc.output.fields = f.into_iter().flatten().collect();
     }
     let opts = RunOptions {
         steps,
         time,
-        progress: std::io::stderr().is_terminal(),
         out: log.out,
         resume: checkpoint,
     };
-    match splashdown::run(&sc, &opts) {
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let show = std::io::stderr().is_terminal();
+    let outcome = splashdown::run::run_with_progress(&sc, &opts, |p| {
+        if !show {
+            return;
+        }
+        let b = bar.get_or_insert_with(|| {
+            let b = indicatif::ProgressBar::new(p.total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&format!(
+                    "{{bar:40}} {{pos}}/{{len}} {} {{elapsed_precise}} eta {{eta}} {{msg}}",
+                    p.unit
+                ))
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        b.set_position(p.done);
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    match outcome {
         Ok(summary) => {
             if log.json {
                 println!("{}", serde_json::to_string(&summary).unwrap_or_default());

@@ -3,8 +3,10 @@
 //! `f64`, one row per particle in particle-id order (stable across the solver's internal
 //! Z-order reorderings), rows of `dimension` components for vectors.
 
-use crate::run::{Accumulator, RunError, Stepper, Summary};
-use crate::scene::{Scene, SceneError};
+use crate::error::RunError;
+use crate::scene::{Precision, Scene, SceneError};
+use crate::stepper::{BodyReport, Stepper};
+use crate::summary::{Accumulator, Summary};
 use sph_core::{real, to_f64, Real, SphError, StepStats, Vector};
 use sph_mcap::{LogReader, LogWriter};
 use std::marker::PhantomData;
@@ -32,88 +34,6 @@ impl Field {
             Field::Velocities => "velocities",
             Field::Densities => "densities",
             Field::Pressures => "pressures",
-        }
-    }
-}
-
-/// A rigid body's state and its last fluid load, in the scene's conventions.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BodyReport {
-    /// Name (the scene's, or `body N`).
-    pub name: String,
-    /// `"dynamic"`, `"fixed"` or `"kinematic"`.
-    pub kind: &'static str,
-    /// Position of the body origin (m).
-    pub position: Vec<f64>,
-    /// Orientation: `[angle]` (rad) in 2D, the scaled rotation axis (rad) in 3D, as the
-    /// scene's `rotation` key.
-    pub rotation: Vec<f64>,
-    /// Linear velocity of the body origin's frame (m/s).
-    pub linear_velocity: Vec<f64>,
-    /// Angular velocity (rad/s): one value in 2D, three in 3D.
-    pub angular_velocity: Vec<f64>,
-    /// Fluid force of the last step, eq. (25) (N).
-    pub force: Vec<f64>,
-    /// Fluid torque about the centre of mass of the last step, eq. (25) (N m; one value in 2D).
-    pub torque: Vec<f64>,
-    /// Fluid particles more than half a spacing inside the body in the last step.
-    pub penetrating: usize,
-}
-
-/// How long to step: a number of steps or a span of simulated time, counted from a start
-/// state (the build's, or a restored checkpoint's).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Span {
-    /// This many steps.
-    Steps(u64),
-    /// This much simulated time (s).
-    Time(f64),
-}
-
-impl Span {
-    /// The span asked for (`steps` or `time`, at most one), or else the scene's `[run]`
-    /// table (`steps` before `end_time`).
-    pub fn resolve(steps: Option<u64>, time: Option<f64>, scene: &Scene) -> Result<Span, RunError> {
-        let span = match (steps, time) {
-            (Some(_), Some(_)) => {
-                return Err(RunError::BadDuration(
-                    "give a number of steps or a time, not both".into(),
-                ))
-            }
-            (Some(n), None) => Span::Steps(n),
-            (None, Some(t)) => Span::Time(t),
-            (None, None) => match (scene.run.steps, scene.run.end_time) {
-                (Some(n), _) => Span::Steps(n),
-                (None, Some(t)) => Span::Time(t),
-                (None, None) => return Err(RunError::NoDuration),
-            },
-        };
-        if let Span::Time(t) = span {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(RunError::BadDuration(format!(
-                    "time {t} must be finite and > 0"
-                )));
-            }
-        }
-        Ok(span)
-    }
-
-    /// True once `sim` has stepped through the span from `start` (steps, time).
-    pub fn reached(&self, sim: &SceneSimulation, start: (u64, f64)) -> bool {
-        match *self {
-            Span::Steps(n) => sim.steps() >= start.0 + n,
-            Span::Time(t) => sim.time() >= start.1 + t - 1e-12,
-        }
-    }
-
-    /// Progress through the span from `start`, as (done, total) in steps or milliseconds.
-    pub fn progress(&self, sim: &SceneSimulation, start: (u64, f64)) -> (u64, u64) {
-        match *self {
-            Span::Steps(n) => (sim.steps() - start.0, n),
-            Span::Time(t) => (
-                ((sim.time() - start.1) * 1000.0) as u64,
-                (t * 1000.0).ceil() as u64,
-            ),
         }
     }
 }
@@ -287,19 +207,19 @@ impl std::fmt::Debug for SceneSimulation {
 }
 
 impl SceneSimulation {
-    /// Builds the scene.
+    /// Builds the scene (checking it once, see [`Scene::build`]).
     pub fn new(scene: &Scene) -> Result<Self, SceneError> {
-        scene.check()?;
+        use Precision::{F32, F64};
         let coupled = !scene.body.is_empty();
-        let inner = match (scene.dimension, scene.precision.as_str(), coupled) {
-            (2, "f32", false) => erase::<f32, 2, _>(scene.build::<f32, 2>()?),
-            (2, _, false) => erase::<f64, 2, _>(scene.build::<f64, 2>()?),
-            (3, "f32", false) => erase::<f32, 3, _>(scene.build::<f32, 3>()?),
-            (3, _, false) => erase::<f64, 3, _>(scene.build::<f64, 3>()?),
-            (2, "f32", true) => erase::<f32, 2, _>(scene.build_coupled_2d::<f32>()?),
-            (2, _, true) => erase::<f64, 2, _>(scene.build_coupled_2d::<f64>()?),
-            (3, "f32", true) => erase::<f32, 3, _>(scene.build_coupled_3d::<f32>()?),
-            (_, _, _) => erase::<f64, 3, _>(scene.build_coupled_3d::<f64>()?),
+        let inner = match (scene.dimension, scene.precision, coupled) {
+            (2, F32, false) => erase::<f32, 2, _>(scene.build::<f32, 2>()?),
+            (2, F64, false) => erase::<f64, 2, _>(scene.build::<f64, 2>()?),
+            (2, F32, true) => erase::<f32, 2, _>(scene.build_coupled_2d::<f32>()?),
+            (2, F64, true) => erase::<f64, 2, _>(scene.build_coupled_2d::<f64>()?),
+            (_, F32, false) => erase::<f32, 3, _>(scene.build::<f32, 3>()?),
+            (_, F64, false) => erase::<f64, 3, _>(scene.build::<f64, 3>()?),
+            (_, F32, true) => erase::<f32, 3, _>(scene.build_coupled_3d::<f32>()?),
+            (_, F64, true) => erase::<f64, 3, _>(scene.build_coupled_3d::<f64>()?),
         };
         Ok(SceneSimulation {
             inner,
@@ -546,7 +466,7 @@ impl SceneSimulation {
         let mut s = Summary {
             scene: self.scene.name.clone(),
             dimension: self.scene.dimension,
-            precision: self.scene.precision.clone(),
+            precision: crate::scene::name_of(&self.scene.precision),
             solver: solver.into(),
             boundary: boundary.into(),
             threads: rayon::current_num_threads(),

@@ -12,7 +12,7 @@ fn paper_tank_single_layer_has_fewer_pairs() {
     let mut counts = Vec::new();
     for model in ["single", "multi"] {
         let mut s = scene("paper_tank");
-        s.boundary = model.into();
+        s.boundary = splashdown::scene::parse_name(model).unwrap();
         let mut c = s.build_coupled_2d::<f32>().unwrap();
         let mut pairs = 0usize;
         for _ in 0..24 {
@@ -34,7 +34,7 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 }
 
 /// A box of half the water's density, started at its Archimedes draft (half its height),
-/// floats there: its draft ([`splashdown::study::draft`], below the level the fluid's
+/// floats there: its draft ([`sph_study::draft`], below the level the fluid's
 /// volume fills beside it), averaged over 0.25-1 s (one heave period, 0.75 s with the added
 /// mass), is within 4% of ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset by the
 /// rest gap less d/2, so that the fluid's volume ends at its surface (sampled on it, the box
@@ -48,15 +48,15 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {
         let mut s = scene("floating_box_2d");
-        s.solver = solver.into();
+        s.solver = solver.parse().unwrap();
         let mut sim = splashdown::SceneSimulation::new(&s).unwrap();
         let (mut sum, mut levels, mut n, mut penetrating) = (0.0, [0.0; 2], 0.0, 0);
         while sim.time() < 1.0 {
             sim.step().unwrap();
             penetrating = penetrating.max(sim.stats().penetrating_particles);
             if sim.time() > 0.25 {
-                sum += splashdown::study::draft(&sim, &s);
-                let surface = splashdown::study::free_surface(&sim, &s).unwrap();
+                sum += sph_study::draft(&sim, &s);
+                let surface = sph_study::free_surface(&sim, &s).unwrap();
                 levels[0] += (surface.zero_pressure - surface.filled) / s.spacing;
                 levels[1] += (surface.top - surface.filled) / s.spacing;
                 n += 1.0;

@@ -2,8 +2,8 @@
 //! (shared/data/dam_break_martin_moyce_1952_n2_2.csv), and no particle leaves the tank.
 
 mod common;
+use sph_study as study;
 use splashdown::core::Simulation;
-use splashdown::study;
 
 /// The front `Z = x_front / a` every [`study::FRONT_SAMPLE_DT`] of `T = t √(2g/a)` up to the
 /// experiment's last time, for `solver`; the column height at the back wall over its
@@ -12,7 +12,7 @@ type Histories = (Vec<(f64, f64)>, Vec<(f64, f64)>, usize, usize);
 
 fn front_history<T: splashdown::core::Real>(solver: &str) -> Histories {
     let mut scene = common::scene("dam_break_2d");
-    scene.solver = solver.into();
+    scene.solver = solver.parse().unwrap();
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
     let d = scene.spacing;
     let end = study::martin_moyce().last().unwrap().0;

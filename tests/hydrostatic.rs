@@ -26,7 +26,7 @@ struct Report {
 fn hydrostatic<T: Real, const D: usize>(name: &str, solver: Option<&str>) -> Report {
     let mut scene = common::scene(name);
     if let Some(s) = solver {
-        scene.solver = s.into();
+        scene.solver = s.parse().unwrap();
     }
     let mut sim: Simulation<T, D> = scene.build().unwrap();
     let d = scene.spacing;
@@ -267,7 +267,7 @@ fn hydrostatic_3d_pcisph() {
 
 fn dfsph_promise(name: &str) -> Promise {
     let c = common::scene(name).dfsph;
-    assert_eq!(c.norm, "mean");
+    assert_eq!(c.norm, splashdown::core::DensityNorm::Mean);
     Promise::Mean {
         eta: c.eta,
         divergence_eta: c.divergence_eta,
@@ -307,8 +307,8 @@ fn pcisph_and_dfsph_realise_the_predicted_compression() {
         ("dfsph", "mean", 1.05),
     ] {
         let mut scene = common::scene("dam_break_2d");
-        scene.solver = solver.into();
-        scene.pcisph.norm = norm.into();
+        scene.solver = solver.parse().unwrap();
+        scene.pcisph.norm = splashdown::scene::parse_name(norm).unwrap();
         scene.pcisph.eta = 0.01;
         scene.dfsph.eta = 0.01;
         let eta = 0.01;

@@ -101,7 +101,7 @@ fn resume_is_bitwise() {
     assert_eq!(a.fluid().velocities, b.fluid().velocities);
     assert_eq!(a.time(), b.time());
     let mut pcisph = scene("hydrostatic_2d");
-    pcisph.solver = "pcisph".into();
+    pcisph.solver = splashdown::scene::Solver::Pcisph;
     let (a, b) = straight_and_resumed(|| pcisph.build::<f32, 2>().unwrap(), 40);
     assert_eq!(a.fluid().positions, b.fluid().positions);
     assert_eq!(a.fluid().pressures, b.fluid().pressures);

@@ -4,6 +4,7 @@
 mod common;
 use splashdown::core::SphError;
 use splashdown::mcap::LogReader;
+use splashdown::scene::Solver;
 use splashdown::{run, RunError, RunOptions};
 
 /// The hydrostatic tank starts with densities up to +0.34% (wall corners at the rest gap)
@@ -79,7 +80,7 @@ fn default_guard_catches_a_head_on_collision() {
         max: vec![x0 + 0.2, 0.3],
         velocity: Some(vec![v, 0.0]),
         taylor_green_speed: None,
-        lattice: "square".into(),
+        lattice: splashdown::scene::Lattice::Square,
     };
     scene.fluid = vec![block(0.02, 30.0), block(0.28, -30.0)];
     let opts = RunOptions {
@@ -157,7 +158,7 @@ enum Load {
 /// step against eqs. (30)-(31) before every step, and returns the extremes.
 fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extremes {
     let mut scene = splashdown::Scene::from_toml_str(text, name).unwrap();
-    scene.solver = solver.into();
+    scene.solver = solver.parse().unwrap();
     let closed = load != Load::Bodies;
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     let end = if long_mode() { 10.0 * time } else { time };
@@ -168,8 +169,8 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
     let nu_max = scene.viscosity * h * scene.sound_speed
         + 2.0 * (dim as f64 + 2.0) * scene.kinematic_viscosity;
     // PCISPH and DFSPH: incompressible, their steps bounded by the flow's speed.
-    let pcisph = scene.solver != "wcsph";
-    let dfsph = scene.solver == "dfsph";
+    let pcisph = scene.solver != Solver::Wcsph;
+    let dfsph = scene.solver == Solver::Dfsph;
     let cap = if dfsph {
         scene.dfsph.max_iterations
     } else {

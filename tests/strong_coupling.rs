@@ -70,7 +70,7 @@ fn release(ratio: f64, mode: &str, solver: &str, end: f64) -> Outcome {
         if sim.time() > end - 1.0 {
             let loaded =
                 (box_mass + water_on_top(&sim, &scene)) / (scene.rest_density * 2.0 * half[0]);
-            ratio_sum += splashdown::study::draft(&sim, &scene) / loaded;
+            ratio_sum += sph_study::draft(&sim, &scene) / loaded;
             samples += 1.0;
         }
     }

@@ -2,8 +2,9 @@
 //! study, against exact solutions; and the study's quick mode.
 
 mod common;
+use sph_study::{self as study, Channel, Mode};
 use splashdown::core::{SimulationBuilder, Vector};
-use splashdown::study::{self, Channel, Mode};
+use splashdown::scene::{Precision, Solver};
 use splashdown::{Field, SceneSimulation};
 use std::f64::consts::PI;
 
@@ -86,7 +87,7 @@ fn particles_cross_the_seam() {
 fn shear_wave_decays_at_the_laminar_rate() {
     let mut scene = common::scene("taylor_green_2d");
     scene.fluid[0].taylor_green_speed = None;
-    scene.fluid[0].lattice = "square".into();
+    scene.fluid[0].lattice = splashdown::scene::Lattice::Square;
     scene.particle_shifting = 0.0;
     let mut sim = SceneSimulation::new(&scene).unwrap();
     let k = 2.0 * PI;
@@ -290,7 +291,10 @@ fn quick_study() {
             // factors δ and α/Δt², both ∝ 1/Δt², turn into pressure gradients comparable
             // with the channel's driving force of 1e-4 m/s². Both are far inside the 2%
             // target; the error cannot fall there.
-            if scene == "poiseuille_2d" && setting.solver != "wcsph" && precision == "f32" {
+            if scene == "poiseuille_2d"
+                && setting.solver != Solver::Wcsph
+                && precision == Precision::F32
+            {
                 continue;
             }
             let errors: Vec<(u32, f64)> = rows
@@ -298,15 +302,16 @@ fn quick_study() {
                 .filter(|r| {
                     r.scene == scene
                         && r.solver == setting.label
-                        && r.boundary == boundary
-                        && r.precision == precision
+                        && r.boundary == boundary.name()
+                        && r.precision == precision.to_string()
                 })
                 .map(|r| (r.resolution, r.error))
                 .collect();
             assert!(
                 errors.len() >= 2 && errors.windows(2).all(|w| w[1].1 < w[0].1),
-                "{scene} {} {boundary} {precision}: {errors:?}",
-                setting.label
+                "{scene} {} {} {precision}: {errors:?}",
+                setting.label,
+                boundary.name()
             );
         }
     }

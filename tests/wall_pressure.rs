@@ -36,7 +36,7 @@ struct Profile {
 
 fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPressure) -> Profile {
     let mut scene = common::scene(name);
-    scene.solver = solver.into();
+    scene.solver = solver.parse().unwrap();
     scene.boundary_pressure = model;
     let mut sim: Simulation<T, D> = scene.build().unwrap();
     let d = scene.spacing;

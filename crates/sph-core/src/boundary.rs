@@ -10,6 +10,11 @@ use std::ops::Range;
 
 /// How boundary particles are sampled and weighted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum BoundaryModel {
     /// One layer on the surface, mass `m̂_b = ρ0 V_b`, `V_b = 1/δ_b` (eqs. 4, 13, 14): the paper's model.
     Single,
@@ -21,22 +26,12 @@ pub enum BoundaryModel {
 }
 
 impl BoundaryModel {
-    /// Name used in scenes and on the command line.
+    /// Name used in scenes and on the command line (the `serde` feature's spelling).
     pub fn name(self) -> &'static str {
         match self {
             BoundaryModel::Single => "single",
             BoundaryModel::SingleUncorrected => "single-uncorrected",
             BoundaryModel::Multi => "multi",
-        }
-    }
-
-    /// Parses a scene / command-line name.
-    pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "single" => Some(BoundaryModel::Single),
-            "single-uncorrected" => Some(BoundaryModel::SingleUncorrected),
-            "multi" => Some(BoundaryModel::Multi),
-            _ => None,
         }
     }
 

@@ -48,6 +48,11 @@ pub enum SolverKind {
 /// The norm of the predicted compressions `e_i = max(ρ*_i/ρ0 − 1, 0)` that PCISPH's stop
 /// criterion bounds by `η`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum DensityNorm {
     /// `max_i e_i < η`: no particle compressed by more than `η` (the default).
     Max,
@@ -55,17 +60,6 @@ pub enum DensityNorm {
     /// and DFSPH and of IISPH. Cheaper, but single particles may stay compressed by
     /// several `η` (impacts, corners).
     Mean,
-}
-
-impl DensityNorm {
-    /// Parses a norm from its scene name (`"max"` or `"mean"`).
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "max" => Some(DensityNorm::Max),
-            "mean" => Some(DensityNorm::Mean),
-            _ => None,
-        }
-    }
 }
 
 impl SolverKind {

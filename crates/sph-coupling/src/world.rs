@@ -40,20 +40,23 @@ pub fn lift<const D: usize>(v: &Point<D>) -> Vector3<f64> {
 }
 
 /// How a body moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum BodyKind {
     /// Never moves: sampled into a static boundary set.
     Fixed,
-    /// Moved by the fluid load, gravity and contacts.
+    /// Moved by the fluid load, gravity and contacts (the default).
+    #[default]
     Dynamic,
     /// Moved along a prescribed velocity; pushes fluid and bodies, is not pushed back.
     Kinematic,
 }
 
 impl BodyKind {
-    /// Every kind, in the order of [`Self::name`]'s documentation.
-    pub const ALL: [BodyKind; 3] = [BodyKind::Dynamic, BodyKind::Fixed, BodyKind::Kinematic];
-
     /// The kind as scenes spell it: `"dynamic"`, `"fixed"` or `"kinematic"`.
     pub fn name(self) -> &'static str {
         match self {
@@ -61,11 +64,6 @@ impl BodyKind {
             BodyKind::Fixed => "fixed",
             BodyKind::Kinematic => "kinematic",
         }
-    }
-
-    /// The kind called `name` (see [`Self::name`]).
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|k| k.name() == name)
     }
 }
 

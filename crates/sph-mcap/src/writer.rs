@@ -19,26 +19,16 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Chunk compression.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Compression {
     /// LZ4 (the default: fast).
+    #[default]
     Lz4,
     /// Zstandard (smaller, slower).
     Zstd,
     /// None.
     None,
-}
-
-impl Compression {
-    /// Parses `lz4`, `zstd` or `none`.
-    pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "lz4" => Some(Compression::Lz4),
-            "zstd" => Some(Compression::Zstd),
-            "none" => Some(Compression::None),
-            _ => None,
-        }
-    }
 }
 
 /// What to log and how often.

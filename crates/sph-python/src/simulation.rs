@@ -216,8 +216,15 @@ impl Simulation {
         let mut o = s.scene().output.clone();
         o.frame_interval = every.unwrap_or(o.frame_interval);
         o.checkpoint_interval = checkpoint_every.unwrap_or(o.checkpoint_interval);
-        o.compression = compression.unwrap_or(o.compression);
-        o.fields = fields.unwrap_or(o.fields);
+        if let Some(c) = compression {
+            o.compression = named("compression", &c)?;
+        }
+        if let Some(f) = fields {
+            o.fields = f
+                .iter()
+                .map(|name| named("fields", name))
+                .collect::<PyResult<_>>()?;
+        }
         s.record(&path, Some(o)).map_err(run_error)
     }
 
@@ -376,4 +383,10 @@ impl Simulation {
             s.steps()
         ))
     }
+}
+
+/// A scene-file name of a closed set (`"lz4"`, `"velocity"`, ...), or a ValueError naming
+/// the argument.
+fn named<E: serde::de::DeserializeOwned>(key: &str, name: &str) -> PyResult<E> {
+    splashdown::scene::parse_name(name).map_err(|e| PyValueError::new_err(format!("{key}: {e}")))
 }

@@ -1,62 +1,8 @@
-//! Rigid bodies of a scene (`[[body]]` tables): parry shapes, poses, kinds and prescribed
-//! motion, inserted into a rapier world for the coupling.
+//! Inserting a scene's rigid bodies into a rapier world: every number checked (in the
+//! rigid solver's single precision), every error naming its `body[k].key`.
 
-use crate::scene::{Scene, SceneError};
-use serde::{Deserialize, Serialize};
-
-/// One rigid body. Which keys a shape needs is listed in `scenes/README.md`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Body {
-    /// Name for reports and errors (default `body N`).
-    #[serde(default)]
-    pub name: String,
-    /// `"dynamic"` (default), `"fixed"` or `"kinematic"`.
-    #[serde(default)]
-    pub kind: Option<String>,
-    /// `"ball"`, `"cuboid"`, `"capsule"`, `"convex"`, `"segment"`, `"polyline"`,
-    /// `"cylinder"` (3D) or `"trimesh"` (3D).
-    pub shape: String,
-    /// Radius of a ball, capsule or cylinder (m).
-    #[serde(default)]
-    pub radius: Option<f64>,
-    /// Half extents of a cuboid (m).
-    #[serde(default)]
-    pub half_extents: Option<Vec<f64>>,
-    /// Half length of a capsule's or cylinder's axis (along y) (m).
-    #[serde(default)]
-    pub half_height: Option<f64>,
-    /// Vertices (body frame) of a convex hull, segment (two), polyline or triangle mesh (m).
-    #[serde(default)]
-    pub points: Option<Vec<Vec<f64>>>,
-    /// Triangles of a triangle mesh (vertex indices).
-    #[serde(default)]
-    pub triangles: Option<Vec<[u32; 3]>>,
-    /// Position of the body origin (m).
-    pub position: Vec<f64>,
-    /// Orientation: an angle (rad) in 2D, a scaled rotation axis `[x, y, z]` (rad) in 3D.
-    #[serde(default)]
-    pub rotation: Option<Vec<f64>>,
-    /// Density (kg/m^D); default: the fluid's rest density.
-    #[serde(default)]
-    pub density: Option<f64>,
-    /// Initial (dynamic) or prescribed (kinematic) linear velocity (m/s).
-    #[serde(default)]
-    pub linear_velocity: Option<Vec<f64>>,
-    /// Initial or prescribed angular velocity (rad/s): one value in 2D, three in 3D.
-    #[serde(default)]
-    pub angular_velocity: Option<Vec<f64>>,
-    /// Kinematic path: rows `[t, x, y(, z)]` of the body origin, increasing in t.
-    #[serde(default)]
-    pub path: Option<Vec<Vec<f64>>>,
-    /// Contact friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Remove fluid inside the body or within the wall rest gap of it (default false:
-    /// overlapping fluid is an error).
-    #[serde(default)]
-    pub carve: bool,
-}
+use crate::scene::{name_of, Body, Scene, SceneError, Shape as ShapeKind};
+use sph_coupling::BodyKind;
 
 /// Checked numbers of one body, shared by the 2D and 3D builders.
 pub(crate) struct BodyCheck<'a> {
@@ -95,7 +41,10 @@ impl<'a> BodyCheck<'a> {
                 key,
                 format!("{x} must be finite and > 0 in single precision (the rigid solver's)"),
             )),
-            None => Err(self.err(key, format!("missing: a {} needs it", self.body.shape))),
+            None => Err(self.err(
+                key,
+                format!("missing: a {} needs it", name_of(&self.body.shape)),
+            )),
         }
     }
 
@@ -130,7 +79,7 @@ impl<'a> BodyCheck<'a> {
         let pts = self.body.points.as_ref().ok_or_else(|| {
             self.err(
                 "points",
-                format!("missing: a {} needs vertices", self.body.shape),
+                format!("missing: a {} needs vertices", name_of(&self.body.shape)),
             )
         })?;
         if pts.len() < min {
@@ -138,7 +87,7 @@ impl<'a> BodyCheck<'a> {
                 "points",
                 format!(
                     "a {} needs at least {min} vertices, got {}",
-                    self.body.shape,
+                    name_of(&self.body.shape),
                     pts.len()
                 ),
             ));
@@ -165,22 +114,12 @@ impl<'a> BodyCheck<'a> {
         Ok(f as f32)
     }
 
-    pub(crate) fn kind(&self) -> Result<sph_coupling::BodyKind, SceneError> {
-        let s = self.body.kind.as_deref().unwrap_or("dynamic");
-        sph_coupling::BodyKind::from_name(s).ok_or_else(|| {
-            self.err(
-                "kind",
-                format!("`{s}` is not one of \"dynamic\", \"fixed\", \"kinematic\""),
-            )
-        })
-    }
-
     /// The prescribed motion of a kinematic body (velocities, or a path).
     pub(crate) fn motion<const D: usize>(
         &self,
         ang: usize,
     ) -> Result<Option<sph_coupling::Motion<D>>, SceneError> {
-        if self.kind()? != sph_coupling::BodyKind::Kinematic {
+        if self.body.kind != BodyKind::Kinematic {
             if self.body.path.is_some() {
                 return Err(self.err("path", "only kinematic bodies follow a path"));
             }
@@ -243,18 +182,16 @@ macro_rules! insert_bodies {
                 let b = c.body();
                 let vec = |v: Vec<f32>| Vector::from_array(std::array::from_fn(|a| v[a]));
                 let shape = shape(&c)?;
-                let kind = c.kind()?;
+                let kind = b.kind;
                 let mut rb = match kind {
-                    sph_coupling::BodyKind::Dynamic => RigidBodyBuilder::dynamic(),
-                    sph_coupling::BodyKind::Fixed => RigidBodyBuilder::fixed(),
-                    sph_coupling::BodyKind::Kinematic => {
-                        RigidBodyBuilder::kinematic_velocity_based()
-                    }
+                    BodyKind::Dynamic => RigidBodyBuilder::dynamic(),
+                    BodyKind::Fixed => RigidBodyBuilder::fixed(),
+                    BodyKind::Kinematic => RigidBodyBuilder::kinematic_velocity_based(),
                 };
                 rb = rb.translation(vec(c.vector("position", &b.position, $D)?));
                 let rot = c.vector_or_zero("rotation", &b.rotation, $ang)?;
                 rb = rb.rotation(angular(&rot));
-                if kind == sph_coupling::BodyKind::Dynamic {
+                if kind == BodyKind::Dynamic {
                     rb = rb
                         .linvel(vec(c.vector_or_zero(
                             "linear_velocity",
@@ -297,39 +234,42 @@ pub(crate) mod dim2 {
     pub(crate) fn shape(c: &BodyCheck<'_>) -> Result<SharedShape, SceneError> {
         let b = c.body();
         let v = |p: &Vec<f32>| Vector::new(p[0], p[1]);
-        Ok(match b.shape.as_str() {
-            "ball" => SharedShape::ball(c.length("radius", b.radius)?),
-            "cuboid" => {
+        Ok(match b.shape {
+            ShapeKind::Ball => SharedShape::ball(c.length("radius", b.radius)?),
+            ShapeKind::Cuboid => {
                 let h = c.vector("half_extents", b.half_extents.as_deref().unwrap_or(&[]), 2)?;
                 if h.iter().any(|&x| x <= 0.0) {
                     return Err(c.err("half_extents", format!("{h:?} must be > 0")));
                 }
                 SharedShape::cuboid(h[0], h[1])
             }
-            "capsule" => SharedShape::capsule_y(
+            ShapeKind::Capsule => SharedShape::capsule_y(
                 c.length("half_height", b.half_height)?,
                 c.length("radius", b.radius)?,
             ),
-            "convex" => {
+            ShapeKind::Convex => {
                 SharedShape::convex_hull(&c.points(2, 3)?.iter().map(v).collect::<Vec<_>>())
                     .ok_or_else(|| {
                         c.err("points", "the convex hull is degenerate (collinear points)")
                     })?
             }
-            "segment" => {
+            ShapeKind::Segment => {
                 let p = c.points(2, 2)?;
                 if p.len() != 2 || (v(&p[0]) - v(&p[1])).length() == 0.0 {
                     return Err(c.err("points", "a segment needs two distinct points"));
                 }
                 SharedShape::segment(v(&p[0]), v(&p[1]))
             }
-            "polyline" => SharedShape::polyline(c.points(2, 2)?.iter().map(v).collect(), None),
-            s => {
+            ShapeKind::Polyline => {
+                SharedShape::polyline(c.points(2, 2)?.iter().map(v).collect(), None)
+            }
+            s @ (ShapeKind::Cylinder | ShapeKind::Trimesh) => {
                 return Err(c.err(
                     "shape",
                     format!(
-                    "`{s}` is not a 2D shape (ball, cuboid, capsule, convex, segment, polyline)"
-                ),
+                        "`{}` is not a 2D shape (ball, cuboid, capsule, convex, segment, polyline)",
+                        name_of(&s)
+                    ),
                 ))
             }
         })
@@ -349,30 +289,30 @@ pub(crate) mod dim3 {
     pub(crate) fn shape(c: &BodyCheck<'_>) -> Result<SharedShape, SceneError> {
         let b = c.body();
         let v = |p: &Vec<f32>| Vector::new(p[0], p[1], p[2]);
-        Ok(match b.shape.as_str() {
-            "ball" => SharedShape::ball(c.length("radius", b.radius)?),
-            "cuboid" => {
+        Ok(match b.shape {
+            ShapeKind::Ball => SharedShape::ball(c.length("radius", b.radius)?),
+            ShapeKind::Cuboid => {
                 let h = c.vector("half_extents", b.half_extents.as_deref().unwrap_or(&[]), 3)?;
                 if h.iter().any(|&x| x <= 0.0) {
                     return Err(c.err("half_extents", format!("{h:?} must be > 0")));
                 }
                 SharedShape::cuboid(h[0], h[1], h[2])
             }
-            "capsule" => SharedShape::capsule_y(
+            ShapeKind::Capsule => SharedShape::capsule_y(
                 c.length("half_height", b.half_height)?,
                 c.length("radius", b.radius)?,
             ),
-            "cylinder" => SharedShape::cylinder(
+            ShapeKind::Cylinder => SharedShape::cylinder(
                 c.length("half_height", b.half_height)?,
                 c.length("radius", b.radius)?,
             ),
-            "convex" => {
+            ShapeKind::Convex => {
                 SharedShape::convex_hull(&c.points(3, 4)?.iter().map(v).collect::<Vec<_>>())
                     .ok_or_else(|| {
                         c.err("points", "the convex hull is degenerate (coplanar points)")
                     })?
             }
-            "trimesh" => {
+            ShapeKind::Trimesh => {
                 let pts: Vec<Vector> = c.points(3, 3)?.iter().map(v).collect();
                 let tris = b
                     .triangles
@@ -394,12 +334,13 @@ pub(crate) mod dim3 {
                 )
                 .map_err(|e| c.err("triangles", e.to_string()))?
             }
-            s => {
+            s @ (ShapeKind::Segment | ShapeKind::Polyline) => {
                 return Err(c.err(
                     "shape",
                     format!(
-                    "`{s}` is not a 3D shape (ball, cuboid, capsule, cylinder, convex, trimesh)"
-                ),
+                        "`{}` is not a 3D shape (ball, cuboid, capsule, cylinder, convex, trimesh)",
+                        name_of(&s)
+                    ),
                 ))
             }
         })

@@ -1,0 +1,482 @@
+//! The runtime-vs-error study of splashdown: each validation scene at several resolutions,
+//! across solvers, boundary models and precisions, timed and scored against its reference
+//! (an exact solution or an experiment, [`metrics`]). `cargo bench --bench runtime_vs_error`
+//! runs the full study and writes `benches/results/`; the test suite runs the quick mode.
+//!
+//! Every run is one [`Row`]; [`write_csv`] documents the columns. [`pareto`] marks the runs
+//! no other run of the same scene beats in both wall time and error, and
+//! [`convergence_orders`] fits the observed order `p` of `error ∝ d^p` per configuration.
+
+pub mod metrics;
+
+use metrics::*;
+pub use metrics::{
+    archimedes_draft, channel_profile_error, draft, free_surface, front_error, height_error,
+    martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit, FRONT_SAMPLE_DT,
+};
+use splashdown::core::BoundaryModel;
+use splashdown::scene::{name_of, Precision, Solver};
+use splashdown::{RunError, Scene, SceneError, SceneSimulation};
+use std::path::Path;
+use std::time::Instant;
+
+/// How much of the study to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Tiny resolutions and short runs: seconds, for the test suite.
+    Quick,
+    /// The study of `benches/results/`: three or more resolutions per scene.
+    Full,
+}
+
+/// A pressure solver setting of the study.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSetting {
+    /// Label in the CSV: `wcsph-c1`, `wcsph-c2` (twice the scene's sound speed),
+    /// `pcisph-1%`, `pcisph-0.1%`, `dfsph-1%`, `dfsph-0.1%`.
+    pub label: &'static str,
+    /// The pressure solver.
+    pub solver: Solver,
+    /// Factor on the scene's sound speed.
+    pub sound_speed_factor: f64,
+    /// PCISPH η; DFSPH's η and η_v.
+    pub eta: f64,
+}
+
+/// The solver settings every scene runs with.
+pub const SOLVERS: [SolverSetting; 6] = [
+    SolverSetting {
+        label: "wcsph-c1",
+        solver: Solver::Wcsph,
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "wcsph-c2",
+        solver: Solver::Wcsph,
+        sound_speed_factor: 2.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "pcisph-1%",
+        solver: Solver::Pcisph,
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "pcisph-0.1%",
+        solver: Solver::Pcisph,
+        sound_speed_factor: 1.0,
+        eta: 0.001,
+    },
+    SolverSetting {
+        label: "dfsph-1%",
+        solver: Solver::Dfsph,
+        sound_speed_factor: 1.0,
+        eta: 0.01,
+    },
+    SolverSetting {
+        label: "dfsph-0.1%",
+        solver: Solver::Dfsph,
+        sound_speed_factor: 1.0,
+        eta: 0.001,
+    },
+];
+
+/// Boundary models (scenes without walls run only the first).
+pub const BOUNDARIES: [BoundaryModel; 3] = [
+    BoundaryModel::Single,
+    BoundaryModel::SingleUncorrected,
+    BoundaryModel::Multi,
+];
+
+/// Precisions (f32 is run with the `single` model only, see [`configurations`]).
+pub const PRECISIONS: [Precision; 2] = [Precision::F64, Precision::F32];
+
+/// One run of the study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// Resolution: particles across the scene's reference length.
+    pub resolution: u32,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// Solver label ([`SolverSetting::label`]).
+    pub solver: String,
+    /// Boundary model.
+    pub boundary: String,
+    /// `f64` or `f32`.
+    pub precision: String,
+    /// Fluid particles.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall time of the stepping (s), set-up excluded.
+    pub wall_time_s: f64,
+    /// Name of the error metric.
+    pub metric: &'static str,
+    /// Name of the second metric (empty where the scene has none).
+    pub secondary_metric: &'static str,
+    /// The second metric's value (a fraction), NaN where there is none.
+    pub secondary_error: f64,
+    /// The error (a fraction: 0.01 is 1%), or NaN if the run failed.
+    pub error: f64,
+    /// Why the run failed (empty if it did not).
+    pub failure: String,
+    /// On the scene's Pareto front of wall time against error.
+    pub pareto: bool,
+}
+
+/// A validation scene of the study: how to vary it and how to score it.
+struct Case {
+    scene: &'static str,
+    /// Resolutions (particles across `reference_length`), quick and full.
+    quick: &'static [u32],
+    full: &'static [u32],
+    reference_length: f64,
+    /// End times, quick and full.
+    quick_time: f64,
+    full_time: f64,
+    walls: bool,
+    metric: &'static str,
+    secondary_metric: &'static str,
+    /// Times at which `probe` records values while stepping (the dam break's front and
+    /// column height).
+    probe_times: fn(&Scene) -> Vec<f64>,
+    probe: fn(&SceneSimulation, &Scene) -> Probe,
+    /// The error from the final state and the probes.
+    score: Score,
+    /// The second metric, from the same.
+    secondary: Score,
+}
+
+/// Two values a case records at each probe time.
+pub(crate) type Probe = (f64, f64);
+
+/// A metric from the final state and the probes.
+type Score = fn(&SceneSimulation, &Scene, &[Probe]) -> Result<f64, String>;
+
+fn no_probes(_: &Scene) -> Vec<f64> {
+    Vec::new()
+}
+
+fn no_probe(_: &SceneSimulation, _: &Scene) -> Probe {
+    (f64::NAN, f64::NAN)
+}
+
+fn no_secondary(_: &SceneSimulation, _: &Scene, _: &[Probe]) -> Result<f64, String> {
+    Ok(f64::NAN)
+}
+
+const CASES: [Case; 6] = [
+    Case {
+        scene: "hydrostatic_2d",
+        quick: &[6, 12],
+        full: &[10, 20, 40],
+        reference_length: 0.5,
+        quick_time: 0.5,
+        full_time: 1.0,
+        walls: true,
+        metric: "mean floor pressure error / (rho0 g H)",
+        secondary_metric: "",
+        probe_times: floor_pressure_times,
+        probe: floor_pressure,
+        score: hydrostatic_error,
+        secondary: no_secondary,
+    },
+    Case {
+        scene: "poiseuille_2d",
+        quick: &[10, 20],
+        full: &[10, 20, 30],
+        reference_length: 1e-3,
+        quick_time: 0.0225,
+        full_time: 0.5,
+        walls: true,
+        metric: "velocity L2 / u_max",
+        secondary_metric: "",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: channel_error,
+        secondary: no_secondary,
+    },
+    Case {
+        scene: "couette_2d",
+        quick: &[10],
+        full: &[10, 20, 30],
+        reference_length: 1e-3,
+        quick_time: 0.0225,
+        full_time: 0.5,
+        walls: true,
+        metric: "velocity L2 / V0",
+        secondary_metric: "",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: channel_error,
+        secondary: no_secondary,
+    },
+    Case {
+        scene: "taylor_green_2d",
+        quick: &[10],
+        full: &[25, 50, 100],
+        reference_length: 1.0,
+        quick_time: 0.1,
+        full_time: 1.0,
+        walls: false,
+        metric: "velocity L2 / U(t) at the end time",
+        secondary_metric: "kinetic energy error at the end time",
+        probe_times: no_probes,
+        probe: no_probe,
+        score: taylor_green_velocity_error,
+        secondary: taylor_green_error,
+    },
+    Case {
+        scene: "dam_break_2d",
+        quick: &[8],
+        full: &[10, 20, 40],
+        reference_length: 0.05715,
+        quick_time: 0.09,
+        full_time: 0.1835,
+        walls: true,
+        metric: "front RMS error, every tabulated T, no fitted parameter",
+        secondary_metric: "column height RMS error, every tabulated tau",
+        probe_times: dam_break_times,
+        probe: dam_break_front,
+        score: dam_break_error,
+        secondary: dam_break_height_error,
+    },
+    Case {
+        scene: "floating_box_2d",
+        quick: &[16],
+        full: &[16, 24, 32],
+        reference_length: 0.5,
+        quick_time: 0.1,
+        full_time: 6.0,
+        walls: true,
+        metric: "mean draft error vs Archimedes",
+        secondary_metric: "mean draft error vs Archimedes, from the zero-pressure level",
+        probe_times: draft_times,
+        probe: drafts,
+        score: draft_error,
+        secondary: zero_pressure_draft_error,
+    },
+];
+
+/// The configurations of one resolution: every solver setting and boundary model in f64,
+/// and each solver setting with the paper's `single` model in f32 too.
+pub fn configurations(walls: bool) -> Vec<(SolverSetting, BoundaryModel, Precision)> {
+    let boundaries: &[BoundaryModel] = if walls { &BOUNDARIES } else { &BOUNDARIES[..1] };
+    let mut out = Vec::new();
+    for setting in SOLVERS {
+        for &boundary in boundaries {
+            for &precision in &PRECISIONS {
+                if precision == Precision::F64 || boundary == BoundaryModel::Single {
+                    out.push((setting, boundary, precision));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Runs the study in `mode` on the scenes in `scenes_dir`, calling `progress` after each run.
+pub fn run(
+    mode: Mode,
+    scenes_dir: &Path,
+    mut progress: impl FnMut(&Row),
+) -> Result<Vec<Row>, SceneError> {
+    let mut rows = Vec::new();
+    for case in &CASES {
+        let base = Scene::load(scenes_dir.join(format!("{}.toml", case.scene)))?;
+        let resolutions = if mode == Mode::Quick {
+            case.quick
+        } else {
+            case.full
+        };
+        for &n in resolutions {
+            for (setting, boundary, precision) in configurations(case.walls) {
+                let mut scene = base.clone();
+                scene.spacing = case.reference_length / n as f64;
+                scene.solver = setting.solver;
+                scene.sound_speed *= setting.sound_speed_factor;
+                scene.pcisph.eta = setting.eta;
+                // DFSPH: both solves to η, in the mean norm (the speed settings at 1%).
+                scene.dfsph.eta = setting.eta;
+                scene.dfsph.divergence_eta = setting.eta;
+                scene.boundary = boundary;
+                scene.precision = precision;
+                scene.run.end_time = Some(if mode == Mode::Quick {
+                    case.quick_time
+                } else {
+                    case.full_time
+                });
+                let row = run_one(case, &scene, n, setting.label);
+                progress(&row);
+                rows.push(row);
+            }
+        }
+    }
+    pareto(&mut rows);
+    Ok(rows)
+}
+
+fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
+    let mut row = Row {
+        scene: case.scene.into(),
+        resolution,
+        spacing: scene.spacing,
+        solver: solver.into(),
+        boundary: scene.boundary.name().into(),
+        precision: name_of(&scene.precision),
+        particles: 0,
+        steps: 0,
+        sim_time: 0.0,
+        wall_time_s: 0.0,
+        metric: case.metric,
+        secondary_metric: case.secondary_metric,
+        secondary_error: f64::NAN,
+        error: f64::NAN,
+        failure: String::new(),
+        pareto: false,
+    };
+    let end = scene.run.end_time.unwrap_or(1.0);
+    let mut sim = match SceneSimulation::new(scene) {
+        Ok(sim) => sim,
+        Err(e) => {
+            row.failure = e.to_string();
+            return row;
+        }
+    };
+    row.particles = sim.fluid_len();
+    let started = Instant::now();
+    let mut probes = Vec::new();
+    let result: Result<(), RunError> = (|| {
+        for t in (case.probe_times)(scene).into_iter().filter(|&t| t <= end) {
+            while sim.time() < t {
+                sim.step()?;
+            }
+            probes.push((case.probe)(&sim, scene));
+        }
+        while sim.time() < end {
+            sim.step()?;
+        }
+        Ok(())
+    })();
+    row.wall_time_s = started.elapsed().as_secs_f64();
+    row.steps = sim.steps();
+    row.sim_time = sim.time();
+    match result
+        .map_err(|e| e.to_string())
+        .and_then(|_| (case.score)(&sim, scene, &probes))
+    {
+        Ok(e) if e.is_finite() => {
+            row.error = e;
+            row.secondary_error = (case.secondary)(&sim, scene, &probes).unwrap_or(f64::NAN);
+        }
+        Ok(e) => row.failure = format!("error metric is {e}"),
+        Err(message) => row.failure = message,
+    }
+    row
+}
+
+/// Marks, per scene, the runs on the Pareto front: no other successful run of the scene has
+/// both a smaller wall time and a smaller error.
+pub fn pareto(rows: &mut [Row]) {
+    let snapshot: Vec<(String, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.scene.clone(), r.wall_time_s, r.error))
+        .collect();
+    for r in rows.iter_mut() {
+        r.pareto = r.error.is_finite()
+            && !snapshot.iter().any(|(s, t, e)| {
+                *s == r.scene
+                    && e.is_finite()
+                    && *t <= r.wall_time_s
+                    && *e <= r.error
+                    && (*t < r.wall_time_s || *e < r.error)
+            });
+    }
+}
+
+/// Observed order of convergence per configuration (scene, solver, boundary, precision):
+/// the least-squares slope of `ln error` against `ln spacing` over its successful runs, when
+/// it has at least two resolutions.
+pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, f64)> {
+    let mut keys: Vec<(String, String, String, String)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.scene.clone(),
+                r.solver.clone(),
+                r.boundary.clone(),
+                r.precision.clone(),
+            )
+        })
+        .collect();
+    keys.dedup();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter_map(|k| {
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| {
+                    (&r.scene, &r.solver, &r.boundary, &r.precision) == (&k.0, &k.1, &k.2, &k.3)
+                        && r.error > 0.0
+                })
+                .map(|r| (r.spacing.ln(), r.error.ln()))
+                .collect();
+            if pts.len() < 2 {
+                return None;
+            }
+            let n = pts.len() as f64;
+            let (mx, my) = (
+                pts.iter().map(|p| p.0).sum::<f64>() / n,
+                pts.iter().map(|p| p.1).sum::<f64>() / n,
+            );
+            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+            Some((k.0, k.1, k.2, k.3, sxy / sxx))
+        })
+        .collect()
+}
+
+/// Writes the rows as CSV. Columns: `scene, resolution` (particles across the reference
+/// length), `spacing_m, solver, boundary, precision, particles, steps, sim_time_s,
+/// wall_time_s, metric, error` (fraction; empty if the run failed), `pareto` (0/1),
+/// `failure` (the error message of a failed run), `secondary_metric, secondary_error`.
+pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
+    let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure,secondary_metric,secondary_error\n");
+    let value = |e: f64| {
+        if e.is_finite() {
+            format!("{e:.6e}")
+        } else {
+            String::new()
+        }
+    };
+    for r in rows {
+        let error = value(r.error);
+        out += &format!(
+            "{},{},{:.6e},{},{},{},{},{},{:.6},{:.4},\"{}\",{},{},\"{}\",\"{}\",{}\n",
+            r.scene,
+            r.resolution,
+            r.spacing,
+            r.solver,
+            r.boundary,
+            r.precision,
+            r.particles,
+            r.steps,
+            r.sim_time,
+            r.wall_time_s,
+            r.metric,
+            error,
+            r.pareto as u8,
+            r.failure.replace('"', "'"),
+            r.secondary_metric,
+            value(r.secondary_error)
+        );
+    }
+    std::fs::write(path, out)
+}
