@@ -2,7 +2,7 @@
 //! ρ0 g (H − y), the column keeps its height, walls neither starve nor spike the density next
 //! to them, no particle crosses a wall, and the motion of the loading transient dies out.
 
-mod common;
+use crate::common;
 use splashdown::core::{Real, Simulation, SimulationBuilder, SolverKind, Vector};
 
 const G: f64 = 9.81;

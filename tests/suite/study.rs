@@ -1,7 +1,7 @@
 //! Periodic domains, laminar viscosity and the validation scenes of the runtime-vs-error
 //! study, against exact solutions; and the study's quick mode.
 
-mod common;
+use crate::common;
 use sph_study::{self as study, Channel, Mode};
 use splashdown::core::{SimulationBuilder, Vector};
 use splashdown::scene::{Precision, Solver};

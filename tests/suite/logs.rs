@@ -1,7 +1,7 @@
 //! MCAP logs: read back by Python's `mcap` packages, resumed bitwise, readable after a
 //! SIGKILL, and refused with a clear error when they are not splashdown logs.
 
-mod common;
+use crate::common;
 use common::scene;
 use splashdown::core::{Real, Simulation};
 use splashdown::mcap::{checkpoint, LogOptions, LogReader, LogWriter};

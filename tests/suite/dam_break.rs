@@ -1,7 +1,7 @@
 //! The Martin & Moyce (1952) dam break, n² = 2: the surge front against the experiment
 //! (shared/data/dam_break_martin_moyce_1952_n2_2.csv), and no particle leaves the tank.
 
-mod common;
+use crate::common;
 use sph_study as study;
 use splashdown::core::Simulation;
 
@@ -120,7 +120,7 @@ fn dam_break_front_pcisph() {
 /// early data's (0.200), and the front error without a fitted parameter is 10.5% (PCISPH:
 /// 8.8%). Its divergence-free solve, which corrects only compressing velocity fields, pushes
 /// the front (8.8% with it turned off). A known gap (docs/known-gaps.md), run with
-/// `cargo test --test dam_break -- --ignored`.
+/// `cargo test --test suite dam_break:: -- --ignored`.
 #[test]
 #[ignore = "known gap: DFSPH's dam-break front runs ahead of Martin & Moyce (docs/known-gaps.md)"]
 fn dam_break_front_dfsph() {

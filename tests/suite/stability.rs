@@ -1,7 +1,7 @@
 //! The blow-up guard: a run whose state breaks down stops with an error naming the step,
 //! the particle and the quantity, and its log keeps every frame before the failure.
 
-mod common;
+use crate::common;
 use splashdown::core::SphError;
 use splashdown::mcap::LogReader;
 use splashdown::scene::Solver;
@@ -287,7 +287,7 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
         (true, _) => 0.20,
     };
     if dfsph && load == Load::Rest {
-        // 1.05 η: the linearisation's miss, as in tests/hydrostatic.rs.
+        // 1.05 η: the linearisation's miss, as in tests/suite/hydrostatic.rs.
         assert!(
             out.max_mean_density_error < 1.05 * scene.dfsph.eta,
             "{name}: mean density error {} above 1.05 eta",
@@ -399,7 +399,7 @@ fn stress_stacked_bodies_under_water() {
 /// contact that holds them on the floor, and the fluid between them reaches a 38%
 /// compression with 2 particles inside a body (6% and none with the bodies left out of that
 /// solve, which in turn makes a light box unstable). A known gap (docs/known-gaps.md), run
-/// with `cargo test --test stability -- --ignored`.
+/// with `cargo test --test suite stability:: -- --ignored`.
 #[test]
 #[ignore = "known gap: DFSPH's divergence-free solve and resting contact (docs/known-gaps.md)"]
 fn stress_stacked_bodies_under_water_dfsph() {

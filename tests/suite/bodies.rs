@@ -1,7 +1,7 @@
 //! Scenes with rigid bodies: the paper's tank counts, a floating box (Archimedes), a thin
 //! plate that deflects fluid without leaking, a kinematic stirrer.
 
-mod common;
+use crate::common;
 use common::scene;
 use splashdown::coupling::RigidWorld;
 

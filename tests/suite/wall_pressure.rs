@@ -9,7 +9,7 @@
 //! pressure models are measured; the extrapolated one is held to the targets, eq. (16)'s
 //! figures are printed for the record (docs/results.md).
 
-mod common;
+use crate::common;
 use splashdown::core::{
     pcisph::lattice_density_ratio, real, to_f64, BoundaryPressure, Real, Simulation,
 };
