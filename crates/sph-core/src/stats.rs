@@ -2,6 +2,7 @@
 
 /// What one step did and the state it left.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepStats {
     /// Index of the step (0 for the first).
     pub step: u64,

@@ -78,18 +78,10 @@ pub enum LogError {
     },
 }
 
-/// The statistics of a step as the JSON object of the `/stats` topic (one key per
-/// [`StepStats`](sph_core::StepStats) field).
+/// The statistics of a step as the JSON object of the `/stats` topic: one key per
+/// [`StepStats`](sph_core::StepStats) field, serialised from its definition.
 pub fn stats_json(s: &sph_core::StepStats) -> serde_json::Value {
-    serde_json::json!({
-        "step": s.step, "time": s.time, "dt": s.dt, "iterations": s.iterations,
-        "solver_density_error": s.solver_density_error,
-        "divergence_iterations": s.divergence_iterations, "divergence_error": s.divergence_error,
-        "fluid_fluid_pairs": s.fluid_fluid_pairs,
-        "fluid_boundary_pairs": s.fluid_boundary_pairs, "active_boundary": s.active_boundary,
-        "max_density_error": s.max_density_error, "mean_density_error": s.mean_density_error,
-        "near_wall_particles": s.near_wall_particles, "near_wall_density_error": s.near_wall_density_error,
-        "kinetic_energy": s.kinetic_energy, "linear_momentum": s.linear_momentum, "angular_momentum": s.angular_momentum,
-        "escaped_particles": s.escaped_particles, "penetrating_particles": s.penetrating_particles,
-    })
+    // Serialising a struct of numbers into a `Value` cannot fail (only maps with non-string
+    // keys can); non-finite numbers become null.
+    serde_json::to_value(s).unwrap_or_default()
 }

@@ -410,3 +410,20 @@ impl LogWriter {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// The `/stats` schema names exactly the keys the messages carry: a field added to
+    /// `StepStats` without its schema entry fails here.
+    #[test]
+    fn stats_schema_matches_the_messages() {
+        let schema: serde_json::Value = serde_json::from_str(super::STATS_SCHEMA).unwrap();
+        let mut documented: Vec<&String> =
+            schema["properties"].as_object().unwrap().keys().collect();
+        let message = crate::stats_json(&sph_core::StepStats::default());
+        let mut sent: Vec<&String> = message.as_object().unwrap().keys().collect();
+        documented.sort();
+        sent.sort();
+        assert_eq!(documented, sent);
+    }
+}

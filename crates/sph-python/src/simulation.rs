@@ -217,12 +217,12 @@ impl Simulation {
         o.frame_interval = every.unwrap_or(o.frame_interval);
         o.checkpoint_interval = checkpoint_every.unwrap_or(o.checkpoint_interval);
         if let Some(c) = compression {
-            o.compression = named("compression", &c)?;
+            o.compression = named("output.compression", &c)?;
         }
         if let Some(f) = fields {
             o.fields = f
                 .iter()
-                .map(|name| named("fields", name))
+                .map(|name| named("output.fields", name))
                 .collect::<PyResult<_>>()?;
         }
         s.record(&path, Some(o)).map_err(run_error)
