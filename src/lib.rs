@@ -26,7 +26,7 @@
 //!
 //! Modules, each depending only on those above it: [`scene`] (the data of a scene file),
 //! `build` (a simulation from a scene), [`stepper`] (plain or coupled stepping),
-//! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`run`].
+//! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`mod@run`].
 
 mod build;
 pub mod error;

@@ -9,9 +9,9 @@ use sph_core::budget::available_memory;
 use sph_core::{Real, SimulationBuilder, SphError, Vector};
 
 impl Scene {
-    /// Checks the scene without building it: its shape ([`Self::check_structure`]) and the
-    /// solver's range checks of its numbers (spacing, densities, sound speed, CFL factors, ...).
-    /// No particle is generated.
+    /// Checks the scene without building it: its shape (dimension, vector lengths, lattices,
+    /// periods) and the solver's range checks of its numbers (spacing, densities, sound
+    /// speed, CFL factors, ...). No particle is generated.
     pub fn check(&self) -> Result<(), SceneError> {
         self.check_structure()?;
         let params = match self.dimension {
@@ -22,7 +22,7 @@ impl Scene {
     }
 
     /// The checks the solver does not make: dimension, vector lengths, lattices, periods,
-    /// durations. Building runs these once and leaves the range checks to the solver.
+    /// durations. Building runs these once.
     fn check_structure(&self) -> Result<(), SceneError> {
         if self.dimension != 2 && self.dimension != 3 {
             return Err(self.invalid("dimension", format!("{} is not 2 or 3", self.dimension)));
@@ -168,8 +168,7 @@ impl Scene {
         }
     }
 
-    /// The fluid part of the scene as a builder, its structure checked (the solver checks
-    /// the numbers when it builds).
+    /// The fluid part of the scene as a builder, its structure and numbers checked.
     fn fluid<T: Real, const D: usize>(&self) -> Result<SimulationBuilder<T, D>, SceneError> {
         self.check_structure()?;
         if D != self.dimension {
@@ -179,6 +178,11 @@ impl Scene {
             ));
         }
         let mut b = self.configured::<T, D>();
+        // The numbers first (in the build's precision): the particles below are generated
+        // from the spacing. The solver's build repeats this cheap check on its own.
+        b.params_mut()
+            .validate()
+            .map_err(|source| self.solver_error(source))?;
         let v = |x: &[f64]| Vector::<T, D>::from_fn(|a, _| sph_core::real(x[a]));
         let r = sph_core::real::<T>;
         // Lattice blocks other than the square one are generated here, point by point:

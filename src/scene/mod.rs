@@ -1,7 +1,7 @@
 //! Scene files (TOML or JSON): what a run simulates, as data. Every key is documented in
 //! `scenes/README.md`; unknown keys and names outside a closed set are rejected by the
 //! parser, with the key's path in the message. Building a simulation from a scene, and the
-//! range checks that go with it, live in [`crate::build`].
+//! range checks that go with it, live in the crate's `build` module (`Scene::build` and friends).
 
 mod body;
 
