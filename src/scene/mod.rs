@@ -616,3 +616,35 @@ macro_rules! from_scene_name {
     )*};
 }
 from_scene_name!(Precision, Solver, Lattice, LogField, Shape);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The solver's own names (`BoundaryModel::name`, `SolverKind::name`, reported in the
+    /// summary) are the names scene files parse.
+    #[test]
+    fn reported_names_parse_back() {
+        for m in [
+            BoundaryModel::Single,
+            BoundaryModel::SingleUncorrected,
+            BoundaryModel::Multi,
+        ] {
+            assert_eq!(name_of(&m), m.name());
+            assert_eq!(parse_name::<BoundaryModel>(m.name()), Ok(m));
+        }
+        for s in [Solver::Wcsph, Solver::Pcisph, Solver::Dfsph] {
+            let scene = Scene {
+                solver: s,
+                ..Scene::from_toml_str("dimension = 2\nspacing = 0.1", "t").unwrap()
+            };
+            assert_eq!(scene.solver_kind().name(), s.to_string());
+        }
+        assert_eq!("f32".parse::<Precision>(), Ok(Precision::F32));
+        let refused = "f16".parse::<Precision>().unwrap_err();
+        assert!(
+            refused.contains("`f32`") && refused.contains("`f64`"),
+            "{refused}"
+        );
+    }
+}
