@@ -25,11 +25,13 @@
 //! ```
 //!
 //! Modules, each depending only on those above it: [`scene`] (the data of a scene file),
-//! `build` (a simulation from a scene), [`stepper`] (plain or coupled stepping),
+//! `build` (a simulation from a scene), [`fluid_state`] (a fluid's state in `f64`, id
+//! order), [`stepper`] (plain or coupled stepping),
 //! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`mod@run`].
 
 mod build;
 pub mod error;
+pub mod fluid_state;
 pub mod run;
 pub mod scene;
 pub mod simulation;
@@ -37,9 +39,10 @@ pub mod stepper;
 pub mod summary;
 
 pub use error::RunError;
+pub use fluid_state::Field;
 pub use run::{run, RunOptions, Span};
 pub use scene::{Scene, SceneError};
-pub use simulation::{Field, SceneSimulation};
+pub use simulation::SceneSimulation;
 pub use sph_core as core;
 pub use sph_coupling as coupling;
 pub use sph_mcap as mcap;

@@ -4,175 +4,14 @@
 //! Z-order reorderings), rows of `dimension` components for vectors.
 
 use crate::error::RunError;
+use crate::fluid_state::{Field, FluidState};
 use crate::scene::{Precision, Scene, SceneError};
 use crate::stepper::{BodyReport, Stepper};
 use crate::summary::{Accumulator, Summary};
-use sph_core::{real, to_f64, Real, SphError, StepStats, Vector};
+use sph_core::{SphError, StepStats};
 use sph_mcap::{LogReader, LogWriter};
-use std::marker::PhantomData;
 use std::path::Path;
 use std::time::{Duration, Instant};
-
-/// A per-particle field of the fluid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Field {
-    /// Positions x (m), `dimension` components.
-    Positions,
-    /// Velocities v (m/s), `dimension` components.
-    Velocities,
-    /// Densities ρ (kg/m^D), eq. (15).
-    Densities,
-    /// Pressures p (Pa).
-    Pressures,
-}
-
-impl Field {
-    /// The field's name, as the Python package spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Field::Positions => "positions",
-            Field::Velocities => "velocities",
-            Field::Densities => "densities",
-            Field::Pressures => "pressures",
-        }
-    }
-}
-
-/// What [`SceneSimulation`] needs of a typed stepper, with the types erased.
-trait Erased: Send {
-    fn advance(&mut self) -> Result<&StepStats, SphError>;
-    fn time(&self) -> f64;
-    fn steps(&self) -> u64;
-    fn fluid_len(&self) -> usize;
-    fn boundary_len(&self) -> usize;
-    fn names(&self) -> (&'static str, &'static str);
-    fn ids(&self) -> Vec<u32>;
-    fn field(&self, field: Field) -> Vec<f64>;
-    fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>);
-    fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError>;
-    fn bodies(&self) -> Vec<BodyReport>;
-    fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String>;
-    fn frame(&self, log: &mut LogWriter) -> Result<(), sph_mcap::LogError>;
-    fn shapes(&self, log: &LogWriter);
-    fn checkpoint(&mut self) -> Vec<u8>;
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
-}
-
-struct Typed<S, T, const D: usize>(S, PhantomData<T>);
-
-/// Storage index of each particle, in id order (ids are unique, as restoring checks;
-/// carving leaves gaps, so the ids are sorted rather than used as slots).
-fn id_order(ids: &[u32]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..ids.len()).collect();
-    order.sort_unstable_by_key(|&i| ids[i]);
-    order
-}
-
-impl<T: Real, S: Stepper<T, D> + Send, const D: usize> Erased for Typed<S, T, D> {
-    fn advance(&mut self) -> Result<&StepStats, SphError> {
-        self.0.advance()
-    }
-    fn time(&self) -> f64 {
-        self.0.simulation().time()
-    }
-    fn steps(&self) -> u64 {
-        self.0.simulation().steps()
-    }
-    fn fluid_len(&self) -> usize {
-        self.0.simulation().fluid().len()
-    }
-    fn boundary_len(&self) -> usize {
-        self.0.simulation().boundary().len()
-    }
-    fn names(&self) -> (&'static str, &'static str) {
-        let p = self.0.simulation().params();
-        (p.solver.name(), p.boundary_model.name())
-    }
-    fn ids(&self) -> Vec<u32> {
-        let ids = &self.0.simulation().fluid().ids;
-        id_order(ids).into_iter().map(|i| ids[i]).collect()
-    }
-    fn field(&self, field: Field) -> Vec<f64> {
-        let f = self.0.simulation().fluid();
-        let order = id_order(&f.ids);
-        let vectors = |v: &[Vector<T, D>]| {
-            order
-                .iter()
-                .flat_map(|&i| v[i].iter().map(|&c| to_f64(c)))
-                .collect()
-        };
-        let scalars = |s: &[T]| order.iter().map(|&i| to_f64(s[i])).collect();
-        match field {
-            Field::Positions => vectors(&f.positions),
-            Field::Velocities => vectors(&f.velocities),
-            Field::Densities => scalars(&f.densities),
-            Field::Pressures => scalars(&f.pressures),
-        }
-    }
-    fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>) {
-        let b = self.0.simulation().boundary();
-        let flat = |v: &[Vector<T, D>]| {
-            v.iter()
-                .flat_map(|x| x.iter().map(|&c| to_f64(c)))
-                .collect()
-        };
-        (flat(&b.positions), flat(&b.forces))
-    }
-    fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
-        let sim = self.0.simulation_mut();
-        let n = sim.fluid().len();
-        if values.len() != n * D {
-            return Err(SphError::param(
-                field.name(),
-                values.len() / D.max(1),
-                format!("rows given; need {n} rows of {D}"),
-            ));
-        }
-        if let Some(k) = values.iter().position(|x| !x.is_finite()) {
-            return Err(SphError::param(
-                field.name(),
-                format!("{:?}", &values[k - k % D..][..D]),
-                format!("row {} is not finite", k / D),
-            ));
-        }
-        let order = id_order(&sim.fluid().ids);
-        let mut rows = vec![Vector::<T, D>::zeros(); n];
-        for (k, &i) in order.iter().enumerate() {
-            rows[i] = Vector::<T, D>::from_fn(|a, _| real(values[k * D + a]));
-        }
-        match field {
-            Field::Positions => sim.set_fluid_positions(&rows),
-            Field::Velocities => sim.set_fluid_velocities(&rows),
-            _ => Err(SphError::param(
-                field.name(),
-                "",
-                "is computed by the solver and cannot be set",
-            )),
-        }
-    }
-    fn bodies(&self) -> Vec<BodyReport> {
-        self.0.bodies()
-    }
-    fn set_motion(&mut self, body: usize, linear: &[f64], angular: &[f64]) -> Result<(), String> {
-        self.0.set_motion(body, linear, angular)
-    }
-    fn frame(&self, log: &mut LogWriter) -> Result<(), sph_mcap::LogError> {
-        log.frame(self.0.simulation(), &self.0.poses())
-    }
-    fn shapes(&self, log: &LogWriter) {
-        log.shapes(self.0.simulation().time(), &self.0.shapes());
-    }
-    fn checkpoint(&mut self) -> Vec<u8> {
-        self.0.checkpoint()
-    }
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        self.0.restore(bytes)
-    }
-}
-
-fn erase<T: Real, const D: usize, S: Stepper<T, D> + Send + 'static>(s: S) -> Box<dyn Erased> {
-    Box::new(Typed::<S, T, D>(s, PhantomData))
-}
 
 /// An open MCAP log and what was last written to it.
 struct Recording {
@@ -185,7 +24,7 @@ struct Recording {
 /// The simulation of a [`Scene`] in its dimension and precision, coupled with its bodies
 /// if it has any, optionally recording to an MCAP log, and summarising its steps.
 pub struct SceneSimulation {
-    inner: Box<dyn Erased>,
+    inner: Box<dyn Stepper>,
     scene: Scene,
     recording: Option<Recording>,
     acc: Accumulator,
@@ -200,26 +39,36 @@ impl std::fmt::Debug for SceneSimulation {
             f,
             "SceneSimulation {{ scene: {:?}, fluid: {}, steps: {} }}",
             self.scene.name,
-            self.inner.fluid_len(),
+            self.state().fluid_len(),
             self.steps()
         )
     }
 }
 
+/// A stepper behind the one type [`SceneSimulation`] holds.
+fn boxed(s: impl Stepper + 'static) -> Box<dyn Stepper> {
+    Box::new(s)
+}
+
 impl SceneSimulation {
+    /// The fluid's state.
+    fn state(&self) -> &dyn FluidState {
+        self.inner.fluid_state()
+    }
+
     /// Builds the scene (checking it once, see [`Scene::build`]).
     pub fn new(scene: &Scene) -> Result<Self, SceneError> {
         use Precision::{F32, F64};
         let coupled = !scene.body.is_empty();
         let inner = match (scene.dimension, scene.precision, coupled) {
-            (2, F32, false) => erase::<f32, 2, _>(scene.build::<f32, 2>()?),
-            (2, F64, false) => erase::<f64, 2, _>(scene.build::<f64, 2>()?),
-            (2, F32, true) => erase::<f32, 2, _>(scene.build_coupled_2d::<f32>()?),
-            (2, F64, true) => erase::<f64, 2, _>(scene.build_coupled_2d::<f64>()?),
-            (_, F32, false) => erase::<f32, 3, _>(scene.build::<f32, 3>()?),
-            (_, F64, false) => erase::<f64, 3, _>(scene.build::<f64, 3>()?),
-            (_, F32, true) => erase::<f32, 3, _>(scene.build_coupled_3d::<f32>()?),
-            (_, F64, true) => erase::<f64, 3, _>(scene.build_coupled_3d::<f64>()?),
+            (2, F32, false) => boxed(scene.build::<f32, 2>()?),
+            (2, F64, false) => boxed(scene.build::<f64, 2>()?),
+            (2, F32, true) => boxed(scene.build_coupled_2d::<f32>()?),
+            (2, F64, true) => boxed(scene.build_coupled_2d::<f64>()?),
+            (_, F32, false) => boxed(scene.build::<f32, 3>()?),
+            (_, F64, false) => boxed(scene.build::<f64, 3>()?),
+            (_, F32, true) => boxed(scene.build_coupled_3d::<f32>()?),
+            (_, F64, true) => boxed(scene.build_coupled_3d::<f64>()?),
         };
         Ok(SceneSimulation {
             inner,
@@ -297,7 +146,7 @@ impl SceneSimulation {
             &scene_json,
             env!("CARGO_PKG_VERSION"),
         )?;
-        self.inner.shapes(&writer);
+        writer.shapes(self.state().time(), &self.inner.shapes());
         self.recording = Some(Recording {
             writer,
             frame_step: None,
@@ -337,12 +186,14 @@ impl SceneSimulation {
     }
 
     fn write_log(&mut self, last: bool) -> Result<(), RunError> {
-        let (t, step) = (self.inner.time(), self.inner.steps());
+        let (t, step) = (self.state().time(), self.state().steps());
         let Some(r) = self.recording.as_mut() else {
             return Ok(());
         };
         if r.frame_step != Some(step) && (last || r.writer.frame_due(t)) {
-            self.inner.frame(&mut r.writer)?;
+            self.inner
+                .fluid_state()
+                .frame(&mut r.writer, &self.inner.poses())?;
             r.frame_step = Some(step);
         }
         if r.checkpoint_step != Some(step) && (last || r.writer.checkpoint_due(t)) {
@@ -393,22 +244,22 @@ impl SceneSimulation {
 
     /// Simulated time (s).
     pub fn time(&self) -> f64 {
-        self.inner.time()
+        self.state().time()
     }
 
     /// Steps taken (counting those before a restored checkpoint).
     pub fn steps(&self) -> u64 {
-        self.inner.steps()
+        self.state().steps()
     }
 
     /// Number of fluid particles.
     pub fn fluid_len(&self) -> usize {
-        self.inner.fluid_len()
+        self.state().fluid_len()
     }
 
     /// Number of boundary particles (walls and bodies).
     pub fn boundary_len(&self) -> usize {
-        self.inner.boundary_len()
+        self.state().boundary_len()
     }
 
     /// Statistics of the last step (all zero before the first).
@@ -418,12 +269,12 @@ impl SceneSimulation {
 
     /// Particle ids, ascending: the row order of [`Self::field`].
     pub fn ids(&self) -> Vec<u32> {
-        self.inner.ids()
+        self.state().ids()
     }
 
     /// A fluid field, flattened: `fluid_len` rows (of `dimension` values for vectors).
     pub fn field(&self, field: Field) -> Vec<f64> {
-        self.inner.field(field)
+        self.state().field(field)
     }
 
     /// Boundary particles' positions and the fluid's reaction forces on them (eq. 24; zero
@@ -431,13 +282,13 @@ impl SceneSimulation {
     /// (containers first, then bodies; fixed for the run). Summed over a wall they give the
     /// load the fluid puts on it.
     pub fn boundary_loads(&self) -> (Vec<f64>, Vec<f64>) {
-        self.inner.boundary_loads()
+        self.state().boundary_loads()
     }
 
     /// Replaces positions or velocities (rows in id order); refused unless every value is
     /// finite and there is one row per particle. New positions re-evaluate densities.
     pub fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
-        self.inner.set_field(field, values)
+        self.inner.fluid_state_mut().set_field(field, values)
     }
 
     /// The bodies, in scene order.
@@ -462,7 +313,7 @@ impl SceneSimulation {
     /// The summary of the steps since the build (or the restored checkpoint): the keys of
     /// the command line's `--json` line.
     pub fn summary(&self) -> Summary {
-        let (solver, boundary) = self.inner.names();
+        let (solver, boundary) = self.state().names();
         let mut s = Summary {
             scene: self.scene.name.clone(),
             dimension: self.scene.dimension,

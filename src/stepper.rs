@@ -2,6 +2,7 @@
 //! with rigid bodies through rapier. The rapier-side conversions (poses, checkpointed body
 //! states) live here, at the edge where the coupling's types meet the log's.
 
+use crate::fluid_state::FluidState;
 use sph_core::{to_f64, Real, Simulation, SphError, StepStats};
 use sph_mcap::{BodyCheckpoint, BodyPose, BodyShape};
 
@@ -29,14 +30,16 @@ pub struct BodyReport {
     pub penetrating: usize,
 }
 
-/// Something that steps a fluid: a plain simulation or one coupled with rigid bodies.
-pub trait Stepper<T: Real, const D: usize> {
+/// Something that steps a fluid, a plain simulation or one coupled with rigid bodies,
+/// whatever its precision and dimension (the trait is object-safe: the scene's simulation
+/// holds a `Box<dyn Stepper>`).
+pub trait Stepper: Send {
     /// Advances one step.
     fn advance(&mut self) -> Result<&StepStats, SphError>;
-    /// The fluid simulation.
-    fn simulation(&self) -> &Simulation<T, D>;
-    /// The fluid simulation, to set particle fields.
-    fn simulation_mut(&mut self) -> &mut Simulation<T, D>;
+    /// The fluid's state.
+    fn fluid_state(&self) -> &dyn FluidState;
+    /// The fluid's state, to set particle fields.
+    fn fluid_state_mut(&mut self) -> &mut dyn FluidState;
     /// The bodies' states and last loads.
     fn bodies(&self) -> Vec<BodyReport> {
         Vec::new()
@@ -61,14 +64,14 @@ pub trait Stepper<T: Real, const D: usize> {
     fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
 }
 
-impl<T: Real, const D: usize> Stepper<T, D> for Simulation<T, D> {
+impl<T: Real, const D: usize> Stepper for Simulation<T, D> {
     fn advance(&mut self) -> Result<&StepStats, SphError> {
         self.step()
     }
-    fn simulation(&self) -> &Simulation<T, D> {
+    fn fluid_state(&self) -> &dyn FluidState {
         self
     }
-    fn simulation_mut(&mut self) -> &mut Simulation<T, D> {
+    fn fluid_state_mut(&mut self) -> &mut dyn FluidState {
         self
     }
     fn checkpoint(&mut self) -> Vec<u8> {
@@ -106,7 +109,7 @@ fn pose_of<const D: usize>(name: &str, s: &sph_coupling::BodyState<D>) -> BodyPo
     }
 }
 
-impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D>
+impl<T: Real, W: sph_coupling::RigidWorld<D> + Send, const D: usize> Stepper
     for sph_coupling::Coupled<T, W, D>
 {
     fn advance(&mut self) -> Result<&StepStats, SphError> {
@@ -116,10 +119,10 @@ impl<T: Real, W: sph_coupling::RigidWorld<D>, const D: usize> Stepper<T, D>
             Err(e) => Err(SphError::param("body", e, "the coupling failed")),
         }
     }
-    fn simulation(&self) -> &Simulation<T, D> {
+    fn fluid_state(&self) -> &dyn FluidState {
         self.fluid()
     }
-    fn simulation_mut(&mut self) -> &mut Simulation<T, D> {
+    fn fluid_state_mut(&mut self) -> &mut dyn FluidState {
         self.fluid_mut()
     }
     fn bodies(&self) -> Vec<BodyReport> {
