@@ -28,7 +28,7 @@ import numpy as np
 from . import _native
 from ._native import Simulation
 
-__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "sweep", "__version__"]
+__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "sweep", "study", "__version__"]
 __version__: str = _native.version()
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -204,3 +204,4 @@ def read_log(path: PathLike) -> Log:
 
 
 from .sweep import sweep  # noqa: E402 - needs Scene and Simulation above
+from . import study  # noqa: E402

@@ -136,3 +136,11 @@ class Simulation:
         any path). ``ValueError`` for other kinds, wrong lengths or non-finite values."""
 
 import splashdown
+def study_tasks(mode: str, scenes_dir: _Path) -> List[str]:
+    """The runtime-vs-error study's runs in `mode` ("quick" or "full") from the scenes in
+    `scenes_dir`, in the order of the study's CSV, each a task as JSON text."""
+def study_run(task: str) -> str:
+    """Runs one task (JSON text from `study_tasks`) and returns its scored row as JSON text."""
+def study_finish(rows: List[str], path: Optional[_Path] = None) -> List[str]:
+    """Marks the Pareto fronts of `rows`, writes the study's CSV to `path` if given, and
+    returns the rows (JSON texts) with their marks."""

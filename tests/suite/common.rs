@@ -20,21 +20,6 @@ pub fn data_path(file: &str) -> String {
     format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Reads a two-column CSV with `#` comments and a header line.
-pub fn read_csv2(file: &str) -> Vec<(f64, f64)> {
-    let text = std::fs::read_to_string(data_path(file)).expect("reference data present");
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .skip(1)
-        .map(|l| {
-            let mut it = l
-                .split(',')
-                .map(|v| v.trim().parse::<f64>().expect("number"));
-            (it.next().unwrap(), it.next().unwrap())
-        })
-        .collect()
-}
-
 /// Steps `sim` until `t`, calling `f` after each step.
 pub fn run_until<T: Real, const D: usize>(
     sim: &mut Simulation<T, D>,

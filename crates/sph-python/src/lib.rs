@@ -1,5 +1,5 @@
 //! The native part of the Python package `splashdown` (`splashdown._native`): the
-//! `Simulation` class, scene checking and log reading. The
+//! `Simulation` class, scene checking, log reading and the study's runs. The
 //! pure-Python part (`python/splashdown`) builds on it; `_native.pyi` documents it.
 //!
 //! Errors become Python exceptions with the library's message: unreadable files `OSError`,
@@ -8,6 +8,7 @@
 
 mod log;
 mod simulation;
+mod study;
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -110,5 +111,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_scene, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_tasks, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_finish, m)?)?;
     Ok(())
 }

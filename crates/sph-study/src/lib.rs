@@ -14,6 +14,7 @@ pub use metrics::{
     archimedes_draft, channel_profile_error, draft, free_surface, front_error, height_error,
     martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit, FRONT_SAMPLE_DT,
 };
+use serde::{Deserialize, Serialize};
 use splashdown::core::BoundaryModel;
 use splashdown::scene::{name_of, Precision, Solver};
 use splashdown::{RunError, Scene, SceneError, SceneSimulation};
@@ -94,7 +95,7 @@ pub const BOUNDARIES: [BoundaryModel; 3] = [
 pub const PRECISIONS: [Precision; 2] = [Precision::F64, Precision::F32];
 
 /// One run of the study.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Scene name.
     pub scene: String,
@@ -117,12 +118,14 @@ pub struct Row {
     /// Wall time of the stepping (s), set-up excluded.
     pub wall_time_s: f64,
     /// Name of the error metric.
-    pub metric: &'static str,
+    pub metric: String,
     /// Name of the second metric (empty where the scene has none).
-    pub secondary_metric: &'static str,
-    /// The second metric's value (a fraction), NaN where there is none.
+    pub secondary_metric: String,
+    /// The second metric's value (a fraction), NaN where there is none (null in JSON).
+    #[serde(with = "nan_as_null")]
     pub secondary_error: f64,
-    /// The error (a fraction: 0.01 is 1%), or NaN if the run failed.
+    /// The error (a fraction: 0.01 is 1%), or NaN if the run failed (null in JSON).
+    #[serde(with = "nan_as_null")]
     pub error: f64,
     /// Why the run failed (empty if it did not).
     pub failure: String,
@@ -281,6 +284,20 @@ pub fn configurations(walls: bool) -> Vec<(SolverSetting, BoundaryModel, Precisi
     out
 }
 
+/// One run of the study, as plain data (it travels to sweep workers as JSON): the case,
+/// the resolution, the solver setting's label and the scene with every setting applied.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Task {
+    /// The case (its scene's name).
+    pub case: String,
+    /// Particles across the case's reference length.
+    pub resolution: u32,
+    /// The solver setting's label ([`SolverSetting::label`]).
+    pub solver: String,
+    /// The scene to run.
+    pub scene: Scene,
+}
+
 /// Runs the study in `mode` on the scenes in `scenes_dir`, calling `progress` after each run.
 pub fn run(
     mode: Mode,
@@ -288,6 +305,19 @@ pub fn run(
     mut progress: impl FnMut(&Row),
 ) -> Result<Vec<Row>, SceneError> {
     let mut rows = Vec::new();
+    for task in tasks(mode, scenes_dir)? {
+        let row = run_task(&task);
+        progress(&row);
+        rows.push(row);
+    }
+    pareto(&mut rows);
+    Ok(rows)
+}
+
+/// The runs of the study in `mode`, in the order of the CSV, from the scenes in
+/// `scenes_dir`.
+pub fn tasks(mode: Mode, scenes_dir: &Path) -> Result<Vec<Task>, SceneError> {
+    let mut tasks = Vec::new();
     for case in &CASES {
         let base = Scene::load(scenes_dir.join(format!("{}.toml", case.scene)))?;
         let resolutions = if mode == Mode::Quick {
@@ -312,34 +342,44 @@ pub fn run(
                 } else {
                     case.full_time
                 });
-                let row = run_one(case, &scene, n, setting.label);
-                progress(&row);
-                rows.push(row);
+                tasks.push(Task {
+                    case: case.scene.into(),
+                    resolution: n,
+                    solver: setting.label.into(),
+                    scene,
+                });
             }
         }
     }
-    pareto(&mut rows);
-    Ok(rows)
+    Ok(tasks)
 }
 
-fn run_one(case: &Case, scene: &Scene, resolution: u32, solver: &str) -> Row {
+/// Runs one task and scores it; a task whose run fails (or whose case is unknown) comes
+/// back as a row with its `failure`.
+pub fn run_task(task: &Task) -> Row {
+    let scene = &task.scene;
+    let case = CASES.iter().find(|c| c.scene == task.case);
     let mut row = Row {
-        scene: case.scene.into(),
-        resolution,
+        scene: task.case.clone(),
+        resolution: task.resolution,
         spacing: scene.spacing,
-        solver: solver.into(),
+        solver: task.solver.clone(),
         boundary: scene.boundary.name().into(),
         precision: name_of(&scene.precision),
         particles: 0,
         steps: 0,
         sim_time: 0.0,
         wall_time_s: 0.0,
-        metric: case.metric,
-        secondary_metric: case.secondary_metric,
+        metric: case.map_or("", |c| c.metric).into(),
+        secondary_metric: case.map_or("", |c| c.secondary_metric).into(),
         secondary_error: f64::NAN,
         error: f64::NAN,
         failure: String::new(),
         pareto: false,
+    };
+    let Some(case) = case else {
+        row.failure = format!("no study case `{}`", task.case);
+        return row;
     };
     let end = scene.run.end_time.unwrap_or(1.0);
     let mut sim = match SceneSimulation::new(scene) {
@@ -479,4 +519,22 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
         );
     }
     std::fs::write(path, out)
+}
+
+/// A number that may be NaN as JSON, which has none: NaN is written as null and null read
+/// back as NaN.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_nan() {
+            s.serialize_none()
+        } else {
+            s.serialize_f64(*x)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
