@@ -94,11 +94,12 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Summary, RunError> {
     run_with_progress(scene, opts, |_| ())
 }
 
-/// [`run`], calling `progress` before the first step and after every step.
+/// [`run`], calling `progress` before the first step and after every step (from a worker
+/// of the thread pool, hence `Send`).
 pub fn run_with_progress(
     scene: &Scene,
     opts: &RunOptions,
-    mut progress: impl FnMut(Progress),
+    mut progress: impl FnMut(Progress) + Send,
 ) -> Result<Summary, RunError> {
     let span = Span::resolve(opts.steps, opts.time, scene)?;
     let mut sim = SceneSimulation::new(scene)?;
@@ -122,11 +123,10 @@ pub fn run_with_progress(
         let (done, total) = span.progress(sim, start);
         Progress { done, total, unit }
     };
-    progress(report(&sim));
-    while !span.reached(&sim, start) {
-        sim.step()?;
-        progress(report(&sim));
-    }
+    sim.step_while(|sim| {
+        progress(report(sim));
+        !span.reached(sim, start)
+    })?;
     sim.stop_recording()?;
     Ok(sim.summary())
 }

@@ -232,6 +232,23 @@ impl SceneSimulation {
         Ok(self.acc.last())
     }
 
+    /// Steps while `more(self)` holds (asked before every step), the whole loop on a worker
+    /// of the thread pool: the step's parallel loops then start on that worker rather than
+    /// each waking one from outside. Results are the same as stepping one at a time; on
+    /// the 2-core VM a 121-particle tank runs 3x faster on one thread and 1.6x on two, a
+    /// 20,000-particle one as fast (docs/results.md, "Small scenes").
+    pub fn step_while(
+        &mut self,
+        mut more: impl FnMut(&SceneSimulation) -> bool + Send,
+    ) -> Result<(), RunError> {
+        rayon::scope(|_| {
+            while more(self) {
+                self.step()?;
+            }
+            Ok(())
+        })
+    }
+
     /// The scene it was built from.
     pub fn scene(&self) -> &Scene {
         &self.scene

@@ -130,12 +130,27 @@ impl Simulation {
     }
 
     /// One step with the GIL released; Ctrl-C is honoured after it.
-    fn advance(&self, py: Python<'_>) -> PyResult<()> {
-        py.detach(|| -> PyResult<()> {
-            let mut s = self.sim()?;
-            s.step().map(|_| ()).map_err(run_error)
-        })?;
-        py.check_signals()
+    /// Steps while `more` holds, in stretches of at most 50 ms of wall time (GIL released,
+    /// each stretch on a worker of the thread pool, `SceneSimulation::step_while`), Ctrl-C
+    /// honoured between stretches.
+    fn advance_while(
+        &self,
+        py: Python<'_>,
+        more: impl Fn(&SceneSimulation) -> bool + Send + Sync,
+    ) -> PyResult<()> {
+        loop {
+            let going = py.detach(|| -> PyResult<bool> {
+                let mut s = self.sim()?;
+                let stretch = std::time::Instant::now();
+                s.step_while(|s| more(s) && stretch.elapsed() < STRETCH)
+                    .map_err(run_error)?;
+                Ok(more(&s))
+            })?;
+            py.check_signals()?;
+            if !going {
+                return Ok(());
+            }
+        }
     }
 
     /// The index of body `name` in `bodies` (scene order).
@@ -175,9 +190,8 @@ impl Simulation {
     /// Takes n steps (GIL released, Ctrl-C honoured between steps); returns the last step's stats.
     #[pyo3(signature = (n = 1))]
     fn step<'py>(&self, py: Python<'py>, n: u64) -> PyResult<Bound<'py, PyAny>> {
-        for _ in 0..n {
-            self.advance(py)?;
-        }
+        let target = self.sim()?.steps().saturating_add(n);
+        self.advance_while(py, |s| s.steps() < target)?;
         self.stats(py)
     }
 
@@ -196,9 +210,7 @@ impl Simulation {
                 (s.steps(), s.time()),
             )
         };
-        while !span.reached(&*self.sim()?, start) {
-            self.advance(py)?;
-        }
+        self.advance_while(py, |s| !span.reached(s, start))?;
         self.summary(py)
     }
 
@@ -384,6 +396,9 @@ impl Simulation {
         ))
     }
 }
+
+/// The longest stretch of stepping between two looks at Ctrl-C.
+const STRETCH: std::time::Duration = std::time::Duration::from_millis(50);
 
 /// A scene-file name of a closed set (`"lz4"`, `"velocity"`, ...), or a ValueError naming
 /// the argument.

@@ -392,18 +392,17 @@ pub fn run_task(task: &Task) -> Row {
     row.particles = sim.fluid_len();
     let started = Instant::now();
     let mut probes = Vec::new();
-    let result: Result<(), RunError> = (|| {
-        for t in (case.probe_times)(scene).into_iter().filter(|&t| t <= end) {
-            while sim.time() < t {
-                sim.step()?;
-            }
-            probes.push((case.probe)(&sim, scene));
+    let times: Vec<f64> = (case.probe_times)(scene)
+        .into_iter()
+        .filter(|&t| t <= end)
+        .collect();
+    // Each probe reads the first state at or past its time.
+    let result: Result<(), RunError> = sim.step_while(|sim| {
+        while probes.len() < times.len() && sim.time() >= times[probes.len()] {
+            probes.push((case.probe)(sim, scene));
         }
-        while sim.time() < end {
-            sim.step()?;
-        }
-        Ok(())
-    })();
+        sim.time() < end
+    });
     row.wall_time_s = started.elapsed().as_secs_f64();
     row.steps = sim.steps();
     row.sim_time = sim.time();
