@@ -43,7 +43,7 @@ class Simulation:
         continues the logged run bit for bit."""
 
     def step(self, n: int = 1) -> Dict[str, Any]:
-        """Takes ``n`` steps with the GIL released (Ctrl-C is honoured between steps);
+        """Takes ``n`` steps with the GIL released (Ctrl-C is honoured within 50 ms, or one step if longer);
         returns the last step's statistics (``stats``)."""
 
     def run(self, time: Optional[float] = None, steps: Optional[int] = None) -> Dict[str, Any]:

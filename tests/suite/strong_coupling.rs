@@ -1,6 +1,7 @@
 //! Bodies inside the PCISPH and DFSPH pressure solves (strong coupling, `sph_core::rigid`): boxes lighter
 //! than the water, released from rest fully submerged, rise, surface and float, where the
-//! explicit (weak) coupling goes unstable.
+//! explicit (weak) coupling goes unstable under PCISPH (WCSPH's short steps keep it stable:
+//! its twins float too).
 
 use splashdown::Field;
 
@@ -105,6 +106,19 @@ fn light_boxes_rise_and_float() {
     );
     for ratio in [0.05, 0.1, 0.2, 0.5] {
         floats(ratio, "pcisph");
+    }
+}
+
+/// WCSPH's twins of the light boxes. WCSPH couples explicitly (the bodies move between
+/// its steps), but its steps are short (bounded by the sound speed: a mean Δt of 1.6e-4 s
+/// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
+/// body's response lags the fluid by a twentieth of a PCISPH step: the same bounds as
+/// PCISPH's must hold, with no iteration to cap. Measured: +0.34 d (ratio 0.1) and +0.32 d
+/// (0.5) against Archimedes with the water on top, PCISPH's +0.27 to +0.36 d.
+#[test]
+fn light_boxes_rise_and_float_under_wcsph() {
+    for ratio in [0.1, 0.5] {
+        floats(ratio, "wcsph");
     }
 }
 

@@ -129,7 +129,6 @@ impl Simulation {
             .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
-    /// One step with the GIL released; Ctrl-C is honoured after it.
     /// Steps while `more` holds, in stretches of at most 50 ms of wall time (GIL released,
     /// each stretch on a worker of the thread pool, `SceneSimulation::step_while`), Ctrl-C
     /// honoured between stretches.
@@ -187,7 +186,7 @@ impl Simulation {
         })
     }
 
-    /// Takes n steps (GIL released, Ctrl-C honoured between steps); returns the last step's stats.
+    /// Takes n steps (GIL released, Ctrl-C honoured within 50 ms or one step); returns the last step's stats.
     #[pyo3(signature = (n = 1))]
     fn step<'py>(&self, py: Python<'py>, n: u64) -> PyResult<Bound<'py, PyAny>> {
         let target = self.sim()?.steps().saturating_add(n);
