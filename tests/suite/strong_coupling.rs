@@ -149,10 +149,10 @@ fn light_boxes_rise_and_float_under_dfsph() {
 
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
-/// floor, under PCISPH with strong coupling, for `end` seconds.
-fn heavy_drop(ratios: &[f64]) -> String {
-    let mut text = String::from(
-        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+/// floor, under `solver` (with strong coupling where it has a pressure solve).
+fn heavy_drop(ratios: &[f64], solver: &str) -> String {
+    let mut text = format!(
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
          gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
          [[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n",
     );
@@ -178,8 +178,8 @@ struct Settled {
     heights: Vec<f64>,
 }
 
-fn settle(ratios: &[f64], end: f64) -> Settled {
-    let text = heavy_drop(ratios);
+fn settle(ratios: &[f64], end: f64, solver: &str) -> Settled {
+    let text = heavy_drop(ratios, solver);
     let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).
@@ -213,7 +213,7 @@ fn settle(ratios: &[f64], end: f64) -> Settled {
     }
     out.heights = sim.bodies().iter().map(|b| b.position[1]).collect();
     println!(
-        "heavy {ratios:?}: t = {:.2}, error {:?}, max fluid speed over the last 0.5 s {:.3} v_ff, penetrating {}, escaped {}, capped in the last 0.5 s {}, box heights {:.4?}",
+        "{solver} heavy {ratios:?}: t = {:.2}, error {:?}, max fluid speed over the last 0.5 s {:.3} v_ff, penetrating {}, escaped {}, capped in the last 0.5 s {}, box heights {:.4?}",
         sim.time(),
         out.error,
         out.speed_ratio,
@@ -234,16 +234,32 @@ fn settle(ratios: &[f64], end: f64) -> Settled {
 /// above the floor or the box below: the fluid film between the two layers, not a pinch).
 #[test]
 fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
+    // The stack settles later: its upper box lands on the lower one after 1 s.
+    settle_all(
+        &[
+            (&[2.0][..], 2.5),
+            (&[5.0], 2.5),
+            (&[10.0], 2.5),
+            (&[2.0, 5.0], 3.5),
+        ],
+        "pcisph",
+    );
+}
+
+/// WCSPH's twins of a single heavy box and of the stack, with the same bounds (WCSPH
+/// never iterates, so no step is capped).
+#[test]
+fn heavy_boxes_settle_under_wcsph() {
+    settle_all(&[(&[5.0][..], 2.5), (&[2.0, 5.0], 3.5)], "wcsph");
+}
+
+/// The drops `cases` (box ratios, end time) under `solver`, each asserted as
+/// [`heavy_boxes_settle_on_the_floor_and_on_each_other`] says.
+fn settle_all(cases: &[(&[f64], f64)], solver: &str) {
     let d = 0.01;
     let rest = 0.03 + 1.11 * d;
-    // The stack settles later: its upper box lands on the lower one after 1 s.
-    for (ratios, end) in [
-        (&[2.0][..], 2.5),
-        (&[5.0], 2.5),
-        (&[10.0], 2.5),
-        (&[2.0, 5.0], 3.5),
-    ] {
-        let s = settle(ratios, end);
+    for &(ratios, end) in cases {
+        let s = settle(ratios, end, solver);
         assert!(s.error.is_none(), "{ratios:?}: {:?}", s.error);
         assert!(
             s.speed_ratio < 0.05,
