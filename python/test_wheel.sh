@@ -11,7 +11,7 @@ maturin build --release --quiet --out "$out"
 wheel=$(ls "$out"/splashdown-*-abi3-*.whl)
 echo "built $wheel"
 python3 -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet "$wheel" pytest mcap mcap-protobuf-support "dask[distributed]"
+"$venv/bin/python" -m pip install --quiet "$wheel" pytest mcap mcap-protobuf-support "dask[distributed]" meshio
 # No cargo, rustc or maturin from here on: the import must need nothing but the wheel.
 clean_path="$PWD/$venv/bin:/usr/local/bin:/usr/bin:/bin"
 env PATH="$clean_path" "$venv/bin/python" - <<'PY'

@@ -110,8 +110,8 @@ enum Command {
     Export {
         /// The log.
         log_file: PathBuf,
-        /// Write the frames as VTK PolyData (one .vtp per frame, a .pvd time series for
-        /// the fluid and one for the bodies, walls.vtp) into this folder.
+        /// Write the frames as VTK unstructured grids (one .vtu per frame, a .pvd time
+        /// series for the fluid and one for the bodies, walls.vtu) into this folder.
         #[arg(long)]
         vtk: PathBuf,
     },

@@ -28,7 +28,7 @@ import numpy as np
 from . import _native
 from ._native import Simulation
 
-__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "sweep", "study", "__version__"]
+__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "export_vtk", "sweep", "study", "__version__"]
 __version__: str = _native.version()
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -201,6 +201,16 @@ def read_log(path: PathLike) -> Log:
             )
         )
     return Log(path=path, scene=scene, version=version, frames=frames, stats=stats)
+
+
+def export_vtk(log: PathLike, directory: PathLike) -> Dict[str, Any]:
+    """Writes a log's frames into `directory` as VTK series for ParaView (or ``meshio``,
+    pyvista): ``fluid_*.vtu`` (one vertex cell per particle, every logged field as point
+    data) and ``bodies_*.vtu`` per frame, the time series ``fluid.pvd`` and ``bodies.pvd``,
+    and ``walls.vtu``, as ``splashdown export LOG --vtk DIR`` does. Returns ``{"fluid":
+    path of fluid.pvd, "bodies": path or None, "walls": path or None, "frames": count}``."""
+    fluid, bodies, walls, frames = _native.export_vtk_raw(os.fspath(log), os.fspath(directory))
+    return {"fluid": fluid, "bodies": bodies, "walls": walls, "frames": frames}
 
 
 from .sweep import sweep  # noqa: E402 - needs Scene and Simulation above

@@ -108,3 +108,46 @@ def test_a_blow_up_raises_and_keeps_the_log(scenes, tmp_path):
     log = sd.read_log(path)
     assert len(log.frames) >= 2 and log.frames[-1].time <= sim.time
     assert len(log.stats) == sim.steps
+
+
+def test_vtk_export_reads_back_with_meshio(scenes, tmp_path):
+    """`export_vtk` on a short 2D run with a body: every frame's `.vtu` read by meshio holds
+    the log frame's particles (positions with z = 0, velocity, density, pressure, matched by
+    id) as vertex cells; `fluid.pvd` lists every frame with its time; the walls are the
+    container's four edges as line cells."""
+    import xml.etree.ElementTree as ET
+
+    import meshio
+
+    scene = sd.Scene.load(scenes / "hydrostatic_2d.toml").add_body(
+        "cuboid", [0.25, 0.65], half_extents=[0.04, 0.04], density=500.0
+    )
+    sim = sd.Simulation(scene)
+    log_path = tmp_path / "run.mcap"
+    sim.record(log_path, every=1e-3)
+    sim.step(12)
+    sim.stop_recording()
+    out = sd.export_vtk(log_path, tmp_path / "vtk")
+    log = sd.read_log(log_path)
+    assert out["frames"] == len(log.frames) >= 3
+    assert out["bodies"] is not None and out["walls"] is not None
+    entries = ET.parse(out["fluid"]).getroot().findall("./Collection/DataSet")
+    assert [float(e.get("timestep")) for e in entries] == [f.time for f in log.frames]
+    for entry, frame in zip(entries, log.frames):
+        mesh = meshio.read(tmp_path / "vtk" / entry.get("file"))
+        n = len(frame.ids)
+        assert [(c.type, len(c.data)) for c in mesh.cells] == [("vertex", n)]
+        def scalar(name):  # one-component arrays come back as (n, 1)
+            return mesh.point_data[name].reshape(-1)
+
+        order = np.argsort(scalar("id"), kind="stable")
+        assert np.array_equal(scalar("id")[order], frame.ids)
+        assert np.array_equal(mesh.points[order, :2], frame.positions)
+        assert np.all(mesh.points[:, 2] == 0.0)
+        assert np.array_equal(mesh.point_data["velocity"][order, :2], frame.velocities)
+        assert np.array_equal(scalar("density")[order], frame.densities)
+        assert np.array_equal(scalar("pressure")[order], frame.pressures)
+    walls = meshio.read(out["walls"])
+    assert [(c.type, len(c.data)) for c in walls.cells] == [("line", 4)]
+    bodies = meshio.read(tmp_path / "vtk" / "bodies_00000.vtu")
+    assert len(bodies.points) > 20  # the box's boundary samples

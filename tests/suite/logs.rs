@@ -557,7 +557,7 @@ fn inputs_the_fuzzers_found_are_refused() {
 }
 
 /// `splashdown export RUN.mcap --vtk DIR` on short 2D (with a body) and 3D runs: every
-/// frame's `.vtp` reads back with `vtkio` holding the log frame's particle count and field
+/// frame's `.vtu` reads back with `vtkio` holding the log frame's particle count and field
 /// values (positions with z = 0 in 2D, velocity as a vector, density, pressure, id), the
 /// `.pvd` lists every frame with its simulation time, the bodies' series and the walls are
 /// there.
@@ -590,19 +590,20 @@ fn vtk_export_reads_back() {
         for (k, f) in frames.iter().enumerate() {
             let line = pvd
                 .lines()
-                .find(|l| l.contains(&format!("fluid_{k:05}.vtp")))
+                .find(|l| l.contains(&format!("fluid_{k:05}.vtu")))
                 .unwrap();
             let t: f64 = line.split('"').nth(1).unwrap().parse().unwrap();
             assert_eq!(t, f.time);
-            let vtk = Vtk::import(dir.join(format!("fluid_{k:05}.vtp"))).unwrap();
-            let DataSet::PolyData { pieces, .. } = vtk.data else {
-                panic!("not polydata")
+            let vtk = Vtk::import(dir.join(format!("fluid_{k:05}.vtu"))).unwrap();
+            let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+                panic!("not an unstructured grid")
             };
             let Piece::Inline(piece) = &pieces[0] else {
                 panic!("not inline")
             };
             let n = f.len();
             assert_eq!(piece.num_points(), n);
+            assert_eq!(piece.cells.types.len(), n, "one vertex cell per particle");
             let IOBuffer::F64(points) = &piece.points else {
                 panic!("points not f64")
             };
@@ -632,12 +633,12 @@ fn vtk_export_reads_back() {
             assert_eq!(ids[n / 2] as f64, f.fields["id"][n / 2]);
             assert!(array("pressure").is_some());
         }
-        assert!(dir.join("walls.vtp").exists());
+        assert!(dir.join("walls.vtu").exists());
         assert_eq!(dir.join("bodies.pvd").exists(), name == "vtk2");
         if name == "vtk2" {
-            let vtk = Vtk::import(dir.join("bodies_00000.vtp")).unwrap();
-            let DataSet::PolyData { pieces, .. } = vtk.data else {
-                panic!("not polydata")
+            let vtk = Vtk::import(dir.join("bodies_00000.vtu")).unwrap();
+            let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
+                panic!("not an unstructured grid")
             };
             let Piece::Inline(piece) = &pieces[0] else {
                 panic!("not inline")

@@ -1,14 +1,16 @@
-//! A logged run as VTK files for ParaView: one XML PolyData file (`.vtp`) per frame for
-//! the fluid (every logged field as point data: velocity as a vector, density, pressure,
-//! id) and one for the bodies' boundary samples posed at that frame, each series listed
-//! with its simulation times in a `.pvd` collection; the containers' outlines once, in
-//! `walls.vtp`. 2D runs become `z = 0` polydata. Written with the `vtkio` crate.
+//! A logged run as VTK files for ParaView (and meshio, pyvista, VisIt): one XML
+//! unstructured-grid file (`.vtu`, one vertex cell per particle) per frame for the fluid
+//! (every logged field as point data: velocity as a vector, density, pressure, id) and one
+//! for the bodies' boundary samples posed at that frame, each series listed with its
+//! simulation times in a `.pvd` collection; the containers' edges once, as line cells in
+//! `walls.vtu`. 2D runs become `z = 0` points. Written with the `vtkio` crate.
 
 use crate::reader::{Frame, LogReader};
 use crate::LogError;
 use std::path::{Path, PathBuf};
 use vtkio::model::{
-    Attribute, Attributes, ByteOrder, DataSet, IOBuffer, PolyDataPiece, Version, VertexNumbers, Vtk,
+    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, IOBuffer, UnstructuredGridPiece,
+    Version, VertexNumbers, Vtk,
 };
 
 /// What [`export_vtk`] wrote.
@@ -18,7 +20,7 @@ pub struct VtkSeries {
     pub fluid: PathBuf,
     /// `bodies.pvd`, if the log has bodies.
     pub bodies: Option<PathBuf>,
-    /// `walls.vtp`, if the scene has containers.
+    /// `walls.vtu`, if the scene has containers.
     pub walls: Option<PathBuf>,
     /// Frames written per series.
     pub frames: usize,
@@ -31,8 +33,8 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> LogError {
     }
 }
 
-/// One PolyData piece as a VTK file.
-fn poly_data(piece: PolyDataPiece) -> Vtk {
+/// One unstructured-grid piece as a VTK file.
+fn grid(piece: UnstructuredGridPiece) -> Vtk {
     Vtk {
         version: Version::new((1, 0)),
         title: String::from("splashdown"),
@@ -45,14 +47,16 @@ fn poly_data(piece: PolyDataPiece) -> Vtk {
 /// Points as one vertex cell each (how ParaView shows a particle set).
 fn point_cloud(points: Vec<f64>, data: Attributes) -> Vtk {
     let n = points.len() as u64 / 3;
-    poly_data(PolyDataPiece {
+    grid(UnstructuredGridPiece {
         points: IOBuffer::F64(points),
-        verts: Some(VertexNumbers::XML {
-            connectivity: (0..n).collect(),
-            offsets: (1..=n).collect(),
-        }),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: (0..n).collect(),
+                offsets: (1..=n).collect(),
+            },
+            types: vec![CellType::Vertex; n as usize],
+        },
         data,
-        ..Default::default()
     })
 }
 
@@ -162,13 +166,16 @@ fn walls(scene: &serde_json::Value) -> Option<Vtk> {
         }
     }
     let lines = connectivity.len() as u64 / 2;
-    Some(poly_data(PolyDataPiece {
+    Some(grid(UnstructuredGridPiece {
         points: IOBuffer::F64(points),
-        lines: Some(VertexNumbers::XML {
-            connectivity,
-            offsets: (1..=lines).map(|k| 2 * k).collect(),
-        }),
-        ..Default::default()
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity,
+                offsets: (1..=lines).map(|k| 2 * k).collect(),
+            },
+            types: vec![CellType::Line; lines as usize],
+        },
+        data: Attributes::default(),
     }))
 }
 
@@ -189,7 +196,7 @@ pub fn export_vtk(
     let crate::render::Bodies { shapes, poses } = crate::render::bodies(reader)?;
     let (mut fluid, mut bodies) = (Vec::new(), Vec::new());
     for (k, f) in frames.iter().enumerate() {
-        let name = format!("fluid_{k:05}.vtp");
+        let name = format!("fluid_{k:05}.vtu");
         let path = dir.join(&name);
         write(fluid_frame(f, &path)?, &path)?;
         fluid.push((f.time, name));
@@ -208,7 +215,7 @@ pub fn export_vtk(
                 point: vec![Attribute::generic("body", 1).with_data(IOBuffer::U32(index))],
                 cell: Vec::new(),
             };
-            let name = format!("bodies_{k:05}.vtp");
+            let name = format!("bodies_{k:05}.vtu");
             write(point_cloud(points, data), &dir.join(&name))?;
             bodies.push((f.time, name));
         }
@@ -217,7 +224,7 @@ pub fn export_vtk(
     let out = VtkSeries {
         fluid: dir.join("fluid.pvd"),
         bodies: (!bodies.is_empty()).then(|| dir.join("bodies.pvd")),
-        walls: walls(&scene).map(|_| dir.join("walls.vtp")),
+        walls: walls(&scene).map(|_| dir.join("walls.vtu")),
         frames: frames.len(),
     };
     write_pvd(&out.fluid, &fluid)?;

@@ -111,6 +111,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_scene, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(log::export_vtk_raw, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_finish, m)?)?;

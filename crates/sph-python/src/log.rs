@@ -1,5 +1,6 @@
 //! Reading an MCAP log for Python: scene, version, frames and statistics (the pure-Python
-//! `splashdown.read_log` turns them into `Log` and `Frame` objects).
+//! `splashdown.read_log` turns them into `Log` and `Frame` objects), and exporting it as
+//! VTK series.
 
 use crate::{json_to_py, log_error};
 use numpy::PyArray1;
@@ -36,4 +37,27 @@ pub(crate) fn read_log_raw<'py>(
     Ok((scene, version, frames_py, stats_py)
         .into_pyobject(py)?
         .into_any())
+}
+
+/// Writes the log's frames into `dir` as VTK series (`splashdown export LOG --vtk DIR`);
+/// returns `(fluid_pvd, bodies_pvd or None, walls_vtu or None, frames)`.
+#[pyfunction]
+pub(crate) fn export_vtk_raw(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    dir: std::path::PathBuf,
+) -> PyResult<(String, Option<String>, Option<String>, usize)> {
+    let series = py
+        .detach(|| {
+            let reader = LogReader::open(&path)?;
+            splashdown::mcap::export::export_vtk(&reader, &dir, |_, _| {})
+        })
+        .map_err(log_error)?;
+    let text = |p: &std::path::Path| p.display().to_string();
+    Ok((
+        text(&series.fluid),
+        series.bodies.as_deref().map(text),
+        series.walls.as_deref().map(text),
+        series.frames,
+    ))
 }

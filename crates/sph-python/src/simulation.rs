@@ -9,6 +9,7 @@ use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use splashdown::{BodyReport, Field, Scene, SceneSimulation, Span};
+use std::sync::atomic::Ordering::Relaxed;
 use std::sync::{Mutex, MutexGuard};
 
 /// A scene's simulation: Simulation(scene) with a Scene, a dict of scene keys or a scene
@@ -131,25 +132,31 @@ impl Simulation {
 
     /// Steps while `more` holds, in stretches of at most 50 ms of wall time (GIL released,
     /// each stretch on a worker of the thread pool, `SceneSimulation::step_while`), Ctrl-C
-    /// honoured between stretches.
+    /// honoured between stretches. `more` is asked only when a step follows a yes.
     fn advance_while(
         &self,
         py: Python<'_>,
         more: impl Fn(&SceneSimulation) -> bool + Send + Sync,
     ) -> PyResult<()> {
-        loop {
-            let going = py.detach(|| -> PyResult<bool> {
+        use std::sync::atomic::AtomicBool;
+        let finished = AtomicBool::new(false);
+        while !finished.load(Relaxed) {
+            py.detach(|| -> PyResult<()> {
                 let mut s = self.sim()?;
                 let stretch = std::time::Instant::now();
-                s.step_while(|s| more(s) && stretch.elapsed() < STRETCH)
-                    .map_err(run_error)?;
-                Ok(more(&s))
+                s.step_while(|s| {
+                    if stretch.elapsed() >= STRETCH {
+                        return false;
+                    }
+                    let go = more(s);
+                    finished.store(!go, Relaxed);
+                    go
+                })
+                .map_err(run_error)
             })?;
             py.check_signals()?;
-            if !going {
-                return Ok(());
-            }
         }
+        Ok(())
     }
 
     /// The index of body `name` in `bodies` (scene order).
@@ -189,8 +196,12 @@ impl Simulation {
     /// Takes n steps (GIL released, Ctrl-C honoured within 50 ms or one step); returns the last step's stats.
     #[pyo3(signature = (n = 1))]
     fn step<'py>(&self, py: Python<'py>, n: u64) -> PyResult<Bound<'py, PyAny>> {
-        let target = self.sim()?.steps().saturating_add(n);
-        self.advance_while(py, |s| s.steps() < target)?;
+        // This call's own n steps, whatever other threads step in between.
+        let left = std::sync::atomic::AtomicU64::new(n);
+        self.advance_while(py, |_| {
+            left.fetch_update(Relaxed, Relaxed, |k| k.checked_sub(1))
+                .is_ok()
+        })?;
         self.stats(py)
     }
 
