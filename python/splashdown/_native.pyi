@@ -144,6 +144,8 @@ def study_run(task: str) -> str:
 def study_finish(rows: List[str], path: Optional[_Path] = None) -> List[str]:
     """Marks the Pareto fronts of `rows`, writes the study's CSV to `path` if given, and
     returns the rows (JSON texts) with their marks."""
+def study_failed(task: str, failure: str) -> str:
+    """The row (JSON text) of a task whose run never came back, with its `failure`."""
 def export_vtk_raw(path: _Path, dir: _Path) -> Tuple[str, Optional[str], Optional[str], int]:
     """Writes the log's frames into `dir` as VTK series; returns (fluid.pvd, bodies.pvd or
     None, walls.vtu or None, frames)."""

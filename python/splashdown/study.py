@@ -63,25 +63,12 @@ def run(
             try:
                 rows.append(future.result())
             except Exception as e:  # noqa: BLE001 - a worker lost fails that row only
-                t = json.loads(task)
-                rows.append(json.dumps(_failed(t, f"{type(e).__name__}: {e}")))
+                rows.append(_native.study_failed(task, f"{type(e).__name__}: {e}"))
     finally:
         if own:
             executor.shutdown()
     marked = _native.study_finish(rows, None if csv is None else os.fspath(csv))
     return [json.loads(r) for r in marked]
-
-
-def _failed(task: Dict[str, Any], message: str) -> Dict[str, Any]:
-    """The row of a task whose worker was lost."""
-    scene = task["scene"]
-    return {
-        "scene": task["case"], "resolution": task["resolution"], "spacing": scene["spacing"],
-        "solver": task["solver"], "boundary": scene["boundary"], "precision": scene["precision"],
-        "particles": 0, "steps": 0, "sim_time": 0.0, "wall_time_s": 0.0, "metric": "",
-        "secondary_metric": "", "secondary_error": None, "error": None, "failure": message,
-        "pareto": False,
-    }
 
 
 def main(argv: Optional[List[str]] = None) -> int:

@@ -115,5 +115,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::study_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_finish, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_failed, m)?)?;
     Ok(())
 }

@@ -60,3 +60,15 @@ pub(crate) fn study_finish(rows: Vec<String>, path: Option<PathBuf>) -> PyResult
         .map(|r| serde_json::to_string(r).map_err(|e| json_error("row", e)))
         .collect()
 }
+
+/// The row of a task (JSON text) whose run never came back (a lost worker), with its
+/// `failure`, as JSON text.
+#[pyfunction]
+pub(crate) fn study_failed(task: &str, failure: &str) -> PyResult<String> {
+    let task: Task = serde_json::from_str(task).map_err(|e| json_error("task", e))?;
+    let row = Row {
+        failure: failure.into(),
+        ..Row::unrun(&task)
+    };
+    serde_json::to_string(&row).map_err(|e| json_error("row", e))
+}

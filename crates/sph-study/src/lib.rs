@@ -359,24 +359,7 @@ pub fn tasks(mode: Mode, scenes_dir: &Path) -> Result<Vec<Task>, SceneError> {
 pub fn run_task(task: &Task) -> Row {
     let scene = &task.scene;
     let case = CASES.iter().find(|c| c.scene == task.case);
-    let mut row = Row {
-        scene: task.case.clone(),
-        resolution: task.resolution,
-        spacing: scene.spacing,
-        solver: task.solver.clone(),
-        boundary: scene.boundary.name().into(),
-        precision: name_of(&scene.precision),
-        particles: 0,
-        steps: 0,
-        sim_time: 0.0,
-        wall_time_s: 0.0,
-        metric: case.map_or("", |c| c.metric).into(),
-        secondary_metric: case.map_or("", |c| c.secondary_metric).into(),
-        secondary_error: f64::NAN,
-        error: f64::NAN,
-        failure: String::new(),
-        pareto: false,
-    };
+    let mut row = Row::unrun(task);
     let Some(case) = case else {
         row.failure = format!("no study case `{}`", task.case);
         return row;
@@ -418,6 +401,32 @@ pub fn run_task(task: &Task) -> Row {
         Err(message) => row.failure = message,
     }
     row
+}
+
+impl Row {
+    /// The row of `task` before its run: no error, no failure, nothing stepped (what a task
+    /// whose run never came back, a lost worker, reports with its `failure`).
+    pub fn unrun(task: &Task) -> Row {
+        let case = CASES.iter().find(|c| c.scene == task.case);
+        Row {
+            scene: task.case.clone(),
+            resolution: task.resolution,
+            spacing: task.scene.spacing,
+            solver: task.solver.clone(),
+            boundary: task.scene.boundary.name().into(),
+            precision: name_of(&task.scene.precision),
+            particles: 0,
+            steps: 0,
+            sim_time: 0.0,
+            wall_time_s: 0.0,
+            metric: case.map_or("", |c| c.metric).into(),
+            secondary_metric: case.map_or("", |c| c.secondary_metric).into(),
+            secondary_error: f64::NAN,
+            error: f64::NAN,
+            failure: String::new(),
+            pareto: false,
+        }
+    }
 }
 
 /// Marks, per scene, the runs on the Pareto front: no other successful run of the scene has
