@@ -12,6 +12,10 @@ wheel=$(ls "$out"/splashdown-*-abi3-*.whl)
 echo "built $wheel"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet "$wheel" pytest mcap mcap-protobuf-support "dask[distributed]" meshio
+# The Rust binary, for the test that runs `splashdown sweep` through it (`cargo test`
+# has built it already in CI).
+cli=target/debug/splashdown
+[ -x "$cli" ] || cargo build --quiet --bin splashdown
 # No cargo, rustc or maturin from here on: the import must need nothing but the wheel.
 clean_path="$PWD/$venv/bin:/usr/local/bin:/usr/bin:/bin"
 env PATH="$clean_path" "$venv/bin/python" - <<'PY'
@@ -20,4 +24,5 @@ assert "site-packages" in splashdown.__file__, f"imported from the tree: {splash
 assert shutil.which("cargo") is None and shutil.which("rustc") is None, "a Rust toolchain is on PATH"
 print("splashdown", splashdown.__version__, "from", splashdown.__file__)
 PY
-env PATH="$clean_path" "$venv/bin/python" -m pytest -q python/tests
+env PATH="$clean_path" SPLASHDOWN_CLI="$PWD/$cli" SPLASHDOWN_PYTHON="$PWD/$venv/bin/python" \
+    "$venv/bin/python" -m pytest -q python/tests

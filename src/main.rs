@@ -5,6 +5,7 @@ use splashdown::core::BoundaryModel;
 use splashdown::mcap::Compression;
 use splashdown::scene::{parse_name, LogField, Solver};
 use splashdown::{RunError, RunOptions, Scene};
+use std::ffi::OsString;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -115,6 +116,62 @@ enum Command {
         #[arg(long)]
         vtk: PathBuf,
     },
+    /// A grid of runs over scene keys, locally or on a Dask cluster:
+    /// `sweep SPEC.toml [--scheduler ADDRESS] [--workers N] [--out DIR] [--csv FILE]`.
+    /// Runs the Python package's sweep (`python3 -m splashdown sweep`; the interpreter is
+    /// `$SPLASHDOWN_PYTHON` if set), which holds the scheduling, the cache and the CSV.
+    #[command(disable_help_flag = true)]
+    Sweep {
+        /// Arguments of `python -m splashdown sweep` (`--help` lists them).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
+    /// The runtime-vs-error study through the sweep:
+    /// `study [--mode quick|full] [--scheduler ADDRESS] [--workers N] [--csv FILE]`.
+    /// Runs `python3 -m splashdown study` as `sweep` does.
+    #[command(disable_help_flag = true)]
+    Study {
+        /// Arguments of `python -m splashdown study` (`--help` lists them).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<OsString>,
+    },
+}
+
+/// Runs `python -m splashdown COMMAND ARGS` with this process's standard streams and
+/// returns its exit status. The sweep and the study live in the Python package because
+/// Dask does; this keeps one implementation of their specs, caches and CSV files.
+fn python_command(command: &str, args: &[OsString]) -> ExitCode {
+    let python = std::env::var_os("SPLASHDOWN_PYTHON").unwrap_or_else(|| "python3".into());
+    let shown = PathBuf::from(&python).display().to_string();
+    let probe = std::process::Command::new(&python)
+        .args(["-c", "import splashdown.sweep"])
+        .output();
+    match probe {
+        Err(e) => {
+            return fail(format!(
+                "`splashdown {command}` runs the Python package, but the interpreter `{shown}` \
+                 cannot be started ({e}); install Python 3.9+ or set SPLASHDOWN_PYTHON"
+            ))
+        }
+        Ok(out) if !out.status.success() => {
+            let why = String::from_utf8_lossy(&out.stderr);
+            return fail(format!(
+                "`splashdown {command}` runs the Python package, which `{shown}` cannot import \
+                 (pip install \"splashdown[cluster]\" or set SPLASHDOWN_PYTHON): {}",
+                why.trim().lines().last().unwrap_or("")
+            ));
+        }
+        Ok(_) => {}
+    }
+    match std::process::Command::new(&python)
+        .args(["-m", "splashdown", command])
+        .args(args)
+        .status()
+    {
+        Ok(status) if status.success() => ExitCode::SUCCESS,
+        Ok(status) => ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255) as u8)),
+        Err(e) => fail(format!("cannot start `{shown}`: {e}")),
+    }
 }
 
 /// A `--fields` entry; an empty one (`--fields ""`) stands for none.
@@ -241,6 +298,8 @@ fn main() -> ExitCode {
                 Err(e) => fail(e),
             }
         }
+        Command::Sweep { args } => python_command("sweep", &args),
+        Command::Study { args } => python_command("study", &args),
         Command::Info { log_file } => {
             match splashdown::mcap::LogReader::open(&log_file).and_then(|r| r.info()) {
                 Ok(i) => {

@@ -84,7 +84,7 @@ def test_the_default_local_pool_and_bad_tasks():
     assert results[3]["summary"] is None and "scene" in results[3]["error"]
 
 
-def test_the_command_line_grid(tmp_path):
+def _grid_csv(tmp_path, launcher):
     scene = tmp_path / "tank.toml"
     scene.write_text(
         "dimension = 2\nspacing = 0.02\nsound_speed = 20.0\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.2, 0.2]\n"
@@ -92,12 +92,37 @@ def test_the_command_line_grid(tmp_path):
     )
     spec = tmp_path / "spec.toml"
     spec.write_text('scene = "tank.toml"\nsteps = 5\n[grid]\nsolver = ["wcsph", "pcisph"]\nspacing = [0.02, 0.04]\n')
+    csv_file = tmp_path / f"{len(launcher)}.csv"
     out = subprocess.run(
-        [sys.executable, "-m", "splashdown", "sweep", str(spec), "--workers", "2", "--csv", str(tmp_path / "s.csv")],
-        capture_output=True, text=True,
+        launcher + ["sweep", str(spec), "--workers", "2", "--csv", str(csv_file)], capture_output=True, text=True
     )
     assert out.returncode == 0, out.stderr
-    rows = (tmp_path / "s.csv").read_text().strip().splitlines()
+    return csv_file.read_text().strip().splitlines()
+
+
+def _without_timings(rows):
+    header = rows[0].split(",")
+    keep = [i for i, k in enumerate(header) if k not in TIMING_KEYS]
+    return [[r.split(",")[i] for i in keep] for r in rows]
+
+
+def test_the_command_line_grid(tmp_path):
+    rows = _grid_csv(tmp_path, [sys.executable, "-m", "splashdown"])
     assert rows[0].startswith("solver,spacing,error,")
     assert len(rows) == 5
     assert all(r.split(",")[2] == "" for r in rows[1:]), rows  # no task failed
+
+
+def test_the_rust_command_line_runs_the_same_grid(tmp_path):
+    """`splashdown sweep` (the Rust binary, `SPLASHDOWN_CLI`, run with this interpreter as
+    `SPLASHDOWN_PYTHON`) gives the rows of `python -m splashdown sweep`. python/test_wheel.sh
+    sets both; elsewhere the binary is not known and the test says so."""
+    import os
+
+    cli = os.environ.get("SPLASHDOWN_CLI")
+    if not cli:
+        pytest.skip("SPLASHDOWN_CLI (the Rust `splashdown` binary) is not set")
+    os.environ["SPLASHDOWN_PYTHON"] = sys.executable
+    rust = _grid_csv(tmp_path, [cli])
+    python = _grid_csv(tmp_path, [sys.executable, "-m", "splashdown"])
+    assert _without_timings(rust) == _without_timings(python)
