@@ -274,6 +274,8 @@ impl Scene {
             p.free_surface = self.free_surface;
             p.particle_shifting = r(self.particle_shifting);
             p.boundary_pressure = self.boundary_pressure;
+            p.density_form = self.density_form;
+            p.density_diffusion = r(self.density_diffusion);
         }
         b
     }

@@ -9,7 +9,9 @@ pub use body::{Body, Shape};
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use sph_core::{BoundaryModel, BoundaryPressure, DensityNorm, SolverKind, SolverParams, SphError};
+use sph_core::{
+    BoundaryModel, BoundaryPressure, DensityForm, DensityNorm, SolverKind, SolverParams, SphError,
+};
 use sph_mcap::Compression;
 use std::path::Path;
 
@@ -341,6 +343,12 @@ fn default_free_surface() -> bool {
 fn default_boundary() -> BoundaryModel {
     core_defaults().boundary_model
 }
+fn default_density_form() -> DensityForm {
+    core_defaults().density_form
+}
+fn default_density_diffusion() -> f64 {
+    core_defaults().density_diffusion
+}
 fn default_wall_spacing() -> f64 {
     1.0
 }
@@ -437,6 +445,13 @@ pub struct Scene {
     /// `"extrapolated"` (wall pressures extrapolated from the fluid, Adami et al. 2012).
     #[serde(default)]
     pub boundary_pressure: BoundaryPressure,
+    /// WCSPH's densities: `"summation"` (eq. 15) or `"continuity"` (the continuity equation
+    /// with δ-SPH diffusion, `sph_core::continuity`).
+    #[serde(default = "default_density_form")]
+    pub density_form: DensityForm,
+    /// `δ` of the continuity form's density diffusion (0: none).
+    #[serde(default = "default_density_diffusion")]
+    pub density_diffusion: f64,
     /// Spacing of wall samples as a multiple of `spacing`.
     #[serde(default = "default_wall_spacing")]
     pub wall_spacing: f64,

@@ -116,6 +116,26 @@ fn invalid_numbers_are_named() {
             "sound_speed = 20.0\nboundary_pressure = \"two-sided\"",
             "boundary_pressure",
         ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\ndensity_form = \"continuity\"",
+            "density_form",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\ndensity_form = \"continuity\"",
+            "needs boundary_pressure",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\ndensity_form = \"integrated\"",
+            "density_form",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nboundary_pressure = \"extrapolated\"\ndensity_form = \"continuity\"\ndensity_diffusion = -0.1",
+            "density_diffusion",
+        ),
         ("max = [0.2, 0.2]", "max = [0.2]", "fluid[0].max"),
         ("max = [0.2, 0.2]", "max = [0.0, 0.2]", "fluid"),
         (

@@ -105,6 +105,14 @@ fn resume_is_bitwise() {
     let (a, b) = straight_and_resumed(|| pcisph.build::<f32, 2>().unwrap(), 40);
     assert_eq!(a.fluid().positions, b.fluid().positions);
     assert_eq!(a.fluid().pressures, b.fluid().pressures);
+    // The continuity form carries its densities in the checkpoint: without them the
+    // resumed run would restart from eq. (15)'s and drift apart within one step.
+    let mut continuity = scene("hydrostatic_2d");
+    continuity.density_form = splashdown::core::DensityForm::Continuity;
+    continuity.boundary_pressure = splashdown::core::BoundaryPressure::Extrapolated;
+    let (a, b) = straight_and_resumed(|| continuity.build::<f64, 2>().unwrap(), 150);
+    assert_eq!(a.fluid().positions, b.fluid().positions);
+    assert_eq!(a.fluid().densities, b.fluid().densities);
     let three = scene("hydrostatic_3d");
     let (a, b) = straight_and_resumed(|| three.build::<f64, 3>().unwrap(), 20);
     assert_eq!(a.fluid().positions, b.fluid().positions);

@@ -11,7 +11,7 @@
 
 use crate::common;
 use splashdown::core::{
-    pcisph::lattice_density_ratio, real, to_f64, BoundaryPressure, Real, Simulation,
+    pcisph::lattice_density_ratio, real, to_f64, BoundaryPressure, DensityForm, Real, Simulation,
 };
 
 const G: f64 = 9.81;
@@ -35,9 +35,21 @@ struct Profile {
 }
 
 fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPressure) -> Profile {
+    profile_with::<T, D>(name, solver, model, DensityForm::Summation, 0.0)
+}
+
+fn profile_with<T: Real, const D: usize>(
+    name: &str,
+    solver: &str,
+    model: BoundaryPressure,
+    form: DensityForm,
+    delta: f64,
+) -> Profile {
     let mut scene = common::scene(name);
     scene.solver = solver.parse().unwrap();
     scene.boundary_pressure = model;
+    scene.density_form = form;
+    scene.density_diffusion = delta;
     let mut sim: Simulation<T, D> = scene.build().unwrap();
     let d = scene.spacing;
     let rho0 = scene.rest_density;
@@ -55,7 +67,13 @@ fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPre
     } else {
         lattice
     };
-    let surface = block.min[D - 1] + h0 * lattice / mean_density;
+    // The continuity form starts at ρ0, not at the lattice's density, and conserves it.
+    let start = if form == DensityForm::Continuity {
+        1.0
+    } else {
+        lattice
+    };
+    let surface = block.min[D - 1] + h0 * start / mean_density;
     let exact = |y: f64| rho0 * G * (surface - y);
     let scale = rho0 * G * h0;
 
@@ -156,10 +174,11 @@ fn profile<T: Real, const D: usize>(name: &str, solver: &str, model: BoundaryPre
         interior_frame: int_sum / int_n,
     };
     println!(
-        "{name} {solver} {}: wall p/exact mean |err| {:.4} max {:.4} signed {:+.4} ({rel_n} samples); \
+        "{name} {solver} {} {}: wall p/exact mean |err| {:.4} max {:.4} signed {:+.4} ({rel_n} samples); \
          near-wall fluid signed {:+.4}, mean |err| {:.4} of rho0 g H; \
          interior single frame {:.4} of rho0 g H",
         model.name(),
+        form.name(),
         p.wall_mean_rel,
         p.wall_max_rel,
         p.wall_signed,
@@ -215,4 +234,34 @@ fn wall_pressure_3d() {
     assert!(one_sided.near_wall_signed > 0.05, "{one_sided:?}");
     let p = profile::<f64, 3>("hydrostatic_3d", "pcisph", BoundaryPressure::Extrapolated);
     assert!(p.near_wall_signed.abs() < 0.03, "{p:?}");
+}
+
+/// A single frame's interior pressure (more than 3 d from walls, floor and surface, at
+/// t = 2 s) under WCSPH with the continuity form and δ-SPH diffusion: within 1% of `ρ0 g H`
+/// (the target; measured 0.92% at the default δ = 0.5), against 3.6% with eq. (15)'s
+/// densities (printed by `wall_pressure_2d`). Without the diffusion (δ = 0) the same frame
+/// reads 1.9%, asserted above 1.5%: the metric sees the acoustic noise that the diffusion
+/// damps, so the bound is the diffusion's doing. The wall targets of `wall_pressure_2d`
+/// hold too (measured: near-wall +0.3%, wall profile 0.7%).
+#[test]
+fn continuity_pressure_noise_2d() {
+    let delta = splashdown::core::SolverParams::<f64, 2>::new(1.0, 1.0).density_diffusion;
+    let p = profile_with::<f64, 2>(
+        "hydrostatic_2d",
+        "wcsph",
+        BoundaryPressure::Extrapolated,
+        DensityForm::Continuity,
+        delta,
+    );
+    assert!(p.interior_frame < 0.01, "{p:?}");
+    assert!(p.near_wall_signed.abs() < 0.03, "{p:?}");
+    assert!(p.wall_mean_rel < 0.02, "{p:?}");
+    let undamped = profile_with::<f64, 2>(
+        "hydrostatic_2d",
+        "wcsph",
+        BoundaryPressure::Extrapolated,
+        DensityForm::Continuity,
+        0.0,
+    );
+    assert!(undamped.interior_frame > 0.015, "{undamped:?}");
 }

@@ -27,6 +27,7 @@
 pub mod boundary;
 pub mod budget;
 pub mod builder;
+pub mod continuity;
 pub mod dfsph;
 pub mod diagnostics;
 pub mod error;
@@ -50,6 +51,7 @@ pub mod wcsph;
 
 pub use boundary::{BoundaryModel, BoundaryParticles, BoundarySetInfo};
 pub use builder::SimulationBuilder;
+pub use continuity::DensityForm;
 pub use error::SphError;
 pub use fluid::FluidParticles;
 pub use kernel::CubicSpline;

@@ -1,6 +1,7 @@
 //! Solver parameters and their validation.
 
 use crate::boundary::BoundaryModel;
+use crate::continuity::DensityForm;
 use crate::error::SphError;
 use crate::wall_pressure::BoundaryPressure;
 use crate::{to_f64, Real, Vector};
@@ -178,6 +179,14 @@ pub struct SolverParams<T: Real, const D: usize> {
     /// How walls take part in the pressure force: eq. (16) (the default) or extrapolated
     /// wall pressures (see [`crate::wall_pressure`]).
     pub boundary_pressure: BoundaryPressure,
+    /// WCSPH's densities: eq. (15) every step (the default) or the continuity equation with
+    /// δ-SPH diffusion ([`crate::continuity`]). The incompressible solvers need eq. (15).
+    pub density_form: DensityForm,
+    /// `δ` of the continuity form's density diffusion (0 turns it off). 0.5 by default: the
+    /// settled `hydrostatic_2d` tank's single-frame interior pressure error is 1.9%, 2.0%,
+    /// 1.4% and 0.9% of `ρ0 g H` at δ = 0, 0.1 (the literature's value), 0.2 and 0.5
+    /// (docs/modelling.md). The summation form has no use for it.
+    pub density_diffusion: T,
     /// CFL factor `C_cfl` of eq. (30).
     pub cfl: T,
     /// Viscous factor `C_ν` of eq. (31).
@@ -223,6 +232,8 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             solver: SolverKind::Wcsph,
             boundary_model: BoundaryModel::Single,
             boundary_pressure: BoundaryPressure::OneSided,
+            density_form: DensityForm::Summation,
+            density_diffusion: crate::real(0.5),
             cfl: crate::real(0.4),
             viscous_cfl: crate::real(0.4),
             force_cfl: crate::real(0.25),
@@ -307,6 +318,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             ("kinematic_viscosity", self.kinematic_viscosity),
             ("background_pressure", self.background_pressure),
             ("particle_shifting", self.particle_shifting),
+            ("density_diffusion", self.density_diffusion),
         ] {
             let v = to_f64(v);
             if !v.is_finite() || v < 0.0 {
@@ -400,6 +412,31 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                     "must be 0 (no divergence-free solve) or >= dfsph.min_iterations",
                 ));
             }
+        }
+        if self.density_form == DensityForm::Continuity && self.solver != SolverKind::Wcsph {
+            return Err(SphError::param(
+                "density_form",
+                self.density_form.name(),
+                format!(
+                    "is WCSPH's: solver {} finds its pressures from eq. (15)'s densities; use \
+                     \"summation\" or solver \"wcsph\"",
+                    self.solver.name()
+                ),
+            ));
+        }
+        if self.density_form == DensityForm::Continuity
+            && self.boundary_pressure != BoundaryPressure::Extrapolated
+        {
+            return Err(SphError::param(
+                "density_form",
+                self.density_form.name(),
+                format!(
+                    "needs boundary_pressure \"extrapolated\" (it is \"{}\"): under eq. (16) \
+                     the wall pushes with the fluid particle's own pressure, which the continuity \
+                     form does not raise as a particle nears the wall, and the tank's corners leak",
+                    self.boundary_pressure.name()
+                ),
+            ));
         }
         let skin = to_f64(self.skin());
         if !(skin.is_finite() && skin >= 0.0) {

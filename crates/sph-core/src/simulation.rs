@@ -3,6 +3,7 @@
 //! assemble accelerations (29) and boundary reactions (24), choose `Δt` (32), integrate (33).
 
 use crate::boundary::BoundaryParticles;
+use crate::continuity::{Continuity, DensityForm};
 use crate::dfsph::{DfsphState, DivergenceSettings};
 use crate::error::SphError;
 use crate::fluid::FluidParticles;
@@ -38,6 +39,8 @@ pub struct Simulation<T: Real, const D: usize> {
     domain: Option<(Vector<T, D>, Vector<T, D>)>,
     p_over_rho2: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
+    /// `dρ/dt` of the continuity form ([`crate::continuity`]); empty for eq. (15).
+    density_rates: Vec<T>,
     pcisph: PcisphState<T, D>,
     dfsph: DfsphState<T, D>,
     /// Extrapolated boundary pressures ([`crate::wall_pressure`]); empty for eq. (16).
@@ -139,6 +142,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             domain,
             p_over_rho2: vec![T::zero(); n],
             non_pressure: vec![Vector::<T, D>::zeros(); n],
+            density_rates: Vec::new(),
             pcisph: PcisphState::default(),
             dfsph: DfsphState::default(),
             wall_pressure: WallPressure::default(),
@@ -156,11 +160,17 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             stats: StepStats::default(),
         };
         sim.refresh();
+        if sim.params.density_form == DensityForm::Continuity {
+            // The continuity form starts from the rest density: a free surface then reads
+            // ρ0, not the summation's deficiency, and a lattice carries no offset.
+            sim.fluid.densities.fill(sim.params.rest_density);
+        }
         Ok(sim)
     }
 
     /// Reorders (when due), finds neighbours, activates boundary particles (eq. 26) and
-    /// evaluates densities (eq. 15) for the current positions. [`Self::step`] calls it.
+    /// evaluates densities (eq. 15) for the current positions (the continuity form keeps
+    /// its own). [`Self::step`] calls it.
     pub fn refresh(&mut self) {
         let skin = self.params.skin();
         // Reorder only when the candidate lists are rebuilt anyway (indices change).
@@ -204,13 +214,15 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         active.sort_unstable();
         active.dedup();
         self.boundary.set_active(active);
-        densities(
-            &self.nb,
-            &self.kernel,
-            self.fluid.mass,
-            &self.boundary.masses,
-            &mut self.fluid.densities,
-        );
+        if self.params.density_form == DensityForm::Summation {
+            densities(
+                &self.nb,
+                &self.kernel,
+                self.fluid.mass,
+                &self.boundary.masses,
+                &mut self.fluid.densities,
+            );
+        }
     }
 
     /// Advances one step. Stops with [`SphError::NonFinite`], [`SphError::DensityLimit`],
@@ -395,6 +407,29 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.nb
                 .par_map(&mut self.non_pressure, |_, n| shift(&n, f, b, rho0) * scale);
         }
+        let continuity = self.params.density_form == DensityForm::Continuity;
+        if continuity {
+            // Symplectic Euler for the pair (v, ρ): the velocities advance first, and the
+            // density rates read the new ones (with the step's positions), as the summation
+            // reads positions moved with them; rates from the old velocities would make the
+            // acoustic mode a forward-Euler oscillator that grows every step.
+            let a = &self.fluid.accelerations;
+            self.fluid
+                .velocities
+                .par_iter_mut()
+                .zip(a.par_iter())
+                .for_each(|(v, a)| *v += a * dt);
+            let p = &self.params;
+            let c = Continuity::new(p.density_diffusion, p.h(), p.sound_speed, rho0, g);
+            self.density_rates.resize(n, T::zero());
+            c.rates(
+                &self.nb,
+                &self.fluid,
+                &self.boundary.masses,
+                &self.boundary.velocities,
+                &mut self.density_rates,
+            );
+        }
         // Symplectic Euler, eq. (33), then the shift, positions kept inside periodic domains;
         // the blow-up guards and the momenta read the new state in the same pass.
         let periodic = *self.nb.periodic();
@@ -407,7 +442,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .zip(self.fluid.positions.par_iter_mut())
             .zip(self.fluid.accelerations.par_iter().zip(shifts.par_iter()))
             .map(|((v, x), (a, s))| {
-                *v += a * dt;
+                if !continuity {
+                    *v += a * dt;
+                }
                 *x += *v * dt;
                 if shifting {
                     *x += s;
@@ -422,6 +459,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         if tally.escaped > 0 {
             return Err(self.escape_error());
+        }
+        if continuity {
+            // ρ^{n+1} = ρ^n + Δt dρ/dt, the rates from the step's start as the accelerations.
+            self.fluid
+                .densities
+                .par_iter_mut()
+                .zip(self.density_rates.par_iter())
+                .for_each(|(rho, rate)| *rho += *rate * dt);
         }
         self.time += to_f64(dt);
         let (escaped, penetrating) = (tally.escaped, tally.penetrating);
@@ -701,7 +746,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         f.accelerations.clone_from(&s.accelerations);
         f.pressures.clone_from(&s.pressures);
         f.ids.clone_from(&s.ids);
-        f.densities = vec![T::zero(); n];
+        f.densities = if s.densities.len() == n {
+            s.densities.clone()
+        } else {
+            vec![T::zero(); n]
+        };
         self.p_over_rho2 = vec![T::zero(); n];
         self.non_pressure = vec![Vector::<T, D>::zeros(); n];
         self.pcisph = PcisphState::default();

@@ -25,6 +25,9 @@ pub struct SimulationState<T: Real, const D: usize> {
     pub accelerations: Vec<Vector<T, D>>,
     /// Fluid pressures of the last step.
     pub pressures: Vec<T>,
+    /// Fluid densities: state under the continuity form ([`crate::continuity`]), which
+    /// cannot restore without them; eq. (15) recomputes them (empty is accepted there).
+    pub densities: Vec<T>,
     /// Fluid particle ids.
     pub ids: Vec<u32>,
     /// Boundary positions.
@@ -48,6 +51,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             velocities: f.velocities.clone(),
             accelerations: f.accelerations.clone(),
             pressures: f.pressures.clone(),
+            densities: f.densities.clone(),
             ids: f.ids.clone(),
             boundary_positions: b.positions.clone(),
             boundary_velocities: b.velocities.clone(),
@@ -75,6 +79,32 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 "checkpoint",
                 n,
                 "fluid arrays of different lengths",
+            ));
+        }
+        let continuity = self.params().density_form == crate::DensityForm::Continuity;
+        if s.densities.len() != n && (continuity || !s.densities.is_empty()) {
+            return Err(SphError::param(
+                "checkpoint",
+                s.densities.len(),
+                format!(
+                    "holds {} densities for {n} fluid particles{}",
+                    s.densities.len(),
+                    if continuity {
+                        " (density_form = \"continuity\" carries them as state)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+        if s.densities
+            .iter()
+            .any(|r| !(to_f64(*r) > 0.0 && to_f64(*r).is_finite()))
+        {
+            return Err(SphError::param(
+                "checkpoint",
+                "densities",
+                "must be finite and > 0",
             ));
         }
         let mut ids = s.ids.clone();

@@ -3,7 +3,8 @@
 //! Layout of a `splashdown.checkpoint.v1` message: the header (UTF-8 JSON, ending in `\n`)
 //! holds `dimension`, `fluid`, `boundary`, `time`, `steps`, `reordered_at` and the bodies'
 //! states; then `f64` arrays of fluid positions, velocities, accelerations (each
-//! `fluid × dimension`), pressures (`fluid`), boundary positions and velocities
+//! `fluid × dimension`), pressures (`fluid`), densities (`fluid`, when the header's
+//! `densities` is true; older checkpoints have none), boundary positions and velocities
 //! (`boundary × dimension`), and the fluid ids as `u32`. Every value of an `f32` run is
 //! exact in `f64`, so the round trip is lossless in either precision.
 
@@ -33,6 +34,9 @@ struct Header {
     time: f64,
     steps: u64,
     reordered_at: u64,
+    /// Whether a densities array follows the pressures (absent in older checkpoints).
+    #[serde(default)]
+    densities: bool,
     bodies: Vec<BodyCheckpoint>,
 }
 
@@ -65,6 +69,7 @@ pub fn encode<T: Real, const D: usize>(
         time: state.time,
         steps: state.steps,
         reordered_at: state.reordered_at,
+        densities: !state.densities.is_empty(),
         bodies: bodies.to_vec(),
     };
     let mut out = serde_json::to_vec(&header).expect("a header always serialises");
@@ -72,7 +77,7 @@ pub fn encode<T: Real, const D: usize>(
     put_vectors(&mut out, &state.positions);
     put_vectors(&mut out, &state.velocities);
     put_vectors(&mut out, &state.accelerations);
-    for p in &state.pressures {
+    for p in state.pressures.iter().chain(&state.densities) {
         out.extend_from_slice(&to_f64(*p).to_le_bytes());
     }
     put_vectors(&mut out, &state.boundary_positions);
@@ -83,13 +88,13 @@ pub fn encode<T: Real, const D: usize>(
     out
 }
 
-/// Bytes of the arrays after the header: `8 (3 n D + n + 2 b D) + 4 n`, or `None` on
-/// overflow.
-fn array_bytes(fluid: usize, boundary: usize, dim: usize) -> Option<usize> {
+/// Bytes of the arrays after the header: `8 (3 n D + s n + 2 b D) + 4 n` with `s` scalar
+/// fields per fluid particle, or `None` on overflow.
+fn array_bytes(fluid: usize, boundary: usize, dim: usize, scalars: usize) -> Option<usize> {
     let fluid_vectors = fluid.checked_mul(dim)?.checked_mul(3)?;
     let boundary_vectors = boundary.checked_mul(dim)?.checked_mul(2)?;
     let f64s = fluid_vectors
-        .checked_add(fluid)?
+        .checked_add(fluid.checked_mul(scalars)?)?
         .checked_add(boundary_vectors)?;
     f64s.checked_mul(8)?.checked_add(fluid.checked_mul(4)?)
 }
@@ -108,7 +113,7 @@ pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>,
     let body = &bytes[end + 1..];
     // Counts come from the file: the size they imply is computed without overflow, and
     // nothing is allocated before it matches the bytes present.
-    let need = array_bytes(h.fluid, h.boundary, D).ok_or_else(|| {
+    let need = array_bytes(h.fluid, h.boundary, D, 1 + h.densities as usize).ok_or_else(|| {
         format!(
             "checkpoint header counts ({} fluid, {} boundary) are too large",
             h.fluid, h.boundary
@@ -144,6 +149,11 @@ pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>,
     let velocities = vectors(f64s(h.fluid * D));
     let accelerations = vectors(f64s(h.fluid * D));
     let pressures = f64s(h.fluid).into_iter().map(real).collect();
+    let densities = if h.densities {
+        f64s(h.fluid).into_iter().map(real).collect()
+    } else {
+        Vec::new()
+    };
     let boundary_positions = vectors(f64s(h.boundary * D));
     let boundary_velocities = vectors(f64s(h.boundary * D));
     let ids = body[at..]
@@ -159,6 +169,7 @@ pub fn decode<T: Real, const D: usize>(bytes: &[u8]) -> Result<Checkpoint<T, D>,
             velocities,
             accelerations,
             pressures,
+            densities,
             ids,
             boundary_positions,
             boundary_velocities,
@@ -181,6 +192,7 @@ mod tests {
             velocities: (0..4).map(v).collect(),
             accelerations: (0..4).map(v).collect(),
             pressures: vec![1.0, 2.0, 3.0, 4.0],
+            densities: vec![1000.0, 1001.0, 1002.0, 999.0],
             ids: vec![3, 0, 2, 1],
             boundary_positions: (0..3).map(v).collect(),
             boundary_velocities: (0..3).map(v).collect(),
@@ -200,6 +212,23 @@ mod tests {
         let bytes = sample();
         let c = decode::<f64, 2>(&bytes).unwrap();
         assert_eq!(encode(&c.state, &c.bodies), bytes);
+    }
+
+    /// A checkpoint written before densities were carried (no `densities` key, no array)
+    /// still decodes, with no densities; one whose key claims an array it lacks is refused.
+    #[test]
+    fn checkpoints_without_densities() {
+        let mut c = decode::<f64, 2>(&sample()).unwrap();
+        c.state.densities.clear();
+        let bytes = encode(&c.state, &c.bodies);
+        let end = bytes.iter().position(|&b| b == b'\n').unwrap();
+        let header = String::from_utf8_lossy(&bytes[..end]).replace(",\"densities\":false", "");
+        assert!(!header.contains("densities"), "{header}");
+        let old = [header.as_bytes(), &bytes[end..]].concat();
+        assert_eq!(decode::<f64, 2>(&old).unwrap().state, c.state);
+        let claimed = header.replace("\"bodies\"", "\"densities\":true,\"bodies\"");
+        let e = decode::<f64, 2>(&[claimed.as_bytes(), &bytes[end..]].concat()).unwrap_err();
+        assert!(e.contains("expected"), "{e}");
     }
 
     /// Counts whose byte size overflows `usize` are refused by name, not wrapped.
