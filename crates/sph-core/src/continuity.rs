@@ -101,18 +101,18 @@ impl<T: Real, const D: usize> Continuity<T, D> {
             let mut div = T::zero();
             let mut diffusion = T::zero();
             for (j, _, g) in n.fluid.iter() {
-                div += (vi - v[j]).dot(&g);
+                div += (vi - v[j]).dot(g);
                 if diffuse {
                     // x_ji = x_j − x_i; ψ_ij less its hydrostatic part ρ0 g·x_ji / c².
                     let x_ji = -n.separation(&xi, &x[j]);
                     let psi = (rho[j] - ri) - self.hydrostatic.dot(&x_ji);
                     let r2 = x_ji.norm_squared();
-                    diffusion += psi * x_ji.dot(&g) / ((r2 + self.eps_h2) * rho[j]);
+                    diffusion += psi * x_ji.dot(g) / ((r2 + self.eps_h2) * rho[j]);
                 }
             }
             let mut wall = T::zero();
             for (b, _, g) in n.boundary.iter() {
-                wall += boundary_masses[b] * (vi - boundary_velocities[b]).dot(&g);
+                wall += boundary_masses[b] * (vi - boundary_velocities[b]).dot(g);
             }
             m * div + wall + self.two_delta_h_c * m * diffusion
         });
