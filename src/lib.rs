@@ -46,5 +46,6 @@ pub use simulation::SceneSimulation;
 pub use sph_core as core;
 pub use sph_coupling as coupling;
 pub use sph_mcap as mcap;
+pub use sph_surface as surface;
 pub use stepper::BodyReport;
 pub use summary::Summary;

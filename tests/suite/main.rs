@@ -20,5 +20,6 @@ mod logs;
 mod stability;
 mod strong_coupling;
 mod study;
+mod surface;
 mod symmetry;
 mod wall_pressure;
