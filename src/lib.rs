@@ -27,7 +27,8 @@
 //! Modules, each depending only on those above it: [`scene`] (the data of a scene file),
 //! `build` (a simulation from a scene), [`fluid_state`] (a fluid's state in `f64`, id
 //! order), [`stepper`] (plain or coupled stepping),
-//! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`mod@run`].
+//! [`summary`], [`error`], [`simulation`] (a scene's simulation behind one type), [`mod@run`],
+//! [`surfaces`] (a logged run's free surfaces as mesh files).
 
 mod build;
 pub mod error;
@@ -37,6 +38,7 @@ pub mod scene;
 pub mod simulation;
 pub mod stepper;
 pub mod summary;
+pub mod surfaces;
 
 pub use error::RunError;
 pub use fluid_state::Field;

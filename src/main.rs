@@ -82,7 +82,8 @@ enum Command {
         #[command(flatten)]
         log: LogArgs,
     },
-    /// Frames of a log back out: PNG pictures, and a plot of fluid-boundary pairs over time.
+    /// Frames of a log back out: PNG pictures, and a labelled SVG plot of any per-step
+    /// statistic over time (fluid-boundary pairs by default).
     Replay {
         /// The log.
         log_file: PathBuf,
@@ -95,9 +96,15 @@ enum Command {
         /// Picture width in pixels.
         #[arg(long, default_value_t = 800)]
         width: usize,
-        /// Write a plot of fluid-boundary pairs per step over time to this PNG.
+        /// Write a plot of a per-step statistic over simulated time to this SVG file (axes,
+        /// units, one labelled line per log).
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// The `/stats` field to plot: fluid_boundary_pairs, max_density_error,
+        /// mean_density_error, iterations, dt, kinetic_energy, ... (`splashdown info` lists
+        /// the log's topics).
+        #[arg(long, default_value = "fluid_boundary_pairs")]
+        field: String,
         /// More logs to draw on the same plot (e.g. the multi-layer run).
         #[arg(long)]
         compare: Vec<PathBuf>,
@@ -107,14 +114,32 @@ enum Command {
         /// The log.
         log_file: PathBuf,
     },
-    /// Export a log for other tools: VTK series for ParaView.
+    /// Export a log for other tools: VTK series for ParaView, free-surface meshes for
+    /// Blender and ParaView (3D runs).
+    #[command(group(clap::ArgGroup::new("what").required(true).multiple(true).args(["vtk", "surface"])))]
     Export {
         /// The log.
         log_file: PathBuf,
         /// Write the frames as VTK unstructured grids (one .vtu per frame, a .pvd time
         /// series for the fluid and one for the bodies, walls.vtu) into this folder.
         #[arg(long)]
-        vtk: PathBuf,
+        vtk: Option<PathBuf>,
+        /// Reconstruct each frame's free surface (3D runs) into this folder: one mesh per
+        /// frame and surfaces.csv (time, triangles, enclosed volume per frame).
+        #[arg(long)]
+        surface: Option<PathBuf>,
+        /// Mesh format of --surface: ply (Blender), obj or vtk (ParaView).
+        #[arg(long, default_value = "ply")]
+        format: splashdown::surface::MeshFormat,
+        /// Smoothing length of the surface's density, in spacings.
+        #[arg(long, default_value_t = splashdown::surface::SurfaceParams::default().smoothing_length)]
+        smoothing_length: f64,
+        /// Marching-cubes cell edge, in spacings.
+        #[arg(long, default_value_t = splashdown::surface::SurfaceParams::default().cube_size)]
+        cube_size: f64,
+        /// The surface's density as a fraction of the rest density.
+        #[arg(long, default_value_t = splashdown::surface::SurfaceParams::default().iso_level)]
+        iso_level: f64,
     },
     /// A grid of runs over scene keys, locally or on a Dask cluster:
     /// `sweep SPEC.toml [--scheduler ADDRESS] [--workers N] [--out DIR] [--csv FILE]`.
@@ -232,10 +257,11 @@ fn main() -> ExitCode {
             axis,
             width,
             plot,
+            field,
             compare,
         } => {
             if render.is_none() && plot.is_none() {
-                return fail("replay needs --render DIR and/or --plot FILE.png");
+                return fail("replay needs --render DIR and/or --plot FILE.svg");
             }
             let open = |p: &PathBuf| splashdown::mcap::LogReader::open(p);
             let reader = match open(&log_file) {
@@ -265,7 +291,7 @@ fn main() -> ExitCode {
                     Err(e) => return fail(e),
                 }
             }
-            if let Some(png) = plot {
+            if let Some(svg) = plot {
                 let mut others = Vec::new();
                 for c in &compare {
                     match open(c) {
@@ -275,28 +301,72 @@ fn main() -> ExitCode {
                 }
                 let logs: Vec<&splashdown::mcap::LogReader> =
                     std::iter::once(&reader).chain(others.iter()).collect();
-                if let Err(e) = splashdown::mcap::render::plot_pairs(&logs, &png, 800, 400) {
+                if let Err(e) = splashdown::mcap::plot::plot_field(&logs, &field, &svg, 900, 450) {
                     return fail(e);
                 }
-                eprintln!("plot of fluid-boundary pairs written to {}", png.display());
+                eprintln!("plot of {field} written to {}", svg.display());
             }
             ExitCode::SUCCESS
         }
-        Command::Export { log_file, vtk } => {
-            let written = splashdown::mcap::LogReader::open(&log_file)
-                .and_then(|r| splashdown::mcap::export::export_vtk(&r, &vtk, |_, _| {}));
-            match written {
-                Ok(s) => {
-                    println!(
+        Command::Export {
+            log_file,
+            vtk,
+            surface,
+            format,
+            smoothing_length,
+            cube_size,
+            iso_level,
+        } => {
+            let reader = match splashdown::mcap::LogReader::open(&log_file) {
+                Ok(r) => r,
+                Err(e) => return fail(e),
+            };
+            if let Some(vtk) = vtk {
+                match splashdown::mcap::export::export_vtk(&reader, &vtk, |_, _| {}) {
+                    Ok(s) => println!(
                         "{} frames written to {} (open {} in ParaView)",
                         s.frames,
                         vtk.display(),
                         s.fluid.display()
-                    );
-                    ExitCode::SUCCESS
+                    ),
+                    Err(e) => return fail(e),
                 }
-                Err(e) => fail(e),
             }
+            if let Some(dir) = surface {
+                let params = splashdown::surface::SurfaceParams {
+                    smoothing_length,
+                    cube_size,
+                    iso_level,
+                };
+                let bar = std::io::stderr()
+                    .is_terminal()
+                    .then(|| indicatif::ProgressBar::new(0));
+                let written = splashdown::surfaces::export_surfaces(
+                    &reader,
+                    &dir,
+                    &params,
+                    format,
+                    |k, n| {
+                        if let Some(b) = &bar {
+                            b.set_length(n as u64);
+                            b.set_position(k as u64);
+                        }
+                    },
+                );
+                if let Some(b) = bar {
+                    b.finish_and_clear();
+                }
+                match written {
+                    Ok(s) => println!(
+                        "{} surfaces written to {} (frame times in {})",
+                        s.files.len(),
+                        dir.display(),
+                        s.index.display()
+                    ),
+                    Err(e) => return fail(e),
+                }
+            }
+            ExitCode::SUCCESS
         }
         Command::Sweep { args } => python_command("sweep", &args),
         Command::Study { args } => python_command("study", &args),

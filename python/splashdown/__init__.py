@@ -21,14 +21,14 @@ import copy
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _native
 from ._native import Simulation
 
-__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "export_vtk", "sweep", "study", "__version__"]
+__all__ = ["Scene", "Simulation", "Frame", "Log", "read_log", "export_vtk", "reconstruct_surface", "sweep", "study", "__version__"]
 __version__: str = _native.version()
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -211,6 +211,37 @@ def export_vtk(log: PathLike, directory: PathLike) -> Dict[str, Any]:
     path of fluid.pvd, "bodies": path or None, "walls": path or None, "frames": count}``."""
     fluid, bodies, walls, frames = _native.export_vtk_raw(os.fspath(log), os.fspath(directory))
     return {"fluid": fluid, "bodies": bodies, "walls": walls, "frames": frames}
+
+
+def reconstruct_surface(
+    positions: Any,
+    spacing: float,
+    smoothing_length: float = 1.0,
+    cube_size: float = 0.25,
+    iso_level: float = 0.6,
+    path: Optional[PathLike] = None,
+    format: str = "ply",
+) -> Tuple[np.ndarray, np.ndarray]:
+    """The free surface of the 3D particles at ``positions`` (``(N, 3)``, spacing
+    ``spacing``) as a closed triangle mesh: ``(vertices (V, 3) float64, triangles (T, 3)
+    int64)``, counter-clockwise seen from outside. Reconstructed with ``splashsurf_lib``
+    (the level set ``iso_level * rho0`` of an SPH density with smoothing length
+    ``smoothing_length`` spacings, marching cubes of ``cube_size`` spacings), as
+    ``splashdown export LOG --surface DIR`` does per frame. With ``path`` the mesh is also
+    written there as ``format`` (``"ply"``, ``"obj"`` or ``"vtk"``). Runs without the GIL.
+    Works on a live simulation: ``reconstruct_surface(sim.positions, d)``."""
+    array = np.ascontiguousarray(positions, dtype=np.float64)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValueError(f"positions: expected an (N, 3) array of 3D positions, got shape {array.shape}")
+    return _native.reconstruct_surface_raw(
+        array,
+        float(spacing),
+        float(smoothing_length),
+        float(cube_size),
+        float(iso_level),
+        None if path is None else os.fspath(path),
+        format,
+    )
 
 
 from .sweep import sweep  # noqa: E402 - needs Scene and Simulation above

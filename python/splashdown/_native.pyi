@@ -146,6 +146,17 @@ def study_finish(rows: List[str], path: Optional[_Path] = None) -> List[str]:
     returns the rows (JSON texts) with their marks."""
 def study_failed(task: str, failure: str) -> str:
     """The row (JSON text) of a task whose run never came back, with its `failure`."""
+def reconstruct_surface_raw(
+    positions: np.ndarray,
+    spacing: float,
+    smoothing_length: float,
+    cube_size: float,
+    iso_level: float,
+    path: Optional[str] = None,
+    format: Optional[str] = None,
+) -> Tuple[np.ndarray, np.ndarray]:
+    """The free surface of `positions` ((N, 3) float64) as (vertices (V, 3), triangles (T, 3))."""
+
 def export_vtk_raw(path: _Path, dir: _Path) -> Tuple[str, Optional[str], Optional[str], int]:
     """Writes the log's frames into `dir` as VTK series; returns (fluid.pvd, bodies.pvd or
     None, walls.vtu or None, frames)."""

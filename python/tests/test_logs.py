@@ -151,3 +151,32 @@ def test_vtk_export_reads_back_with_meshio(scenes, tmp_path):
     assert [(c.type, len(c.data)) for c in walls.cells] == [("line", 4)]
     bodies = meshio.read(tmp_path / "vtk" / "bodies_00000.vtu")
     assert len(bodies.points) > 20  # the box's boundary samples
+
+
+def test_reconstruct_surface_of_a_live_simulation(scenes, tmp_path):
+    """`reconstruct_surface` on the 3D tank's particles (at rest, a 17-spacing cube): a
+    closed mesh (every edge in two triangles, counted here) whose enclosed volume is within
+    3% of N d^3 (the face offset argued in tests/suite/surface.rs), written as PLY and read
+    back by meshio with the same vertices and triangles; bad shapes and settings raise
+    ValueError naming them."""
+    import meshio
+
+    sim = sd.Scene.load(scenes / "hydrostatic_3d.toml").build()
+    d = 0.015
+    vertices, triangles = sd.reconstruct_surface(sim.positions, d, path=tmp_path / "tank.ply")
+    assert vertices.shape[1] == 3 and triangles.shape[1] == 3 and len(triangles) > 1000
+    edges = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    assert np.all(counts == 2)
+    a, b, c = (vertices[triangles[:, k]] for k in range(3))
+    volume = np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0
+    assert abs(volume / (len(sim.positions) * d**3) - 1.0) < 0.03
+    mesh = meshio.read(tmp_path / "tank.ply")
+    assert np.allclose(mesh.points, vertices, atol=1e-6)  # PLY stores float32
+    assert np.array_equal(mesh.cells_dict["triangle"], triangles)
+    with pytest.raises(ValueError, match="3D positions"):
+        sd.reconstruct_surface(np.zeros((4, 2)), d)
+    with pytest.raises(ValueError, match="iso_level"):
+        sd.reconstruct_surface(sim.positions, d, iso_level=1.2)
+    with pytest.raises(ValueError, match="mesh format"):
+        sd.reconstruct_surface(sim.positions, d, path=tmp_path / "x.stl", format="stl")

@@ -321,7 +321,8 @@ fn bad_logs_are_refused() {
 }
 
 /// `replay --render` writes one PNG per frame of the chosen width; particle pixels cover
-/// the fluid's blocks and leave the gap between them empty. `--plot` writes the pairs plot.
+/// the fluid's blocks and leave the gap between them empty; the container's floor is drawn,
+/// and the colour bar with its range in the PNG's text. `--plot` writes a labelled SVG.
 #[test]
 fn replay_renders_frames() {
     let text = r#"
@@ -345,7 +346,7 @@ max = [0.5, 0.1]
     let (log, dir, plot) = (
         tmp("two_blocks.mcap"),
         tmp("two_blocks_frames"),
-        tmp("two_blocks_pairs.png"),
+        tmp("two_blocks_pairs.svg"),
     );
     succeeds(&[
         "run",
@@ -380,14 +381,30 @@ max = [0.5, 0.1]
         std::fs::File::open(files.last().unwrap()).unwrap(),
     ));
     let mut reader = decoder.read_info().unwrap();
+    let comment = reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .find(|c| c.keyword == "Comment")
+        .map(|c| c.text.clone())
+        .unwrap_or_default();
+    assert!(comment.contains("m/s"), "no colour scale in {comment:?}");
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
     let (w, h) = (info.width as usize, info.height as usize);
     assert_eq!(w, 400);
-    // View: fluid x from 0.005 to 0.495 plus a 2 d margin, so 0.51 m over 400 px.
-    let scale = 400.0 / 0.53;
-    let px = |x: f64| ((x + 0.015) * scale) as usize;
-    let py = |y: f64| (h as f64 - (y + 0.015) * scale) as usize;
+    // View: the container (0.5 x 0.3 m) plus a 2 d margin, so 0.54 m over the 352 px left
+    // of the 48 px colour bar.
+    let scale = 352.0 / 0.54;
+    let px = |x: f64| ((x + 0.02) * scale) as usize;
+    let py = |y: f64| (h as f64 - (y + 0.02) * scale) as usize;
+    let pixel = |x: usize, y: usize| &buf[3 * (y * w + x)..3 * (y * w + x) + 3];
+    assert_eq!(
+        pixel(px(0.25), py(0.0)),
+        [110, 110, 110],
+        "the floor is not drawn"
+    );
+    assert_ne!(pixel(w - 22, h / 2), [255, 255, 255], "no colour bar");
     let coloured = |x0: f64, x1: f64| {
         let (mut n, mut c) = (0, 0);
         for y in py(0.08)..py(0.02) {
@@ -404,7 +421,26 @@ max = [0.5, 0.1]
     // Discs of diameter d on a lattice of spacing d cover π/4 = 0.785 of the area.
     assert!(block > 0.7, "the fluid block is not drawn");
     assert!(gap < 0.01, "the empty gap is drawn");
-    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    for label in [
+        "simulated time (s)",
+        "fluid-boundary pairs per step",
+        "two_blocks.mcap",
+    ] {
+        assert!(svg.contains(label), "the plot has no {label:?}");
+    }
+    let bad = bin()
+        .args([
+            "replay",
+            log.to_str().unwrap(),
+            "--plot",
+            plot.to_str().unwrap(),
+        ])
+        .args(["--field", "no_such_field"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("no_such_field"));
 }
 
 /// Bad `[output]` settings are named before anything is written.
@@ -640,6 +676,45 @@ fn vtk_export_reads_back() {
             };
             assert_eq!(ids[n / 2] as f64, f.fields["id"][n / 2]);
             assert!(array("pressure").is_some());
+        }
+        // Surfaces: one mesh per frame with its time in surfaces.csv (3D); a clear refusal
+        // in 2D.
+        let surfaces = tmp(&format!("{name}_surface"));
+        let out = bin()
+            .args(["export", log_path, "--surface", surfaces.to_str().unwrap()])
+            .args(["--format", "obj"])
+            .output()
+            .unwrap();
+        if name == "vtk2" {
+            assert!(!out.status.success());
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                err.contains("3D runs") && err.contains("dimension 2"),
+                "{err}"
+            );
+        } else {
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let csv = std::fs::read_to_string(surfaces.join("surfaces.csv")).unwrap();
+            let rows: Vec<&str> = csv.lines().skip(1).collect();
+            assert_eq!(rows.len(), frames.len());
+            for (k, (row, f)) in rows.iter().zip(&frames).enumerate() {
+                let cols: Vec<&str> = row.split(',').collect();
+                assert_eq!(cols[1].parse::<f64>().unwrap(), f.time);
+                assert_eq!(cols[2], format!("surface_{k:05}.obj"));
+                assert!(cols[4].parse::<usize>().unwrap() > 1000, "{row}");
+                let obj = std::fs::read_to_string(surfaces.join(cols[2])).unwrap();
+                assert_eq!(
+                    obj.lines()
+                        .filter(|l| l.starts_with("f "))
+                        .count()
+                        .to_string(),
+                    cols[4]
+                );
+            }
         }
         assert!(dir.join("walls.vtu").exists());
         assert_eq!(dir.join("bodies.pvd").exists(), name == "vtk2");

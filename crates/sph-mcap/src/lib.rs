@@ -18,6 +18,7 @@
 
 pub mod checkpoint;
 pub mod export;
+pub mod plot;
 pub mod reader;
 pub mod render;
 pub mod writer;

@@ -1,6 +1,8 @@
-//! Pictures of a logged run: frames as PNG (particles coloured by speed from blue to red,
-//! as in the paper's Fig. 1; bodies drawn from their samples), and a plot of the
-//! fluid-boundary pairs per step over time (the paper's Fig. 2).
+//! Pictures of a logged run: frames as PNG, particles coloured by speed from blue to red
+//! (as in the paper's Fig. 1), bodies drawn from their samples, the containers' walls as
+//! grey outlines, and a colour bar at the right edge whose range (0 to the largest speed,
+//! m/s) is stated in the PNG's `Comment` text chunk. Plots of per-step statistics are in
+//! [`crate::plot`].
 
 use crate::reader::{Frame, LogReader};
 use crate::{LogError, BODIES, SHAPES};
@@ -64,8 +66,8 @@ impl Image {
         }
     }
 
-    /// Writes the image as PNG.
-    pub fn save(&self, path: &Path) -> Result<(), LogError> {
+    /// Writes the image as PNG, with `comment` as its `Comment` text chunk.
+    pub fn save(&self, path: &Path, comment: &str) -> Result<(), LogError> {
         let p = path.display().to_string();
         let file = std::fs::File::create(path).map_err(|source| LogError::Io {
             path: p.clone(),
@@ -82,11 +84,50 @@ impl Image {
             path: p.clone(),
             message: e.to_string(),
         };
+        enc.add_text_chunk("Comment".into(), comment.into())
+            .map_err(werr)?;
         enc.write_header()
             .map_err(werr)?
             .write_image_data(&self.rgb)
             .map_err(werr)
     }
+}
+
+/// Width (px) kept free at the right edge of a frame for the colour bar.
+const COLOUR_BAR: usize = 48;
+
+impl Image {
+    /// The speed scale as a vertical bar in the right margin: blue (0) at the bottom to red
+    /// (the largest speed) at the top, framed in black.
+    fn colour_bar(&mut self) {
+        let (x0, x1) = (self.width - COLOUR_BAR + 18, self.width - 12);
+        let (top, bottom) = (self.height / 10, self.height - self.height / 10);
+        for y in top..=bottom {
+            let c = speed_colour((bottom - y) as f64 / (bottom - top).max(1) as f64);
+            for x in x0..=x1 {
+                let frame = y == top || y == bottom || x == x0 || x == x1;
+                let k = 3 * (y * self.width + x);
+                self.rgb[k..k + 3].copy_from_slice(if frame { &[0, 0, 0] } else { &c });
+            }
+        }
+    }
+}
+
+/// The scene's containers as (min, max) corners in 3D (z = 0 in 2D); containers that do
+/// not parse are left out (the scene was checked when the run was logged).
+fn container_boxes(scene: &serde_json::Value) -> Vec<([f64; 3], [f64; 3])> {
+    let corner = |v: &serde_json::Value| -> Option<[f64; 3]> {
+        let c: Vec<f64> = v.as_array()?.iter().filter_map(|x| x.as_f64()).collect();
+        (2..=3)
+            .contains(&c.len())
+            .then(|| [c[0], c[1], c.get(2).copied().unwrap_or(0.0)])
+    };
+    scene["container"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|c| Some((corner(&c["min"])?, corner(&c["max"])?)))
+        .collect()
 }
 
 /// Blue (slow) to red (fast) through cyan, green and yellow.
@@ -206,11 +247,11 @@ pub fn render_frames(
     } else {
         2
     };
-    if opts.axis > 2 || opts.width < 16 {
+    if opts.axis > 2 || opts.width < 16 + COLOUR_BAR {
         return Err(LogError::Content {
             path: dir.display().to_string(),
             message: format!(
-                "axis {} / width {}: need axis 0-2 and width >= 16",
+                "axis {} / width {}: need axis 0-2 and width >= 64",
                 opts.axis, opts.width
             ),
         });
@@ -258,12 +299,17 @@ pub fn render_frames(
             }
         }
     }
+    let walls = container_boxes(&scene);
+    for (a, b) in &walls {
+        grow(a[ax], a[ay]);
+        grow(b[ax], b[ay]);
+    }
     let margin = 2.0 * spacing;
     let (lo, hi) = (
         [lo[0] - margin, lo[1] - margin],
         [hi[0] + margin, hi[1] + margin],
     );
-    let scale = opts.width as f64 / (hi[0] - lo[0]);
+    let scale = (opts.width - COLOUR_BAR) as f64 / (hi[0] - lo[0]);
     let height = (((hi[1] - lo[1]) * scale).ceil() as usize).clamp(16, 8 * opts.width);
     let to_px = |x: f64, y: f64| ((x - lo[0]) * scale, height as f64 - (y - lo[1]) * scale);
     let speed = |f: &Frame, i: usize| {
@@ -295,6 +341,19 @@ pub fn render_frames(
             let (px, py) = to_px(xs[i], ys[i]);
             img.disc(px, py, r, speed_colour(speed(f, i) / vmax));
         }
+        for (a, b) in &walls {
+            let (x0, y0) = to_px(a[ax], a[ay]);
+            let (x1, y1) = to_px(b[ax], b[ay]);
+            for (p, q) in [
+                ((x0, y0), (x1, y0)),
+                ((x1, y0), (x1, y1)),
+                ((x1, y1), (x0, y1)),
+                ((x0, y1), (x0, y0)),
+            ] {
+                img.line(p, q, [110, 110, 110]);
+            }
+        }
+        img.colour_bar();
         let t = (f.time * 1e9).round() as u64;
         for (name, pts) in &bodies.shapes {
             for p in pts {
@@ -305,49 +364,16 @@ pub fn render_frames(
             }
         }
         let path = dir.join(format!("frame_{k:05}.png"));
-        img.save(&path)?;
+        img.save(
+            &path,
+            &format!(
+                "splashdown frame {k}, t = {} s; colour: speed from 0 (blue, bottom of the bar) \
+                 to {vmax} m/s (red, top)",
+                f.time
+            ),
+        )?;
         out.push(path);
         progress(k + 1, frames.len());
     }
     Ok(out)
-}
-
-/// Plots `fluid_boundary_pairs` per step against time for each log (one colour each:
-/// blue, red, green, ...), on common axes from zero, into a PNG at `path`.
-pub fn plot_pairs(
-    logs: &[&LogReader],
-    path: &Path,
-    width: usize,
-    height: usize,
-) -> Result<(), LogError> {
-    let colours = [[30, 80, 220], [220, 40, 40], [30, 160, 60], [150, 60, 180]];
-    let series: Vec<Vec<(f64, f64)>> = logs
-        .iter()
-        .map(|r| {
-            Ok(r.stats()?
-                .iter()
-                .filter_map(|s| Some((s["time"].as_f64()?, s["fluid_boundary_pairs"].as_f64()?)))
-                .collect())
-        })
-        .collect::<Result<_, LogError>>()?;
-    if series.iter().all(Vec::is_empty) {
-        return Err(LogError::Content {
-            path: path.display().to_string(),
-            message: "no `/stats` messages to plot".into(),
-        });
-    }
-    let tmax = series.iter().flatten().map(|p| p.0).fold(1e-12, f64::max);
-    let ymax = series.iter().flatten().map(|p| p.1).fold(1.0, f64::max) * 1.1;
-    let mut img = Image::new(width, height);
-    let (l, r, t, b) = (40.0, width as f64 - 10.0, 10.0, height as f64 - 30.0);
-    let axes_colour = [0, 0, 0];
-    img.line((l, b), (r, b), axes_colour);
-    img.line((l, b), (l, t), axes_colour);
-    for (k, s) in series.iter().enumerate() {
-        let px = |p: &(f64, f64)| (l + (r - l) * p.0 / tmax, b - (b - t) * p.1 / ymax);
-        for w in s.windows(2) {
-            img.line(px(&w[0]), px(&w[1]), colours[k % colours.len()]);
-        }
-    }
-    img.save(path)
 }

@@ -9,6 +9,7 @@
 mod log;
 mod simulation;
 mod study;
+mod surface;
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -112,6 +113,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log_raw, m)?)?;
     m.add_function(wrap_pyfunction!(log::export_vtk_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(surface::reconstruct_surface_raw, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_finish, m)?)?;

@@ -40,6 +40,43 @@ impl Default for SurfaceParams {
     }
 }
 
+impl SurfaceParams {
+    /// Refuses settings that cannot give a surface at particle spacing `spacing`.
+    pub fn check(&self, spacing: f64) -> Result<(), SurfaceError> {
+        let params = self;
+        for (key, value, reason) in [
+            ("spacing", spacing, "must be a positive length"),
+            (
+                "smoothing_length",
+                params.smoothing_length,
+                "must be positive (spacings)",
+            ),
+            ("cube_size", params.cube_size, "must be positive (spacings)"),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SurfaceError::Param { key, value, reason });
+            }
+        }
+        if !(params.iso_level.is_finite() && params.iso_level > 0.0 && params.iso_level < 1.0) {
+            return Err(SurfaceError::Param {
+                key: "iso_level",
+                value: params.iso_level,
+                reason: "must lie strictly between 0 and 1 (a fraction of the rest density)",
+            });
+        }
+        if params.cube_size > params.smoothing_length {
+            return Err(SurfaceError::Param {
+                key: "cube_size",
+                value: params.cube_size,
+                reason:
+                    "must not exceed smoothing_length: coarser cells miss the surface's detail \
+                     and can cut it open",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// Failures of a reconstruction or of writing its mesh.
 #[derive(Debug, thiserror::Error)]
 pub enum SurfaceError {
@@ -172,34 +209,7 @@ pub fn reconstruct(
     spacing: f64,
     params: &SurfaceParams,
 ) -> Result<SurfaceMesh, SurfaceError> {
-    for (key, value, reason) in [
-        ("spacing", spacing, "must be a positive length"),
-        (
-            "smoothing_length",
-            params.smoothing_length,
-            "must be positive (spacings)",
-        ),
-        ("cube_size", params.cube_size, "must be positive (spacings)"),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(SurfaceError::Param { key, value, reason });
-        }
-    }
-    if !(params.iso_level.is_finite() && params.iso_level > 0.0 && params.iso_level < 1.0) {
-        return Err(SurfaceError::Param {
-            key: "iso_level",
-            value: params.iso_level,
-            reason: "must lie strictly between 0 and 1 (a fraction of the rest density)",
-        });
-    }
-    if params.cube_size > params.smoothing_length {
-        return Err(SurfaceError::Param {
-            key: "cube_size",
-            value: params.cube_size,
-            reason: "must not exceed smoothing_length: coarser cells miss the surface's detail \
-                     and can cut it open",
-        });
-    }
+    params.check(spacing)?;
     if let Some((index, p)) = positions
         .iter()
         .enumerate()
