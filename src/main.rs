@@ -208,6 +208,23 @@ fn log_field(s: &str) -> Result<Option<LogField>, String> {
     }
 }
 
+/// Runs `work` with a progress bar over frames on a terminal (`work` reports (done, total)).
+fn with_frame_bar<R>(work: impl FnOnce(&(dyn Fn(usize, usize) + Sync)) -> R) -> R {
+    let bar = std::io::stderr()
+        .is_terminal()
+        .then(|| indicatif::ProgressBar::new(0));
+    let out = work(&|k, n| {
+        if let Some(b) = &bar {
+            b.set_length(n as u64);
+            b.set_position(k as u64);
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    out
+}
+
 fn fail(message: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::FAILURE
@@ -269,23 +286,14 @@ fn main() -> ExitCode {
                 Err(e) => return fail(e),
             };
             if let Some(dir) = render {
-                let bar = std::io::stderr()
-                    .is_terminal()
-                    .then(|| indicatif::ProgressBar::new(0));
                 let opts = splashdown::mcap::render::RenderOptions {
                     width,
                     axis,
                     max_speed: None,
                 };
-                let done = splashdown::mcap::render::render_frames(&reader, &dir, &opts, |k, n| {
-                    if let Some(b) = &bar {
-                        b.set_length(n as u64);
-                        b.set_position(k as u64);
-                    }
+                let done = with_frame_bar(|progress| {
+                    splashdown::mcap::render::render_frames(&reader, &dir, &opts, progress)
                 });
-                if let Some(b) = bar {
-                    b.finish_and_clear();
-                }
                 match done {
                     Ok(files) => eprintln!("{} frames written to {}", files.len(), dir.display()),
                     Err(e) => return fail(e),
@@ -338,24 +346,9 @@ fn main() -> ExitCode {
                     cube_size,
                     iso_level,
                 };
-                let bar = std::io::stderr()
-                    .is_terminal()
-                    .then(|| indicatif::ProgressBar::new(0));
-                let written = splashdown::surfaces::export_surfaces(
-                    &reader,
-                    &dir,
-                    &params,
-                    format,
-                    |k, n| {
-                        if let Some(b) = &bar {
-                            b.set_length(n as u64);
-                            b.set_position(k as u64);
-                        }
-                    },
-                );
-                if let Some(b) = bar {
-                    b.finish_and_clear();
-                }
+                let written = with_frame_bar(|progress| {
+                    splashdown::surfaces::export_surfaces(&reader, &dir, &params, format, progress)
+                });
                 match written {
                     Ok(s) => println!(
                         "{} surfaces written to {} (frame times in {})",
