@@ -161,7 +161,7 @@ def test_reconstruct_surface_of_a_live_simulation(scenes, tmp_path):
     ValueError naming them."""
     import meshio
 
-    sim = sd.Scene.load(scenes / "hydrostatic_3d.toml").build()
+    sim = sd.Simulation(sd.Scene.load(scenes / "hydrostatic_3d.toml"))
     d = 0.015
     vertices, triangles = sd.reconstruct_surface(sim.positions, d, path=tmp_path / "tank.ply")
     assert vertices.shape[1] == 3 and triangles.shape[1] == 3 and len(triangles) > 1000
