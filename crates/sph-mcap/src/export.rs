@@ -65,8 +65,7 @@ fn write(vtk: Vtk, path: &Path) -> Result<(), LogError> {
 }
 
 /// A `.pvd` collection of `(time, file name)`.
-/// Writes a ParaView `.pvd` collection listing `(time, file name)` entries.
-pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<(), LogError> {
+fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<(), LogError> {
     let mut text = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" \
          byte_order=\"LittleEndian\">\n  <Collection>\n",
