@@ -123,22 +123,9 @@ fn fluid_frame(f: &Frame, path: &Path) -> Result<Vtk, LogError> {
 /// Each container's wall box as line cells (its 4 edges in 2D, 12 in 3D), from the scene
 /// the log holds.
 fn walls(scene: &serde_json::Value) -> Option<Vtk> {
-    let containers = scene["container"].as_array()?;
+    scene["container"].as_array()?;
     let (mut points, mut connectivity) = (Vec::new(), Vec::new());
-    for c in containers {
-        let lo: Vec<f64> = c["min"]
-            .as_array()?
-            .iter()
-            .filter_map(|v| v.as_f64())
-            .collect();
-        let hi: Vec<f64> = c["max"]
-            .as_array()?
-            .iter()
-            .filter_map(|v| v.as_f64())
-            .collect();
-        if lo.len() != hi.len() || !(2..=3).contains(&lo.len()) {
-            return None;
-        }
+    for (lo, hi) in crate::render::container_boxes(scene) {
         let dim = lo.len();
         let base = points.len() as u64 / 3;
         let corners = 1u64 << dim;

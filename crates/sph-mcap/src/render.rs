@@ -113,20 +113,18 @@ impl Image {
     }
 }
 
-/// The scene's containers as (min, max) corners in 3D (z = 0 in 2D); containers that do
+/// The scene's containers as (min, max) corners, `D` coordinates each; containers that do
 /// not parse are left out (the scene was checked when the run was logged).
-fn container_boxes(scene: &serde_json::Value) -> Vec<([f64; 3], [f64; 3])> {
-    let corner = |v: &serde_json::Value| -> Option<[f64; 3]> {
-        let c: Vec<f64> = v.as_array()?.iter().filter_map(|x| x.as_f64()).collect();
-        (2..=3)
-            .contains(&c.len())
-            .then(|| [c[0], c[1], c.get(2).copied().unwrap_or(0.0)])
+pub(crate) fn container_boxes(scene: &serde_json::Value) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let corner = |v: &serde_json::Value| -> Option<Vec<f64>> {
+        Some(v.as_array()?.iter().filter_map(|x| x.as_f64()).collect())
     };
     scene["container"]
         .as_array()
         .into_iter()
         .flatten()
         .filter_map(|c| Some((corner(&c["min"])?, corner(&c["max"])?)))
+        .filter(|(lo, hi)| lo.len() == hi.len() && (2..=3).contains(&lo.len()))
         .collect()
 }
 
@@ -299,7 +297,12 @@ pub fn render_frames(
             }
         }
     }
-    let walls = container_boxes(&scene);
+    // The walls in 3D coordinates (z = 0 in 2D), so the picture axes index them.
+    let pad = |c: &[f64]| [c[0], c[1], c.get(2).copied().unwrap_or(0.0)];
+    let walls: Vec<([f64; 3], [f64; 3])> = container_boxes(&scene)
+        .iter()
+        .map(|(lo, hi)| (pad(lo), pad(hi)))
+        .collect();
     for (a, b) in &walls {
         grow(a[ax], a[ay]);
         grow(b[ax], b[ay]);
