@@ -45,6 +45,9 @@ pub struct Summary {
     pub mean_fluid_boundary_pairs: f64,
     /// Mean active boundary particles per step.
     pub mean_active_boundary: f64,
+    /// Mean fluid-body pair evaluations per step inside the pressure solves (strong
+    /// coupling's share of the iteration; 0 under weak coupling or without bodies).
+    pub mean_body_pair_evaluations: f64,
     /// Max over steps of the max density error.
     pub max_density_error: f64,
     /// Mean over steps of the mean density error.
@@ -72,6 +75,7 @@ pub struct Accumulator {
     ff: f64,
     fb: f64,
     active: f64,
+    body_pairs: f64,
     max_err: f64,
     mean_err: f64,
     near_wall: f64,
@@ -90,6 +94,7 @@ impl Accumulator {
         self.ff += s.fluid_fluid_pairs as f64;
         self.fb += s.fluid_boundary_pairs as f64;
         self.active += s.active_boundary as f64;
+        self.body_pairs += s.body_pair_evaluations as f64;
         self.max_err = self.max_err.max(s.max_density_error);
         self.mean_err += s.mean_density_error;
         self.near_wall += s.near_wall_density_error;
@@ -113,6 +118,7 @@ impl Accumulator {
         out.mean_fluid_fluid_pairs = self.ff / n;
         out.mean_fluid_boundary_pairs = self.fb / n;
         out.mean_active_boundary = self.active / n;
+        out.mean_body_pair_evaluations = self.body_pairs / n;
         out.max_density_error = self.max_err;
         out.mean_density_error = self.mean_err / n;
         out.mean_near_wall_density_error = self.near_wall / n;

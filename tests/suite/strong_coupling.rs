@@ -279,3 +279,60 @@ fn settle_all(cases: &[(&[f64], f64)], solver: &str) {
         }
     }
 }
+
+/// A copy of a coupled simulation (fluid, rapier world with its contacts, bodies) steps as
+/// the original: the per-step benchmark of the two couplings starts both from one copied
+/// state, which is only fair if nothing is lost in the copy. Not bit for bit: rayon's
+/// reductions (the momentum, the solver's mean-norm stop test) sum in an order that
+/// depends on work stealing, so two runs from one state differ by round-off (measured:
+/// 1e-16 kg m/s in a momentum of 1e-6); 1e-9 m over 40 steps leaves round-off room and
+/// catches lost state (the box, rising at about 0.1 m/s, moves 3e-4 m per step, so a
+/// velocity dropped in the copy shows at once). The strong coupling's work inside the solve is counted
+/// (`body_pair_evaluations`), the weak coupling's is zero.
+#[test]
+fn copied_simulation_steps_as_the_original() {
+    let scene = light_box_scene(0.5, "strong", "pcisph");
+    let mut sim = scene.build_coupled_2d::<f64>().unwrap();
+    for _ in 0..60 {
+        sim.step().unwrap();
+    }
+    let mut copy = sim.clone();
+    for _ in 0..40 {
+        let a = sim.step().unwrap().fluid.clone();
+        let b = copy.step().unwrap().fluid.clone();
+        assert_eq!(
+            (a.iterations, a.dt),
+            (b.iterations, b.dt),
+            "the copy's step differs"
+        );
+        assert!((a.kinetic_energy - b.kinetic_energy).abs() <= 1e-9 * a.kinetic_energy);
+        assert!(
+            a.body_pair_evaluations > 0,
+            "strong coupling counted no body pairs"
+        );
+    }
+    let (x, y) = (
+        &sim.fluid().fluid().positions,
+        &copy.fluid().fluid().positions,
+    );
+    let apart = x
+        .iter()
+        .zip(y)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        apart < 1e-9,
+        "the copy's fluid moved differently: {apart:e} m"
+    );
+    let pose = |s: &sph_coupling::Coupled2<f64>| {
+        use sph_coupling::RigidWorld;
+        s.world().state(s.bodies()[0].handle).translation
+    };
+    let moved = (pose(&sim) - pose(&copy)).norm();
+    assert!(
+        moved < 1e-6,
+        "the copy's body moved differently: {moved:e} m"
+    );
+    copy.set_mode(sph_coupling::CouplingMode::Weak);
+    assert_eq!(copy.step().unwrap().fluid.body_pair_evaluations, 0);
+}

@@ -316,7 +316,6 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
             |rigid: &mut RigidCoupling<T, D>, q: &[T], wall: &Option<&mut WallPressure<T>>| {
                 let wall_q: &[T] = wall.as_ref().map_or(&[], |w| &w.p_over_rho2);
                 rigid.update(
-                    self.nb,
                     self.mass,
                     q,
                     wall_q,
@@ -330,6 +329,7 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
         let mut body_residual = 0.0;
         if let Some(r) = rigid.as_deref_mut() {
             r.begin(
+                self.nb,
                 self.boundary_velocities,
                 self.boundary_positions,
                 self.active_boundary,

@@ -73,6 +73,11 @@ pub struct RigidCoupling<T: Real, const D: usize> {
     loads: Vec<(Vector3<f64>, Vector3<f64>)>,
     /// Active samples per body, and their largest distance from the centre of mass.
     samples: Vec<(Vec<u32>, f64)>,
+    /// The fluid-body pairs of the step `(i, b, ∇W_ib)`, gathered once per solve from the
+    /// neighbour search so that every update visits the bodies' pairs only.
+    pairs: Vec<(u32, u32, Vector<T, D>)>,
+    /// Fluid-body pair evaluations of the updates since [`Self::take_pair_evaluations`].
+    pair_evaluations: usize,
     /// Boundary velocities the iteration predicts densities with: the boundary's own,
     /// with the bodies' active samples at their predicted velocities.
     pub velocities: Vec<Vector<T, D>>,
@@ -105,14 +110,28 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
         self.bodies = bodies;
     }
 
+    /// The fluid-body pair evaluations spent moving the bodies since the last call (the
+    /// strong coupling's share of the iteration's work), and restarts the count.
+    pub(crate) fn take_pair_evaluations(&mut self) -> usize {
+        std::mem::take(&mut self.pair_evaluations)
+    }
+
     /// Starts a solve: every body at its velocities of the step's start, the samples'
-    /// velocities copied from the boundary's.
+    /// velocities copied from the boundary's, the bodies' pairs gathered from `nb`.
     pub(crate) fn begin(
         &mut self,
+        nb: &NeighborSearch<T, D>,
         boundary_velocities: &[Vector<T, D>],
         boundary_positions: &[Vector<T, D>],
         active: &[u32],
     ) {
+        let (owner, pairs) = (&self.owner, &mut self.pairs);
+        pairs.clear();
+        nb.for_each_boundary_pair(|i, b, _, g| {
+            if owner[b] != NO_BODY {
+                pairs.push((i as u32, b as u32, *g));
+            }
+        });
         self.velocities.clear();
         self.velocities.extend_from_slice(boundary_velocities);
         self.predicted = self
@@ -148,7 +167,6 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn update(
         &mut self,
-        nb: &NeighborSearch<T, D>,
         mass: T,
         p_over_rho2: &[T],
         wall: &[T],
@@ -162,18 +180,17 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
         self.loads
             .resize(self.bodies.len(), (Vector3::zeros(), Vector3::zeros()));
         let (owner, bodies, loads) = (&self.owner, &self.bodies, &mut self.loads);
-        nb.for_each_boundary_pair(|i, b, _, g| {
-            let k = owner[b];
-            if k == NO_BODY {
-                return;
-            }
+        for &(i, b, g) in &self.pairs {
+            let (i, b) = (i as usize, b as usize);
+            let k = owner[b] as usize;
             let pb = wall.get(b).copied().unwrap_or(T::zero());
             let f = lift(&(g * ((p_over_rho2[i] + pb) * mass * boundary_masses[b])));
-            let r = lift(&boundary_positions[b]) - bodies[k as usize].center_of_mass;
-            let load = &mut loads[k as usize];
+            let r = lift(&boundary_positions[b]) - bodies[k].center_of_mass;
+            let load = &mut loads[k];
             load.0 += f;
             load.1 += r.cross(&f);
-        });
+        }
+        self.pair_evaluations += self.pairs.len();
         let g = lift(gravity);
         let mut residual = 0.0f64;
         for (k, body) in self.bodies.iter().enumerate() {

@@ -486,6 +486,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             fluid_fluid_pairs: self.nb.fluid_fluid_pairs(),
             fluid_boundary_pairs: self.nb.fluid_boundary_pairs(),
             active_boundary: self.boundary.active().len(),
+            body_pair_evaluations: self.rigid.take_pair_evaluations(),
             max_density_error: max_err,
             mean_density_error: sum_err / n as f64,
             near_wall_particles: n_wall,

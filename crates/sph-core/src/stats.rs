@@ -26,6 +26,12 @@ pub struct StepStats {
     pub fluid_boundary_pairs: usize,
     /// Boundary particles with at least one fluid neighbour (eq. 26).
     pub active_boundary: usize,
+    /// Strong coupling ([`crate::rigid`]): fluid-body pairs evaluated inside the pressure
+    /// solves to move the bodies, summed over their updates (one per pressure pass); 0 under
+    /// the weak coupling. Beside `fluid_fluid_pairs` times the passes it is the coupling's
+    /// share of the iteration's work.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub body_pair_evaluations: usize,
     /// `max_i max(ρ_i/ρ0 − 1, 0)`, from the densities (15) at the start of the step.
     /// Only compression counts: free-surface particles lack neighbours by nature, and that
     /// deficit is not a solver error (near-wall deficiency has its own measures).

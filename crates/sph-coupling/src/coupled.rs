@@ -129,6 +129,7 @@ impl CouplingMode {
 }
 
 /// A fluid simulation two-way coupled with a rigid world.
+#[derive(Clone)]
 pub struct Coupled<T: Real, W: RigidWorld<D>, const D: usize> {
     mode: CouplingMode,
     sim: Simulation<T, D>,

@@ -158,6 +158,32 @@ macro_rules! rapier_world {
             }
         }
 
+        /// A copy of the world's state: bodies, colliders, joints, islands, the broad and
+        /// narrow phases (so the contacts and their warm-start impulses carry over) and the
+        /// CCD solver; the pipelines are workspaces and start empty.
+        impl Clone for World {
+            fn clone(&self) -> Self {
+                let w = &self.physics;
+                World {
+                    physics: PhysicsWorld {
+                        gravity: w.gravity,
+                        integration_parameters: w.integration_parameters,
+                        physics_pipeline: PhysicsPipeline::new(),
+                        collision_pipeline: CollisionPipeline::new(),
+                        islands: w.islands.clone(),
+                        broad_phase: w.broad_phase.clone(),
+                        narrow_phase: w.narrow_phase.clone(),
+                        bodies: w.bodies.clone(),
+                        colliders: w.colliders.clone(),
+                        impulse_joints: w.impulse_joints.clone(),
+                        multibody_joints: w.multibody_joints.clone(),
+                        soft_bodies: w.soft_bodies.clone(),
+                        ccd_solver: w.ccd_solver.clone(),
+                    },
+                }
+            }
+        }
+
         impl std::fmt::Debug for World {
             fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
                 write!(
