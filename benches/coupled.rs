@@ -41,7 +41,7 @@ fn benches(c: &mut Criterion) {
     ] {
         let mut state = start.clone();
         state.set_mode(mode);
-        let one = state.clone().step().expect("probe step").fluid;
+        let one = state.clone().step().expect("probe step").fluid.clone();
         eprintln!(
             "{}: {} iterations, {} fluid-fluid pairs, {} body pair evaluations in the solve",
             mode.name(),

@@ -8,8 +8,13 @@ use splashdown::Field;
 /// A 2:1 box (0.16 x 0.08 m, 16 x 8 spacings) of density `ratio ρ0`, carved 0.18 m deep into
 /// a 0.3 m column in a 0.6 m tank, released at rest.
 fn light_box_scene(ratio: f64, mode: &str, solver: &str) -> splashdown::Scene {
+    light_box_scene_at(ratio, mode, solver, 0.01)
+}
+
+/// The same at particle spacing `spacing` (m).
+fn light_box_scene_at(ratio: f64, mode: &str, solver: &str, spacing: f64) -> splashdown::Scene {
     let text = format!(
-        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
+        "dimension = 2\nspacing = {spacing}\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
          gravity_ramp = 0.2\n[coupling]\nmode = \"{mode}\"\n\
          [[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n\
          [[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [0.08, 0.04]\nposition = [0.3, 0.12]\n\
@@ -45,11 +50,21 @@ fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) ->
 }
 
 fn release(ratio: f64, mode: &str, solver: &str, end: f64) -> Outcome {
-    let scene = light_box_scene(ratio, mode, solver);
+    release_scene(&light_box_scene(ratio, mode, solver), end)
+}
+
+fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
+    let ratio = scene.body[0].density.unwrap() / scene.rest_density;
+    let (mode, solver) = (
+        scene.coupling.mode.name(),
+        splashdown::scene::name_of(&scene.solver),
+    );
+    let scene = scene.clone();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     let half = scene.body[0].half_extents.clone().unwrap();
     let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
     let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
+    let solver = solver.as_str();
     let cap = if solver == "dfsph" {
         scene.dfsph.max_iterations
     } else {
@@ -135,6 +150,89 @@ fn floats(ratio: f64, solver: &str) {
         "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
         o.draft_error
     );
+}
+
+/// The light boxes' draft offset at two resolutions (the same box at 16 x 8 and 32 x 16
+/// spacings), with eq. (16)'s walls and with extrapolated wall pressures: an offset that
+/// stays a fixed fraction of a spacing is the SPH free surface's resolution and halves
+/// relative to the draft when the spacing halves; one that grows in spacings does not
+/// converge at first order. A measurement for docs/results.md, not a bound: `cargo test
+/// --test suite strong_coupling::light_box_draft_at_two_resolutions -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore = "a measurement of several minutes; its figures are in docs/results.md"]
+fn light_box_draft_at_two_resolutions() {
+    use splashdown::core::BoundaryPressure;
+    for model in [BoundaryPressure::OneSided, BoundaryPressure::Extrapolated] {
+        for ratio in [0.1, 0.5] {
+            for spacing in [0.01, 0.005] {
+                let mut scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
+                scene.boundary_pressure = model;
+                let o = release_scene(&scene, 3.0);
+                assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
+                let draft_in_d = 0.08 * ratio / spacing;
+                println!(
+                    "{} ratio {ratio}, d = {spacing} m: draft {draft_in_d:.1} d, off by \
+                     {:+.3} d ({:+.1}%), capped steps after 1 s {}",
+                    model.name(),
+                    o.draft_error * draft_in_d,
+                    100.0 * o.draft_error,
+                    o.capped_after_release
+                );
+            }
+        }
+    }
+}
+
+/// The light boxes' twins: each ratio under PCISPH (strong coupling) and WCSPH, each in f64,
+/// in f32 and with the box started 0.2 d to the side (the carved lattice around it then
+/// differs). Every run floats without error, NaN or capped step, and the two solvers'
+/// mean offsets agree within the larger of their twins' spreads, so that the offset is
+/// shown to be neither solver's. Measured (docs/results.md): spreads 0.05 d
+/// (PCISPH) and 0.03 d (WCSPH) at ratio 0.1, 0.20 and 0.18 d at 0.5; mean offsets differ by
+/// 0.03 and 0.02 d. `cargo test --test suite strong_coupling::light_box_twins -- --ignored
+/// --nocapture` (about 3 minutes on 2 cores).
+#[test]
+#[ignore = "twelve releases, about 3 minutes; the suite runs the f64 ones"]
+fn light_box_twins_agree_across_solvers() {
+    use splashdown::scene::Precision;
+    for ratio in [0.1, 0.5] {
+        let mut mean_and_spread = Vec::new();
+        for solver in ["pcisph", "wcsph"] {
+            let mut offsets = Vec::new();
+            for (precision, shift) in [
+                (Precision::F64, 0.0),
+                (Precision::F32, 0.0),
+                (Precision::F64, 0.002),
+            ] {
+                let mut scene = light_box_scene(ratio, "strong", solver);
+                scene.precision = precision;
+                scene.body[0].position[0] += shift;
+                let o = release_scene(&scene, 3.0);
+                assert!(
+                    o.error.is_none() && !o.nan,
+                    "{solver} {ratio}: {:?}",
+                    o.error
+                );
+                assert_eq!(o.capped_after_release, 0, "{solver} {ratio}: capped steps");
+                offsets.push(o.draft_error * 8.0 * ratio);
+            }
+            let (lo, hi) = offsets
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+            let mean = offsets.iter().sum::<f64>() / offsets.len() as f64;
+            println!("{solver} ratio {ratio}: offsets {offsets:+.3?} d, mean {mean:+.3} d, spread {:.3} d", hi - lo);
+            mean_and_spread.push((mean, hi - lo));
+        }
+        let (p, w) = (mean_and_spread[0], mean_and_spread[1]);
+        assert!(
+            (p.0 - w.0).abs() <= p.1.max(w.1),
+            "ratio {ratio}: PCISPH {:+.3} d and WCSPH {:+.3} d differ beyond their twins' spread {:.3} d",
+            p.0,
+            w.0,
+            p.1.max(w.1)
+        );
+    }
 }
 
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
