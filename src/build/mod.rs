@@ -270,6 +270,7 @@ impl Scene {
         {
             let p = b.params_mut();
             p.kinematic_viscosity = r(self.kinematic_viscosity);
+            p.boundary_viscosity = r(self.boundary_viscosity);
             p.background_pressure = r(self.background_pressure);
             p.free_surface = self.free_surface;
             p.particle_shifting = r(self.particle_shifting);

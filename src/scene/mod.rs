@@ -337,6 +337,9 @@ fn default_sound_speed() -> f64 {
 fn default_viscosity() -> f64 {
     core_defaults().viscosity_alpha
 }
+fn default_boundary_viscosity() -> f64 {
+    core_defaults().boundary_viscosity
+}
 fn default_free_surface() -> bool {
     core_defaults().free_surface
 }
@@ -416,6 +419,10 @@ pub struct Scene {
     /// Laminar kinematic viscosity ν (m²/s).
     #[serde(default)]
     pub kinematic_viscosity: f64,
+    /// Factor on both viscosities between fluid and walls or bodies: 1 (default) no-slip
+    /// as eq. (18), 0 free-slip.
+    #[serde(default = "default_boundary_viscosity")]
+    pub boundary_viscosity: f64,
     /// Background pressure (Pa): lets the pressure fall below zero in flows without a free
     /// surface.
     #[serde(default)]

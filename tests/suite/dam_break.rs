@@ -13,6 +13,10 @@ type Histories = (Vec<(f64, f64)>, Vec<(f64, f64)>, usize, usize);
 fn front_history<T: splashdown::core::Real>(solver: &str) -> Histories {
     let mut scene = common::scene("dam_break_2d");
     scene.solver = solver.parse().unwrap();
+    front_history_of::<T>(&scene)
+}
+
+fn front_history_of<T: splashdown::core::Real>(scene: &splashdown::Scene) -> Histories {
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
     let d = scene.spacing;
     let end = study::martin_moyce().last().unwrap().0;
@@ -111,6 +115,32 @@ fn dam_break_front_wcsph() {
     check("wcsph");
 }
 
+/// The walls' viscosity is friction the surge feels: with free-slip walls
+/// (`boundary_viscosity = 0`, the walls push through pressure alone) the front must lead
+/// the shipped no-slip front at every tabulated time from T = 1.4 on by more than one
+/// spacing (the front is read to half a spacing; measured: 0.09 a = 3.6 d at T = 1.98,
+/// 0.18 a = 7 d at T = 2.98). A factor the fluid-wall pairs ignored would leave the two
+/// fronts equal.
+#[test]
+fn free_slip_walls_let_the_front_run_ahead() {
+    let mut scene = common::scene("dam_break_2d");
+    let (no_slip, ..) = front_history_of::<f64>(&scene);
+    scene.boundary_viscosity = 0.0;
+    let (free_slip, ..) = front_history_of::<f64>(&scene);
+    let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
+    for (t, _) in study::martin_moyce().into_iter().filter(|&(t, _)| t >= 1.4) {
+        let at = |h: &[(f64, f64)]| h.iter().find(|p| p.0 >= t - 1e-9).map(|p| p.1);
+        let (Some(z0), Some(z1)) = (at(&no_slip), at(&free_slip)) else {
+            continue;
+        };
+        println!("T = {t:.2}: Z no-slip {z0:.3}, free-slip {z1:.3}");
+        assert!(
+            z1 - z0 > scene.spacing / a,
+            "T = {t}: free-slip front {z1:.3} not a spacing ahead of no-slip {z0:.3}"
+        );
+    }
+}
+
 #[test]
 fn dam_break_front_pcisph() {
     check("pcisph");
@@ -142,4 +172,53 @@ fn dam_break_f32_matches_f64() {
         );
     }
     assert_eq!(escaped, 0);
+}
+
+/// What sets the front's lead over Martin & Moyce, one change at a time from the shipped
+/// scene (WCSPH, a/d = 40, α = 0.05, no-slip walls): the walls' viscosity (free-slip
+/// `boundary_viscosity = 0`, four times rougher), the artificial viscosity everywhere, a
+/// laminar viscosity, the sound speed, and the resolution. A measurement for
+/// docs/results.md (no fitted parameter; the front over every tabulated T and over
+/// T >= 1.4, and the column height), not a bound: `cargo test --release --test suite
+/// dam_break::what_sets_the_front -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement of a few minutes; its figures are in docs/results.md"]
+fn what_sets_the_front() {
+    let base = common::scene("dam_break_2d");
+    let a = base.fluid[0].max[0] - base.fluid[0].min[0];
+    type Change = fn(&mut splashdown::Scene);
+    let cases: [(&str, Change); 9] = [
+        ("shipped", |_| {}),
+        ("free-slip walls", |s| s.boundary_viscosity = 0.0),
+        ("walls 4x rougher", |s| s.boundary_viscosity = 4.0),
+        ("alpha 0.02", |s| s.viscosity = 0.02),
+        ("alpha 0.2", |s| s.viscosity = 0.2),
+        ("laminar nu = 1e-4 m2/s", |s| s.kinematic_viscosity = 1e-4),
+        ("c x 2", |s| s.sound_speed *= 2.0),
+        ("a/d = 20", |s| s.spacing *= 2.0),
+        ("a/d = 80", |s| s.spacing *= 0.5),
+    ];
+    for (label, change) in cases {
+        let mut scene = base.clone();
+        change(&mut scene);
+        let (hist, heights, escaped, _) = front_history_of::<f64>(&scene);
+        let fit = study::front_error(&hist).unwrap();
+        let height = study::height_error(&heights).unwrap();
+        let z_at = |t: f64| {
+            hist.iter()
+                .find(|h| h.0 >= t - 1e-9)
+                .map_or(f64::NAN, |h| h.1)
+        };
+        println!(
+            "{label} (a/d = {:.0}): front RMS {:.2}% (T >= 1.4: {:.2}%), height RMS {:.2}%, \
+             Z(0.84) {:.3} Z(1.98) {:.3} Z(2.98) {:.3}, escaped {escaped}",
+            a / scene.spacing,
+            100.0 * fit.rms_all,
+            100.0 * fit.rms_unshifted,
+            100.0 * height,
+            z_at(0.84),
+            z_at(1.98),
+            z_at(2.98)
+        );
+    }
 }

@@ -84,6 +84,8 @@ pub struct Viscosity<T: Real> {
     laminar_as_alpha_h_c: T,
     eps_h2: T,
     rest_density: T,
+    /// Factor on the fluid-boundary terms ([`crate::SolverParams::boundary_viscosity`]).
+    boundary_factor: T,
 }
 
 impl<T: Real> Viscosity<T> {
@@ -97,6 +99,7 @@ impl<T: Real> Viscosity<T> {
             laminar_as_alpha_h_c: real::<T>(2.0 * (D as f64 + 2.0)) * nu,
             eps_h2: real::<T>(0.01) * h * h,
             rest_density: params.rest_density,
+            boundary_factor: params.boundary_viscosity,
         }
     }
 
@@ -135,6 +138,20 @@ impl<T: Real> Viscosity<T> {
         a
     }
 
+    /// [`Self::pair`] for a boundary partner `b` (eq. 18, `ρ_b = ρ0` by eq. 17), times the
+    /// boundary viscosity factor; the same value is the fluid's acceleration and, with the
+    /// opposite sign, the boundary's reaction.
+    #[inline(always)]
+    pub fn boundary_pair<const D: usize>(
+        &self,
+        v_ib: &Vector<T, D>,
+        x_ib: &Vector<T, D>,
+        grad: &Vector<T, D>,
+        rho_i: T,
+    ) -> Vector<T, D> {
+        self.pair(v_ib, x_ib, grad, rho_i, self.rest_density) * self.boundary_factor
+    }
+
     /// Viscous acceleration of particle `i`, eqs. (10) + (18) and the laminar term.
     #[inline]
     pub fn acceleration<const D: usize>(
@@ -158,13 +175,8 @@ impl<T: Real> Viscosity<T> {
         }
         for (b, _, g) in n.boundary.iter() {
             let x_ib = n.separation(&xi, &boundary.positions[b]);
-            a += self.pair(
-                &(vi - boundary.velocities[b]),
-                &x_ib,
-                g,
-                ri,
-                self.rest_density,
-            ) * boundary.masses[b];
+            a += self.boundary_pair(&(vi - boundary.velocities[b]), &x_ib, g, ri)
+                * boundary.masses[b];
         }
         a
     }
@@ -193,12 +205,11 @@ pub fn boundary_reactions<T: Real, const D: usize>(
 ) {
     let wall = |b: usize| boundary_p_over_rho2.get(b).copied().unwrap_or(T::zero());
     let m = fluid.mass;
-    let rho0 = visc.rest_density;
     let periodic = nb.periodic();
     nb.for_each_boundary_pair(|i, b, _, g| {
         let x_ib = periodic.image(fluid.positions[i] - boundary.positions[b]);
         let v_ib = fluid.velocities[i] - boundary.velocities[b];
-        let viscous = visc.pair(&v_ib, &x_ib, g, fluid.densities[i], rho0);
+        let viscous = visc.boundary_pair(&v_ib, &x_ib, g, fluid.densities[i]);
         boundary.forces[b] += (g * (p_over_rho2[i] + wall(b)) - viscous) * (m * boundary.masses[b]);
     });
 }

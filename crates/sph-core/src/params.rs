@@ -146,6 +146,10 @@ pub struct SolverParams<T: Real, const D: usize> {
     /// Laminar kinematic viscosity `ν` (m²/s), acting between all pairs (see
     /// [`crate::forces::Viscosity`]); 0 by default, leaving only the artificial viscosity.
     pub kinematic_viscosity: T,
+    /// Factor on both viscosities between fluid and boundary particles (eq. 18 and the
+    /// laminar term), 1 by default: 0 makes walls and bodies free-slip (they push only
+    /// through pressure), above 1 rougher. DualSPHysics's `ViscoBoundFactor`.
+    pub boundary_viscosity: T,
     /// Background pressure `p_b` (Pa): the pressure may fall to `−p_b` instead of being
     /// clamped at zero (see [`crate::wcsph::EquationOfState`]); 0 by default, for free
     /// surfaces. Flows without a free surface use a few percent of `ρ0 c²`.
@@ -224,6 +228,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             sound_speed: crate::real(20.0),
             viscosity_alpha: crate::real(0.02),
             kinematic_viscosity: T::zero(),
+            boundary_viscosity: T::one(),
             background_pressure: T::zero(),
             free_surface: true,
             particle_shifting: T::zero(),
@@ -316,6 +321,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         for (name, v) in [
             ("viscosity", self.viscosity_alpha),
             ("kinematic_viscosity", self.kinematic_viscosity),
+            ("boundary_viscosity", self.boundary_viscosity),
             ("background_pressure", self.background_pressure),
             ("particle_shifting", self.particle_shifting),
             ("density_diffusion", self.density_diffusion),
