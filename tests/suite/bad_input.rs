@@ -57,6 +57,11 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\nboundary_viscosity = -1.0",
+            "`boundary_viscosity`",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"sph\"",
             "solver",
         ),
