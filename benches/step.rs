@@ -91,8 +91,10 @@ fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     // The iteration count PCISPH needs for η grows with the column (its correction is
     // Jacobi-like), so its step cost moves with size for a reason of the method; with the
     // count fixed, the cost per particle shows how the implementation itself scales.
+    // (`min_iterations = max_iterations`, so η does not matter; it must only be one the
+    // solver accepts, above the lattice-density offset.)
     let fixed = SolverKind::Pcisph {
-        eta: 1e-9,
+        eta: 0.01,
         norm: DensityNorm::Max,
         min_iterations: FIXED_ITERATIONS,
         max_iterations: FIXED_ITERATIONS,
