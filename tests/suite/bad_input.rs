@@ -329,6 +329,7 @@ fn cli_reports_errors_in_one_line() {
         "mean_fluid_fluid_pairs",
         "mean_fluid_boundary_pairs",
         "mean_active_boundary",
+        "mean_body_pair_evaluations",
         "max_density_error",
         "mean_density_error",
         "escaped_particles",
