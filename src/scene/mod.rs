@@ -176,10 +176,12 @@ pub struct DfsphConfig {
     pub divergence_eta: f64,
     /// The norm both bounds apply to: `"mean"` (default) or `"max"`.
     pub norm: DensityNorm,
-    /// Minimum iterations of each solve.
+    /// Minimum iterations of the constant-density solve.
     pub min_iterations: u32,
     /// Maximum iterations of the constant-density solve.
     pub max_iterations: u32,
+    /// Minimum iterations of the divergence-free solve.
+    pub divergence_min_iterations: u32,
     /// Maximum iterations of the divergence-free solve (0: no divergence-free solve).
     pub divergence_max_iterations: u32,
     /// Fraction of the previous step's pressures both solves start from, in [0, 1].
@@ -197,6 +199,7 @@ impl Default for DfsphConfig {
             norm,
             min_iterations,
             max_iterations,
+            divergence_min_iterations,
             divergence_max_iterations,
             warm_start,
         } = SolverKind::dfsph(0.01)
@@ -209,6 +212,7 @@ impl Default for DfsphConfig {
             norm,
             min_iterations,
             max_iterations,
+            divergence_min_iterations,
             divergence_max_iterations,
             warm_start,
         }
@@ -602,6 +606,7 @@ impl Scene {
                 norm: self.dfsph.norm,
                 min_iterations: self.dfsph.min_iterations,
                 max_iterations: self.dfsph.max_iterations,
+                divergence_min_iterations: self.dfsph.divergence_min_iterations,
                 divergence_max_iterations: self.dfsph.divergence_max_iterations,
                 warm_start: self.dfsph.warm_start,
             },

@@ -108,6 +108,16 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ndivergence_min_iterations = 0",
+            "dfsph.divergence_min_iterations",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ndivergence_min_iterations = 4\ndivergence_max_iterations = 3",
+            "dfsph.divergence_max_iterations",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nmin_iterations = 5\nmax_iterations = 3",
             "dfsph.max_iterations",
         ),

@@ -35,10 +35,12 @@ pub enum SolverKind {
         divergence_eta: f64,
         /// Norm of both stop tests (the mean in Bender & Koschier).
         norm: DensityNorm,
-        /// Iterations always performed by each solve.
+        /// Iterations always performed by the constant-density solve.
         min_iterations: u32,
         /// Iterations never exceeded by the constant-density solve.
         max_iterations: u32,
+        /// Iterations always performed by the divergence-free solve (when it runs).
+        divergence_min_iterations: u32,
         /// Iterations never exceeded by the divergence-free solve (0 turns it off).
         divergence_max_iterations: u32,
         /// Fraction `γ ∈ [0, 1]` of the previous step's pressures both solves start from.
@@ -77,7 +79,14 @@ impl SolverKind {
     }
 
     /// DFSPH with target `eta` on the mean norm, `η_v` = `eta`, iteration bounds 2..=100
-    /// for both solves and a warm start of ½.
+    /// for the constant-density solve and 1..=100 for the divergence-free solve (the
+    /// minima of Bender & Koschier's implementation in SPlisHSPlasH), and a warm start of ½.
+    ///
+    /// One divergence-free iteration suffices where its first stop test passes: that test
+    /// reads the warm-started velocities before the iteration's correction, so the step
+    /// leaves with a divergence error at most the one measured. A second forced iteration
+    /// costs two passes over the pairs (a seventh of a 2D step) and removes error the
+    /// bound already allows.
     pub fn dfsph(eta: f64) -> Self {
         SolverKind::Dfsph {
             eta,
@@ -85,6 +94,7 @@ impl SolverKind {
             norm: DensityNorm::Mean,
             min_iterations: 2,
             max_iterations: 100,
+            divergence_min_iterations: 1,
             divergence_max_iterations: 100,
             warm_start: 0.5,
         }
@@ -387,6 +397,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             divergence_eta,
             min_iterations,
             max_iterations,
+            divergence_min_iterations,
             divergence_max_iterations,
             warm_start,
             ..
@@ -411,11 +422,20 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                     "must be >= 1 and >= dfsph.min_iterations",
                 ));
             }
-            if divergence_max_iterations != 0 && min_iterations > divergence_max_iterations {
+            if divergence_min_iterations == 0 {
+                return Err(SphError::param(
+                    "dfsph.divergence_min_iterations",
+                    divergence_min_iterations,
+                    "must be >= 1 (divergence_max_iterations = 0 turns the solve off)",
+                ));
+            }
+            if divergence_max_iterations != 0
+                && divergence_min_iterations > divergence_max_iterations
+            {
                 return Err(SphError::param(
                     "dfsph.divergence_max_iterations",
                     divergence_max_iterations,
-                    "must be 0 (no divergence-free solve) or >= dfsph.min_iterations",
+                    "must be 0 (no divergence-free solve) or >= dfsph.divergence_min_iterations",
                 ));
             }
         }

@@ -511,7 +511,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let SolverKind::Dfsph {
             divergence_eta,
             norm,
-            min_iterations,
+            divergence_min_iterations,
             divergence_max_iterations,
             warm_start,
             ..
@@ -546,12 +546,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             background_pressure: T::zero(),
             pressure_floor: T::zero(),
             warm_start: real(warm_start),
-            min_iterations,
+            min_iterations: divergence_min_iterations,
             max_iterations: divergence_max_iterations,
         };
         let settings = DivergenceSettings {
             eta: real(divergence_eta),
-            min_iterations,
+            min_iterations: divergence_min_iterations,
             max_iterations: divergence_max_iterations,
             clamp: self.params.free_surface,
         };
