@@ -187,6 +187,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             self.dfsph.reorder(&order);
             self.nb.fluid_grid.order = order;
             self.reordered_at = self.steps;
+            // The lists hold the old indices: rebuild them whatever the displacements.
+            self.nb.invalidate();
         }
         if !self.moved_sets.is_empty() {
             self.nb.boundary_moved();
