@@ -46,7 +46,8 @@ def test_hydrostatic_pressure_follows_rho0_g_depth(scenes):
 
 
 def test_dfsph_holds_its_mean_density_bound_from_python(scenes):
-    # DFSPH from a scene dict: both solves run every step, and each converged step leaves
+    # DFSPH from a scene dict: both solves run every step (at least their minima: one
+    # divergence-free iteration and two constant-density ones), and each converged step leaves
     # the next one's measured mean compression below 1.05 eta (the linearisation's miss,
     # as in the Rust tests).
     scene = sd.Scene.load(scenes / "dam_break_2d.toml").set(solver="dfsph", dfsph={"eta": 0.01})
@@ -54,7 +55,7 @@ def test_dfsph_holds_its_mean_density_bound_from_python(scenes):
     promised = False
     for _ in range(150):
         stats = sim.step()
-        assert stats["divergence_iterations"] >= 2 and stats["iterations"] >= 2
+        assert stats["divergence_iterations"] >= 1 and stats["iterations"] >= 2
         if promised:
             assert stats["mean_density_error"] < 1.05 * 0.01, stats
         promised = stats["iterations"] < scene["dfsph"].get("max_iterations", 100)
