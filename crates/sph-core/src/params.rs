@@ -85,8 +85,8 @@ impl SolverKind {
     /// One divergence-free iteration suffices where its first stop test passes: that test
     /// reads the warm-started velocities before the iteration's correction, so the step
     /// leaves with a divergence error at most the one measured. A second forced iteration
-    /// costs two passes over the pairs (a seventh of a 2D step) and removes error the
-    /// bound already allows.
+    /// costs two passes over the pairs (8% of a 2D dam-break step's instructions,
+    /// docs/results.md) and removes error the bound already allows.
     pub fn dfsph(eta: f64) -> Self {
         SolverKind::Dfsph {
             eta,
