@@ -381,10 +381,11 @@ const STACK: &str = "[[body]]\nname = \"lower\"\nshape = \"cuboid\"\nhalf_extent
                      [[body]]\nname = \"upper\"\nshape = \"cuboid\"\nhalf_extents = [0.05, 0.02]\nposition = [0.3, 0.075]\ndensity = 2500.0\ncarve = true\n";
 
 /// Two boxes stacked on the floor under the water column: rapier's contact holds them while
-/// the fluid presses on both (WCSPH and PCISPH; DFSPH below).
+/// the fluid presses on both (every solver; under PCISPH and DFSPH the contacts also hold
+/// the bodies' predicted velocities inside the pressure solves, `sph_core::rigid`).
 #[test]
 fn stress_stacked_bodies_under_water() {
-    for solver in ["wcsph", "pcisph"] {
+    for solver in SOLVERS {
         stress(
             "stacked boxes under water",
             &tank(20.0, STACK),
@@ -393,23 +394,6 @@ fn stress_stacked_bodies_under_water() {
             Load::Bodies,
         );
     }
-}
-
-/// The stacked boxes under DFSPH: its divergence-free solve moves the bodies without the
-/// contact that holds them on the floor, and the fluid between them reaches a 38%
-/// compression with 2 particles inside a body (6% and none with the bodies left out of that
-/// solve, which in turn makes a light box unstable). A known gap (docs/known-gaps.md), run
-/// with `cargo test --test suite stability:: -- --ignored`.
-#[test]
-#[ignore = "known gap: DFSPH's divergence-free solve and resting contact (docs/known-gaps.md)"]
-fn stress_stacked_bodies_under_water_dfsph() {
-    stress(
-        "stacked boxes under water",
-        &tank(20.0, STACK),
-        "dfsph",
-        0.4,
-        Load::Bodies,
-    );
 }
 
 /// A water column falling on a one-particle-thick fixed plate (the shipped scene): a fixed

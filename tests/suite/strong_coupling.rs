@@ -247,11 +247,20 @@ fn light_boxes_rise_and_float_under_dfsph() {
 
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
-/// floor, under `solver` (with strong coupling where it has a pressure solve).
+/// floor, under `solver` (with strong coupling where it has a pressure solve). DFSPH runs
+/// at η = η_v = 0.5%: at its 1% default this tank does not come to rest even without a
+/// body (fastest particle 0.62 m/s, 0.41 v_ff, kinetic energy 0.9 J/m over 2-2.5 s; at
+/// 0.5%, 0.026 m/s; docs/known-gaps.md), so the settling bound would test the default's
+/// noise, not the body.
 fn heavy_drop(ratios: &[f64], solver: &str) -> String {
+    let dfsph = if solver == "dfsph" {
+        "[dfsph]\neta = 0.005\ndivergence_eta = 0.005\n"
+    } else {
+        ""
+    };
     let mut text = format!(
         "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
-         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
+         gravity_ramp = 0.2\n{dfsph}[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
          [[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n",
     );
     for (k, ratio) in ratios.iter().enumerate() {
@@ -282,7 +291,11 @@ fn settle(ratios: &[f64], end: f64, solver: &str) -> Settled {
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).
     let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
-    let cap = scene.pcisph.max_iterations;
+    let cap = if solver == "dfsph" {
+        scene.dfsph.max_iterations
+    } else {
+        scene.pcisph.max_iterations
+    };
     let mut out = Settled {
         error: None,
         speed_ratio: 0.0,
@@ -349,6 +362,17 @@ fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
 #[test]
 fn heavy_boxes_settle_under_wcsph() {
     settle_all(&[(&[5.0][..], 2.5), (&[2.0, 5.0], 3.5)], "wcsph");
+}
+
+/// DFSPH's twins of the single heavy boxes (at η = 0.5%, [`heavy_drop`]), with the same
+/// bounds. Its divergence-free solve moves the bodies too, so the contacts rapier found
+/// hold their predicted velocities (`sph_core::rigid`). The dropped stack is not among
+/// them: under DFSPH the 5x box landing on the 2x one tips both over, with 2 particles
+/// inside a body (docs/known-gaps.md); the stack placed at rest holds
+/// (`stability::stress_stacked_bodies_under_water`).
+#[test]
+fn heavy_boxes_settle_under_dfsph() {
+    settle_all(&[(&[2.0][..], 2.5), (&[5.0], 2.5), (&[10.0], 2.5)], "dfsph");
 }
 
 /// The drops `cases` (box ratios, end time) under `solver`, each asserted as

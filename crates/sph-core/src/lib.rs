@@ -58,7 +58,7 @@ pub use kernel::CubicSpline;
 pub use nalgebra::SVector;
 pub use params::{DensityNorm, SolverKind, SolverParams};
 pub use periodic::Periodic;
-pub use rigid::RigidBody;
+pub use rigid::{RigidBody, RigidContact};
 pub use simulation::Simulation;
 pub use state::SimulationState;
 pub use stats::StepStats;

@@ -32,6 +32,14 @@
 //!   settled: `|v*_new − v*| Δt` at every active sample below `η d`.
 //! - The viscous reaction on the body is not in the prediction (it is in the force handed
 //!   to the rigid solver after the step).
+//! - Rigid contacts enter the prediction as constraints, not as a rigid pressure solve:
+//!   the contacts the rigid solver found at the step's start ([`RigidContact`]) hold the
+//!   predicted velocities, `(v* + ω* × r_c − u_c) · n_c ≥ −max(gap_c, 0)/Δt` at each
+//!   contact point, enforced by sequential non-negative impulses
+//!   ([`hold_by_contacts`]). Without them a body resting on the floor is predicted to
+//!   fall through the fluid film below it under gravity, and the solve compresses the film
+//!   to stop it (Gissler et al. get the same from the contact forces inside their rigid
+//!   solve).
 //!
 //! The core knows no rigid-body engine: the bodies arrive as plain data ([`RigidBody`]),
 //! filled by the coupling crate each step.
@@ -57,6 +65,73 @@ pub struct RigidBody {
     pub angular_velocity: Vector3<f64>,
     /// The body's volume (m^D), for the relaxation's added mass `ρ0 V`; 0 for none.
     pub volume: f64,
+    /// The contacts holding the body at the step's start (the rigid solver's).
+    pub contacts: Vec<RigidContact>,
+}
+
+/// A contact point between a body and an obstacle (a wall or another body), as the rigid
+/// solver found it at the step's start.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidContact {
+    /// The contact point on the body, world frame (2D: `z = 0`).
+    pub point: Vector3<f64>,
+    /// Unit normal from the obstacle into the body: the direction the body may move.
+    pub normal: Vector3<f64>,
+    /// Distance the point may still close before the contact's rest distance (m; at most
+    /// 0 when touching).
+    pub gap: f64,
+    /// The obstacle's velocity at the point (zero for walls).
+    pub obstacle_velocity: Vector3<f64>,
+}
+
+impl RigidContact {
+    /// True if every field is finite and the normal has unit length (to 1e-3).
+    pub fn is_valid(&self) -> bool {
+        let finite = |v: &Vector3<f64>| v.iter().all(|c| c.is_finite());
+        finite(&self.point)
+            && finite(&self.obstacle_velocity)
+            && self.gap.is_finite()
+            && (self.normal.norm() - 1.0).abs() < 1e-3
+    }
+}
+
+/// Sweeps of [`hold_by_contacts`]. A flat box on a floor (two points in 2D) contracts its
+/// error by `(k_12/k_11)² = 1/4` per sweep, so 16 sweeps leave `4^-16 ≈ 2e-10` of the
+/// approach; the sweeps visit only a body's few contact points.
+const CONTACT_SWEEPS: usize = 16;
+
+/// Holds a predicted `(v, ω)` by the body's contacts: no contact point approaches its
+/// obstacle faster than `max(gap, 0)/Δt`. Projected Gauss-Seidel over the contacts with
+/// accumulated impulses `λ_c ≥ 0` along `n_c` (pushing only), each step of it
+/// `Δλ = (target − u_n)/k` with `k = 1/M + n · ((I⁻¹ (r × n)) × r)`.
+pub(crate) fn hold_by_contacts(
+    body: &RigidBody,
+    v: &mut Vector3<f64>,
+    w: &mut Vector3<f64>,
+    dt: f64,
+) {
+    if body.contacts.is_empty() {
+        return;
+    }
+    let mut impulses = vec![0.0f64; body.contacts.len()];
+    for _ in 0..CONTACT_SWEEPS {
+        for (c, lambda) in body.contacts.iter().zip(impulses.iter_mut()) {
+            let r = c.point - body.center_of_mass;
+            let n = c.normal;
+            let rn = body.inverse_inertia * r.cross(&n);
+            let k = 1.0 / body.mass + n.dot(&rn.cross(&r));
+            if k <= 0.0 || !k.is_finite() {
+                continue;
+            }
+            let un = n.dot(&(*v + w.cross(&r) - c.obstacle_velocity));
+            let target = -c.gap.max(0.0) / dt;
+            let next = (*lambda + (target - un) / k).max(0.0);
+            let dl = next - *lambda;
+            *lambda = next;
+            *v += n * (dl / body.mass);
+            *w += rn * dl;
+        }
+    }
 }
 
 const NO_BODY: u32 = u32::MAX;
@@ -201,6 +276,8 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
                 w_new.x = 0.0;
                 w_new.y = 0.0;
             }
+            let mut v_new = v_new;
+            hold_by_contacts(body, &mut v_new, &mut w_new, dt);
             let relax = body.mass / (body.mass + rest_density * body.volume);
             let (v, w) = &mut self.predicted[k];
             let (dv, dw) = ((v_new - *v) * relax, (w_new - *w) * relax);
@@ -215,5 +292,77 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
             }
         }
         residual
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 2D box of mass 2 kg/m and inertia 1/6 kg m (`M (a² + b²)/12` for a 1 x 0.5 m box
+    /// is 0.208; any positive value serves), resting on two floor contacts 0.5 m either
+    /// side of its centre of mass, 0.25 m below it.
+    fn box_on_floor(gap: f64) -> RigidBody {
+        let contact = |x: f64| RigidContact {
+            point: Vector3::new(x, -0.25, 0.0),
+            normal: Vector3::new(0.0, 1.0, 0.0),
+            gap,
+            obstacle_velocity: Vector3::zeros(),
+        };
+        let mut inverse_inertia = Matrix3::zeros();
+        inverse_inertia[(2, 2)] = 6.0;
+        RigidBody {
+            set: 0,
+            mass: 2.0,
+            inverse_inertia,
+            center_of_mass: Vector3::zeros(),
+            linear_velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+            volume: 0.5,
+            contacts: vec![contact(-0.5), contact(0.5)],
+        }
+    }
+
+    /// Falling onto the floor it touches, the box stops: both contact points' normal speed
+    /// is 0 to the sweeps' convergence (`k_12/k_11 = −1/2` here, so 16 sweeps leave
+    /// `4^-16` of the 0.1 m/s fall, 2e-11 m/s; 1e-9 bounds it). It keeps its sliding speed:
+    /// the projection has no friction.
+    #[test]
+    fn a_touching_contact_stops_the_approach() {
+        let body = box_on_floor(0.0);
+        let (mut v, mut w) = (Vector3::new(0.3, -0.1, 0.0), Vector3::zeros());
+        hold_by_contacts(&body, &mut v, &mut w, 1e-3);
+        for c in &body.contacts {
+            let u = v + w.cross(&(c.point - body.center_of_mass));
+            assert!(u.y.abs() < 1e-9, "normal speed {} at {:?}", u.y, c.point);
+        }
+        assert!((v.x - 0.3).abs() < 1e-12, "sliding speed {}", v.x);
+    }
+
+    /// A contact pushes only: a box rising off the floor keeps its velocity; a box with a
+    /// gap may close it within the step (gap/Δt = 0.05 m/s) and no faster.
+    #[test]
+    fn contacts_push_only_and_allow_their_gap() {
+        let body = box_on_floor(0.0);
+        let (mut v, mut w) = (Vector3::new(0.0, 0.2, 0.0), Vector3::new(0.0, 0.0, 0.1));
+        hold_by_contacts(&body, &mut v, &mut w, 1e-3);
+        assert_eq!(
+            (v, w),
+            (Vector3::new(0.0, 0.2, 0.0), Vector3::new(0.0, 0.0, 0.1))
+        );
+        let body = box_on_floor(5e-5);
+        let (mut v, mut w) = (Vector3::new(0.0, -0.02, 0.0), Vector3::zeros());
+        hold_by_contacts(&body, &mut v, &mut w, 1e-3);
+        assert_eq!(v.y, -0.02, "an approach slower than the gap allows is kept");
+        let (mut v, mut w) = (Vector3::new(0.0, -1.0, 0.0), Vector3::zeros());
+        hold_by_contacts(&body, &mut v, &mut w, 1e-3);
+        assert!(
+            (v.y + 0.05).abs() < 1e-9,
+            "closing speed {} against 0.05",
+            -v.y
+        );
+        // The first contact's impulse turns the box, the second's turns it back, to the
+        // same 4^-16 of convergence.
+        assert!(w.norm() < 1e-9, "a symmetric stop turns the box by {w:?}");
     }
 }

@@ -647,6 +647,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     "needs a finite mass > 0, a finite volume >= 0 and a finite state",
                 ));
             }
+            if let Some(k) = b.contacts.iter().position(|c| !c.is_valid()) {
+                return Err(SphError::param(
+                    "rigid body contact",
+                    format!("{} #{k}", info.name),
+                    "needs a finite point, gap and obstacle velocity and a unit normal",
+                ));
+            }
         }
         let ranges: Vec<_> = self.boundary.sets.iter().map(|s| s.range.clone()).collect();
         self.rigid.set_bodies(bodies, &ranges, self.boundary.len());

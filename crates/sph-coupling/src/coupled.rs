@@ -464,7 +464,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     }
 
     /// Under strong coupling, gives the fluid's pressure solve every dynamic body near the
-    /// fluid as plain data (mass, inverse inertia, centre of mass, velocities, volume).
+    /// fluid as plain data (mass, inverse inertia, centre of mass, velocities, volume, and
+    /// the contacts rapier's last step found).
     fn hand_over_bodies(&mut self) -> Result<(), CouplingError> {
         let strong =
             self.mode == CouplingMode::Strong && self.sim.params().solver.is_incompressible();
@@ -483,6 +484,17 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                         linear_velocity: lift(&state.linear_velocity),
                         angular_velocity: state.angular_velocity,
                         volume: self.world.volume(b.handle),
+                        contacts: self
+                            .world
+                            .contacts(b.handle)
+                            .iter()
+                            .map(|c| sph_core::RigidContact {
+                                point: lift(&c.point),
+                                normal: lift(&c.normal),
+                                gap: c.gap,
+                                obstacle_velocity: lift(&c.obstacle_velocity),
+                            })
+                            .collect(),
                     }
                 })
                 .collect()

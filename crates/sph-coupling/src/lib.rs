@@ -41,7 +41,7 @@ pub mod world;
 pub use coupled::{BodySpec, Coupled, CoupledBody, CoupledStats, CouplingMode, Motion};
 pub use rapier2d;
 pub use rapier3d;
-pub use world::{BodyKind, BodyState, RigidWorld};
+pub use world::{BodyContact, BodyKind, BodyState, RigidWorld};
 
 /// A fluid coupled with rapier2d bodies.
 pub type Coupled2<T> = Coupled<T, d2::World, 2>;

@@ -39,6 +39,21 @@ pub fn lift<const D: usize>(v: &Point<D>) -> Vector3<f64> {
     Vector3::from_fn(|a, _| if a < D { v[a] } else { 0.0 })
 }
 
+/// A contact point of a body with another collider, as the rigid solver found it in its
+/// last step (world frame, `f64`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyContact<const D: usize> {
+    /// The contact point on the body.
+    pub point: Point<D>,
+    /// Unit normal from the other collider into the body.
+    pub normal: Point<D>,
+    /// The points' distance along the normal minus the two contact skins: what the point
+    /// may still close before the rigid solver pushes back (negative inside the skins).
+    pub gap: f64,
+    /// The other collider's velocity at the point (zero for fixed ones).
+    pub obstacle_velocity: Point<D>,
+}
+
 /// How a body moves.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(
@@ -112,6 +127,9 @@ pub trait RigidWorld<const D: usize> {
     fn aabb(&self, body: Self::Body) -> (Point<D>, Point<D>);
     /// Signed distance from world point `x` to the body's colliders (negative inside).
     fn signed_distance(&self, body: Self::Body, x: &Point<D>) -> f64;
+    /// The contact points of `body`'s colliders with other colliders found by the last
+    /// rigid step (within the contact skins and rapier's prediction distance).
+    fn contacts(&self, body: Self::Body) -> Vec<BodyContact<D>>;
     /// Adds a fixed box collider spanning `[lo, hi]` (container walls for body contacts)
     /// with contact skin `skin`.
     fn add_fixed_box(&mut self, lo: Point<D>, hi: Point<D>, skin: f64);
@@ -125,7 +143,7 @@ pub trait RigidWorld<const D: usize> {
 macro_rules! rapier_world {
     ($rapier:ident, $D:literal, $shapes:ident) => {
         use crate::sampling::Point;
-        use crate::world::{BodyKind, BodyState, RigidWorld};
+        use crate::world::{BodyContact, BodyKind, BodyState, RigidWorld};
         use nalgebra::Vector3;
         use $rapier::prelude::*;
 
@@ -360,6 +378,57 @@ macro_rules! rapier_world {
                 for c in colliders {
                     self.physics.colliders[c].set_contact_skin(skin as f32);
                 }
+            }
+
+            fn contacts(&self, body: RigidBodyHandle) -> Vec<BodyContact<$D>> {
+                let w = &self.physics;
+                let mut out = Vec::new();
+                // A manifold's points and normal are in its shapes' frames: the collider's,
+                // or a composite collider's subshape's.
+                let frame = |co: &Collider, sub: Option<&Pose>| {
+                    sub.map_or(*co.position(), |s| *co.position() * *s)
+                };
+                for &c in w.bodies[body].colliders() {
+                    for pair in w.contact_pairs_with(c) {
+                        let first = pair.collider1 == c;
+                        let (Some(co1), Some(co2)) = (
+                            w.colliders.get(pair.collider1),
+                            w.colliders.get(pair.collider2),
+                        ) else {
+                            continue;
+                        };
+                        let skins = f64::from(co1.contact_skin() + co2.contact_skin());
+                        let other = if first { co2 } else { co1 };
+                        let other_body = other.parent().and_then(|h| w.bodies.get(h));
+                        for m in pair.manifolds() {
+                            let (f1, f2) =
+                                (frame(co1, m.subshape_pos1()), frame(co2, m.subshape_pos2()));
+                            // `local_n1` points out of the first collider.
+                            let n12 = f1.transform_vector(m.local_n1).normalize_or_zero();
+                            if n12 == Vector::ZERO {
+                                continue;
+                            }
+                            let normal = if first { -n12 } else { n12 };
+                            for p in &m.points {
+                                let x = if first {
+                                    f1.transform_point(p.local_p1)
+                                } else {
+                                    f2.transform_point(p.local_p2)
+                                };
+                                let u = other_body
+                                    .filter(|rb| !rb.is_fixed())
+                                    .map_or(Vector::ZERO, |rb| rb.velocity_at_point(x));
+                                out.push(BodyContact {
+                                    point: na(x),
+                                    normal: na(normal),
+                                    gap: f64::from(p.dist) - skins,
+                                    obstacle_velocity: na(u),
+                                });
+                            }
+                        }
+                    }
+                }
+                out
             }
 
             fn add_fixed_box(&mut self, lo: Point<$D>, hi: Point<$D>, skin: f64) {
