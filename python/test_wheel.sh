@@ -7,10 +7,7 @@ cd "$(dirname "$0")/.."
 out=target/wheels
 venv=target/wheel-venv
 rm -rf "$out" "$venv"
-# Built with the `test` profile (optimised like `--release`, without its link-time
-# optimisation, debug assertions on), which reuses the dependencies `cargo test` compiled;
-# a release wheel for use is `maturin build --release`.
-maturin build --profile test --quiet --out "$out"
+maturin build --release --quiet --out "$out"
 wheel=$(ls "$out"/splashdown-*-abi3-*.whl)
 echo "built $wheel"
 python3 -m venv "$venv"
