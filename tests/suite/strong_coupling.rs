@@ -49,6 +49,16 @@ fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) ->
     on as f64 * m
 }
 
+/// The constant-density iteration's cap of the scene's solver (PCISPH's for WCSPH, which
+/// never iterates).
+fn iteration_cap(scene: &splashdown::Scene) -> u32 {
+    if splashdown::scene::name_of(&scene.solver) == "dfsph" {
+        scene.dfsph.max_iterations
+    } else {
+        scene.pcisph.max_iterations
+    }
+}
+
 fn release(ratio: f64, mode: &str, solver: &str, end: f64) -> Outcome {
     release_scene(&light_box_scene(ratio, mode, solver), end)
 }
@@ -65,11 +75,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
     let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
     let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
     let solver = solver.as_str();
-    let cap = if solver == "dfsph" {
-        scene.dfsph.max_iterations
-    } else {
-        scene.pcisph.max_iterations
-    };
+    let cap = iteration_cap(&scene);
     let mut error = None;
     let mut nan = false;
     while sim.time() < end {
@@ -291,11 +297,7 @@ fn settle(ratios: &[f64], end: f64, solver: &str) -> Settled {
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).
     let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
-    let cap = if solver == "dfsph" {
-        scene.dfsph.max_iterations
-    } else {
-        scene.pcisph.max_iterations
-    };
+    let cap = iteration_cap(&scene);
     let mut out = Settled {
         error: None,
         speed_ratio: 0.0,
