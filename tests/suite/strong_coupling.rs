@@ -254,13 +254,14 @@ fn light_boxes_rise_and_float_under_dfsph() {
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
 /// floor, under `solver` (with strong coupling where it has a pressure solve). DFSPH runs
-/// at η = η_v = 0.5%: at its 1% default this tank does not come to rest even without a
-/// body (fastest particle 0.62 m/s, 0.41 v_ff, kinetic energy 0.9 J/m over 2-2.5 s; at
-/// 0.5%, 0.026 m/s; docs/known-gaps.md), so the settling bound would test the default's
-/// noise, not the body.
+/// with PCISPH's settings here, the max norm at η = η_v = 1%. At its defaults (the mean norm
+/// at 1%) this tank does not come to rest even without a body (fastest particle 0.62 m/s,
+/// 0.41 v_ff, over 2-2.5 s: the constant-density solve's warm start feeds it;
+/// docs/known-gaps.md), and in the stack the 5x box lands on the 2x one through a film the
+/// mean norm does not see: particles thrown at 33 m/s, 2 left inside a body.
 fn heavy_drop(ratios: &[f64], solver: &str) -> String {
     let dfsph = if solver == "dfsph" {
-        "[dfsph]\neta = 0.005\ndivergence_eta = 0.005\n"
+        "[dfsph]\nnorm = \"max\"\neta = 0.01\ndivergence_eta = 0.01\n"
     } else {
         ""
     };
@@ -366,15 +367,20 @@ fn heavy_boxes_settle_under_wcsph() {
     settle_all(&[(&[5.0][..], 2.5), (&[2.0, 5.0], 3.5)], "wcsph");
 }
 
-/// DFSPH's twins of the single heavy boxes (at η = 0.5%, [`heavy_drop`]), with the same
-/// bounds. Its divergence-free solve moves the bodies too, so the contacts rapier found
-/// hold their predicted velocities (`sph_core::rigid`). The dropped stack is not among
-/// them: under DFSPH the 5x box landing on the 2x one tips both over, with 2 particles
-/// inside a body (docs/known-gaps.md); the stack placed at rest holds
-/// (`stability::stress_stacked_bodies_under_water`).
+/// DFSPH's twins of the heavy boxes and the stack (with PCISPH's norm and η, [`heavy_drop`]),
+/// with the same bounds. Its divergence-free solve moves the bodies too, so the contacts
+/// rapier found hold their predicted velocities (`sph_core::rigid`).
 #[test]
 fn heavy_boxes_settle_under_dfsph() {
-    settle_all(&[(&[2.0][..], 2.5), (&[5.0], 2.5), (&[10.0], 2.5)], "dfsph");
+    settle_all(
+        &[
+            (&[2.0][..], 2.5),
+            (&[5.0], 2.5),
+            (&[10.0], 2.5),
+            (&[2.0, 5.0], 3.5),
+        ],
+        "dfsph",
+    );
 }
 
 /// The drops `cases` (box ratios, end time) under `solver`, each asserted as

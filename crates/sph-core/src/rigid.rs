@@ -35,8 +35,8 @@
 //! - Rigid contacts enter the prediction as constraints, not as a rigid pressure solve:
 //!   the contacts the rigid solver found at the step's start ([`RigidContact`]) hold the
 //!   predicted velocities, `(v* + ω* × r_c − u_c) · n_c ≥ −max(gap_c, 0)/Δt` at each
-//!   contact point, enforced by sequential non-negative impulses
-//!   ([`hold_by_contacts`]). Without them a body resting on the floor is predicted to
+//!   contact point, with Coulomb friction against sliding, enforced by sequential
+//!   impulses ([`hold_by_contacts`]). Without them a body resting on the floor is predicted to
 //!   fall through the fluid film below it under gravity, and the solve compresses the film
 //!   to stop it (Gissler et al. get the same from the contact forces inside their rigid
 //!   solve).
@@ -82,15 +82,20 @@ pub struct RigidContact {
     pub gap: f64,
     /// The obstacle's velocity at the point (zero for walls).
     pub obstacle_velocity: Vector3<f64>,
+    /// Coulomb friction coefficient `μ ≥ 0` of the contact (the rigid solver's).
+    pub friction: f64,
 }
 
 impl RigidContact {
-    /// True if every field is finite and the normal has unit length (to 1e-3).
+    /// True if every field is finite, the friction coefficient not negative and the
+    /// normal of unit length (to 1e-3).
     pub fn is_valid(&self) -> bool {
         let finite = |v: &Vector3<f64>| v.iter().all(|c| c.is_finite());
         finite(&self.point)
             && finite(&self.obstacle_velocity)
             && self.gap.is_finite()
+            && self.friction.is_finite()
+            && self.friction >= 0.0
             && (self.normal.norm() - 1.0).abs() < 1e-3
     }
 }
@@ -101,9 +106,12 @@ impl RigidContact {
 const CONTACT_SWEEPS: usize = 16;
 
 /// Holds a predicted `(v, ω)` by the body's contacts: no contact point approaches its
-/// obstacle faster than `max(gap, 0)/Δt`. Projected Gauss-Seidel over the contacts with
-/// accumulated impulses `λ_c ≥ 0` along `n_c` (pushing only), each step of it
-/// `Δλ = (target − u_n)/k` with `k = 1/M + n · ((I⁻¹ (r × n)) × r)`.
+/// obstacle faster than `max(gap, 0)/Δt`, and friction opposes its sliding. Projected
+/// Gauss-Seidel over the contacts with accumulated impulses: `λ_c ≥ 0` along `n_c`
+/// (pushing only), each step of it `Δλ = (target − u_n)/k` with
+/// `k = 1/M + n · ((I⁻¹ (r × n)) × r)`; then a tangential impulse `J_c` against the
+/// sliding velocity `u_t`, by `|u_t|/k_t` along `−u_t/|u_t|` (`k_t` as `k` along that
+/// direction), its accumulated sum clamped to Coulomb's cone `|J_c| ≤ μ_c λ_c`.
 pub(crate) fn hold_by_contacts(
     body: &RigidBody,
     v: &mut Vector3<f64>,
@@ -113,13 +121,18 @@ pub(crate) fn hold_by_contacts(
     if body.contacts.is_empty() {
         return;
     }
-    let mut impulses = vec![0.0f64; body.contacts.len()];
+    // The effective mass `1/k` of an impulse along unit `e` at arm `r`, and the turn it
+    // gives per unit impulse.
+    let response = |r: &Vector3<f64>, e: &Vector3<f64>| {
+        let re = body.inverse_inertia * r.cross(e);
+        (1.0 / body.mass + e.dot(&re.cross(r)), re)
+    };
+    let mut impulses = vec![(0.0f64, Vector3::zeros()); body.contacts.len()];
     for _ in 0..CONTACT_SWEEPS {
-        for (c, lambda) in body.contacts.iter().zip(impulses.iter_mut()) {
+        for (c, (lambda, friction)) in body.contacts.iter().zip(impulses.iter_mut()) {
             let r = c.point - body.center_of_mass;
             let n = c.normal;
-            let rn = body.inverse_inertia * r.cross(&n);
-            let k = 1.0 / body.mass + n.dot(&rn.cross(&r));
+            let (k, rn) = response(&r, &n);
             if k <= 0.0 || !k.is_finite() {
                 continue;
             }
@@ -130,6 +143,26 @@ pub(crate) fn hold_by_contacts(
             *lambda = next;
             *v += n * (dl / body.mass);
             *w += rn * dl;
+            let u = *v + w.cross(&r) - c.obstacle_velocity;
+            let slide = u - n * n.dot(&u);
+            let speed = slide.norm();
+            if c.friction == 0.0 || speed == 0.0 {
+                continue;
+            }
+            let t = slide / speed;
+            let (kt, _) = response(&r, &t);
+            if kt <= 0.0 || !kt.is_finite() {
+                continue;
+            }
+            let mut next = *friction - t * (speed / kt);
+            let cone = c.friction * *lambda;
+            if next.norm() > cone {
+                next *= cone / next.norm();
+            }
+            let dj = next - *friction;
+            *friction = next;
+            *v += dj / body.mass;
+            *w += body.inverse_inertia * r.cross(&dj);
         }
     }
 }
@@ -308,6 +341,7 @@ mod tests {
             normal: Vector3::new(0.0, 1.0, 0.0),
             gap,
             obstacle_velocity: Vector3::zeros(),
+            friction: 0.0,
         };
         let mut inverse_inertia = Matrix3::zeros();
         inverse_inertia[(2, 2)] = 6.0;
@@ -364,5 +398,42 @@ mod tests {
         // The first contact's impulse turns the box, the second's turns it back, to the
         // same 4^-16 of convergence.
         assert!(w.norm() < 1e-9, "a symmetric stop turns the box by {w:?}");
+    }
+
+    /// Friction stops no more sliding than Coulomb's cone allows: stopping a 0.1 m/s fall
+    /// takes a normal impulse of `M · 0.1` in all, so at `μ = 0.5` the friction impulse
+    /// can take at most `0.5 · 0.1` m/s off the 0.3 m/s slide (to the sweeps' convergence,
+    /// 1e-9). At `μ = 10` the box sticks and tips over its leading edge, as a sliding box
+    /// caught by its bottom does: no contact point approaches the floor, and the one still
+    /// touching does not slide (1e-6 m/s; the trailing one lifts, free of its contact).
+    #[test]
+    fn friction_stays_inside_the_cone() {
+        for mu in [0.5, 10.0] {
+            let mut body = box_on_floor(0.0);
+            for c in &mut body.contacts {
+                c.friction = mu;
+            }
+            let (mut v, mut w) = (Vector3::new(0.3, -0.1, 0.0), Vector3::zeros());
+            hold_by_contacts(&body, &mut v, &mut w, 1e-3);
+            let normal = body.mass * (v.y + 0.1);
+            let tangential = body.mass * (0.3 - v.x);
+            assert!(
+                tangential <= mu * normal + 1e-9 && tangential >= 0.0,
+                "μ = {mu}: friction impulse {tangential} against the cone {}",
+                mu * normal
+            );
+            let points: Vec<Vector3<f64>> = body
+                .contacts
+                .iter()
+                .map(|c| v + w.cross(&(c.point - body.center_of_mass)))
+                .collect();
+            // Friction's turn feeds back into the normal impulses, so the sweeps converge
+            // more slowly than without it (3e-8 m/s left at μ = 10): 1e-7 m/s of the 0.1 m/s
+            // fall, where a wrong sign or arm would leave a good part of it.
+            assert!(points.iter().all(|u| u.y > -1e-7), "{points:?}");
+            if mu > 1.0 {
+                assert!(points.iter().any(|u| u.norm() < 1e-6), "{points:?}");
+            }
+        }
     }
 }

@@ -493,6 +493,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                                 normal: lift(&c.normal),
                                 gap: c.gap,
                                 obstacle_velocity: lift(&c.obstacle_velocity),
+                                friction: c.friction,
                             })
                             .collect(),
                     }

@@ -52,6 +52,8 @@ pub struct BodyContact<const D: usize> {
     pub gap: f64,
     /// The other collider's velocity at the point (zero for fixed ones).
     pub obstacle_velocity: Point<D>,
+    /// The contact's friction coefficient (the two colliders' materials combined).
+    pub friction: f64,
 }
 
 /// How a body moves.
@@ -423,6 +425,7 @@ macro_rules! rapier_world {
                                     normal: na(normal),
                                     gap: f64::from(p.dist) - skins,
                                     obstacle_velocity: na(u),
+                                    friction: f64::from(m.data.friction),
                                 });
                             }
                         }
