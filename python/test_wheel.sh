@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 out=target/wheels
 venv=target/wheel-venv
 rm -rf "$out" "$venv"
-maturin build --release --quiet --out "$out"
+# The wheel-test profile (Cargo.toml) is release without LTO: a cheaper build of the same code.
+maturin build --profile wheel-test --quiet --out "$out"
 wheel=$(ls "$out"/splashdown-*-abi3-*.whl)
 echo "built $wheel"
 python3 -m venv "$venv"
