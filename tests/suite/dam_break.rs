@@ -60,7 +60,7 @@ fn check(solver: &str) {
     let fit = study::front_error(&hist).unwrap();
     let height = study::height_error(&heights).unwrap();
     for (tau, he) in study::martin_moyce_height() {
-        if let Some(&(_, hs)) = heights.iter().find(|h| h.0 >= tau - 1e-9) {
+        if let Some(hs) = study::interpolate(&heights, tau) {
             println!(
                 "{solver}: tau = {tau:.2}  H exp {he:.2}  sim {hs:.3}  ({:+.1}%)",
                 100.0 * (hs / he - 1.0)
@@ -79,7 +79,7 @@ fn check(solver: &str) {
         "{solver}: the front outruns Ritter's ideal release"
     );
     for (t, ze) in study::martin_moyce() {
-        let zs = hist.iter().find(|h| h.0 >= t - fit.lag - 1e-9).unwrap().1;
+        let zs = study::interpolate(&hist, t - fit.lag).unwrap_or(f64::NAN);
         println!(
             "{solver}: T = {t:.2}  Z exp {ze:.2}  sim at T - lag {zs:.3}  ({:+.1}%)",
             100.0 * (zs / ze - 1.0)
@@ -129,8 +129,10 @@ fn free_slip_walls_let_the_front_run_ahead() {
     let (free_slip, ..) = front_history_of::<f64>(&scene);
     let a = scene.fluid[0].max[0] - scene.fluid[0].min[0];
     for (t, _) in study::martin_moyce().into_iter().filter(|&(t, _)| t >= 1.4) {
-        let at = |h: &[(f64, f64)]| h.iter().find(|p| p.0 >= t - 1e-9).map(|p| p.1);
-        let (Some(z0), Some(z1)) = (at(&no_slip), at(&free_slip)) else {
+        let (Some(z0), Some(z1)) = (
+            study::interpolate(&no_slip, t),
+            study::interpolate(&free_slip, t),
+        ) else {
             continue;
         };
         println!("T = {t:.2}: Z no-slip {z0:.3}, free-slip {z1:.3}");
@@ -204,11 +206,7 @@ fn what_sets_the_front() {
         let (hist, heights, escaped, _) = front_history_of::<f64>(&scene);
         let fit = study::front_error(&hist).unwrap();
         let height = study::height_error(&heights).unwrap();
-        let z_at = |t: f64| {
-            hist.iter()
-                .find(|h| h.0 >= t - 1e-9)
-                .map_or(f64::NAN, |h| h.1)
-        };
+        let z_at = |t: f64| study::interpolate(&hist, t).unwrap_or(f64::NAN);
         println!(
             "{label} (a/d = {:.0}): front RMS {:.2}% (T >= 1.4: {:.2}%), height RMS {:.2}%, \
              Z(0.84) {:.3} Z(1.98) {:.3} Z(2.98) {:.3}, escaped {escaped}",

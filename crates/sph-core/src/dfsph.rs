@@ -82,19 +82,6 @@ pub struct DfsphState<T: Real, const D: usize> {
     acceleration: Vec<Vector<T, D>>,
 }
 
-/// The settings of the divergence-free solve.
-#[derive(Clone, Copy, Debug)]
-pub struct DivergenceSettings<T> {
-    /// Bound `η_v` on the norm of `max(Δt Dρ_i/Dt, 0)/ρ0`.
-    pub eta: T,
-    /// Minimum iterations.
-    pub min_iterations: u32,
-    /// Maximum iterations (0: no divergence-free solve).
-    pub max_iterations: u32,
-    /// True when pressures may not fall below zero (free surfaces).
-    pub clamp: bool,
-}
-
 impl<T: Real, const D: usize> DfsphState<T, D> {
     /// Step 1: the factors `α_i/Δt²` for the step `dt` (`prototype` is the filled lattice's
     /// `S`, [`crate::pcisph::prototype_sum`]; `full_support` the neighbours of a particle
@@ -135,19 +122,21 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
     }
 
     /// Step 2: the divergence-free solve on `velocities` (replaced by
-    /// `v_i + Δt a^p_i(P^v)`). `pb` gives the pairs, the boundary, `Δt`, the norm and the
-    /// warm start; its densities, non-pressure accelerations, target and `η` are not read.
+    /// `v_i + Δt a^p_i(P^v)`). `pb` gives the pairs, the boundary, `Δt`, the norm, the warm
+    /// start, the bound `η_v` on the norm of `max(Δt Dρ_i/Dt, 0)/ρ0` (as `eta`), the
+    /// iteration bounds (`max_iterations = 0`: no divergence-free solve) and the least `P^v`
+    /// (`pressure_floor`: 0 at a free surface, where only compressions are corrected); its
+    /// densities, non-pressure accelerations, target and background pressure are not read.
     pub fn divergence_solve(
         &mut self,
         pb: &Problem<'_, T, D>,
-        settings: &DivergenceSettings<T>,
         velocities: &mut [Vector<T, D>],
         mut rigid: Option<&mut RigidCoupling<T, D>>,
     ) -> Solve<T> {
         let n = velocities.len();
         self.divergence.resize(n, T::zero());
         self.acceleration.resize(n, Vector::<T, D>::zeros());
-        if settings.max_iterations == 0 {
+        if pb.max_iterations == 0 {
             self.divergence.fill(T::zero());
             self.impulse.clear();
             return Solve::default();
@@ -163,11 +152,6 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
         } else {
             self.divergence.fill(T::zero());
         }
-        let floor = if settings.clamp {
-            T::zero()
-        } else {
-            -T::max_value().unwrap_or_else(|| real(f64::MAX))
-        };
         let iteration = Iteration {
             nb: pb.nb,
             velocities,
@@ -183,12 +167,12 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             mass: pb.mass,
             rest_density: pb.rest_density,
             dt: pb.dt,
-            eta: settings.eta,
+            eta: pb.eta,
             norm: pb.norm,
             background_pressure: T::zero(),
-            pressure_floor: floor,
-            min_iterations: settings.min_iterations,
-            max_iterations: settings.max_iterations,
+            pressure_floor: pb.pressure_floor,
+            min_iterations: pb.min_iterations,
+            max_iterations: pb.max_iterations,
         };
         let solve = iteration.run(
             &mut self.divergence,

@@ -36,7 +36,7 @@
 //!   the contacts the rigid solver found at the step's start ([`RigidContact`]) hold the
 //!   predicted velocities, `(v* + ω* × r_c − u_c) · n_c ≥ −max(gap_c, 0)/Δt` at each
 //!   contact point, with Coulomb friction against sliding, enforced by sequential
-//!   impulses ([`hold_by_contacts`]). Without them a body resting on the floor is predicted to
+//!   impulses (`hold_by_contacts`). Without them a body resting on the floor is predicted to
 //!   fall through the fluid film below it under gravity, and the solve compresses the film
 //!   to stop it (Gissler et al. get the same from the contact forces inside their rigid
 //!   solve).

@@ -4,7 +4,7 @@
 
 use crate::boundary::BoundaryParticles;
 use crate::continuity::{Continuity, DensityForm};
-use crate::dfsph::{DfsphState, DivergenceSettings};
+use crate::dfsph::DfsphState;
 use crate::error::SphError;
 use crate::fluid::FluidParticles;
 use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscosity};
@@ -543,23 +543,22 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             rest_density: self.params.rest_density,
             target_density: self.pcisph_target,
             dt,
-            eta: T::zero(),
+            eta: real(divergence_eta),
             norm,
             background_pressure: T::zero(),
-            pressure_floor: T::zero(),
+            // At a free surface only compressing velocity fields are corrected.
+            pressure_floor: if self.params.free_surface {
+                T::zero()
+            } else {
+                -T::max_value().unwrap_or_else(|| real(f64::MAX))
+            },
             warm_start: real(warm_start),
             min_iterations: divergence_min_iterations,
             max_iterations: divergence_max_iterations,
         };
-        let settings = DivergenceSettings {
-            eta: real(divergence_eta),
-            min_iterations: divergence_min_iterations,
-            max_iterations: divergence_max_iterations,
-            clamp: self.params.free_surface,
-        };
         let rigid = (!self.rigid.is_empty()).then_some(&mut self.rigid);
         self.dfsph
-            .divergence_solve(&problem, &settings, &mut self.fluid.velocities, rigid)
+            .divergence_solve(&problem, &mut self.fluid.velocities, rigid)
     }
 
     /// Places the particles of the moving boundary set `set` at world `positions` with

@@ -13,7 +13,8 @@ pub mod metrics;
 use metrics::*;
 pub use metrics::{
     archimedes_draft, channel_profile_error, draft, free_surface, front_error, height_error,
-    martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit, FRONT_SAMPLE_DT,
+    interpolate, martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit,
+    FRONT_SAMPLE_DT,
 };
 use serde::{Deserialize, Serialize};
 use splashdown::core::{BoundaryModel, BoundaryPressure, DensityForm};

@@ -361,8 +361,9 @@ pub(crate) fn relative_rms(points: &[(f64, f64)], f: impl Fn(f64) -> Option<f64>
     (!e.is_empty()).then(|| (e.iter().map(|e| e * e).sum::<f64>() / e.len() as f64).sqrt())
 }
 
-/// Linear interpolation in a history `(t, v)` of increasing `t`; `None` outside it.
-pub(crate) fn interpolate(history: &[(f64, f64)], t: f64) -> Option<f64> {
+/// Linear interpolation in a history `(t, v)` of increasing `t`; `None` outside it. The
+/// scores above read the simulated histories with it.
+pub fn interpolate(history: &[(f64, f64)], t: f64) -> Option<f64> {
     let k = history.partition_point(|&(tk, _)| tk < t);
     if k == 0 || k == history.len() {
         return None;
