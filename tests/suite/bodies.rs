@@ -1,5 +1,5 @@
-//! Scenes with rigid bodies: the paper's tank counts, a floating box (Archimedes), a thin
-//! plate that deflects fluid without leaking, a kinematic stirrer.
+//! Scenes with rigid bodies: the paper's tank counts, a floating box (Archimedes), a held
+//! box's buoyancy, a thin plate that deflects fluid without leaking, a kinematic stirrer.
 
 use crate::common;
 use common::scene;
@@ -197,4 +197,120 @@ path = [[0.0, 0.1, 0.3], [0.1, 0.1, 0.2], [0.2, 0.3, 0.2]]
         (x - nalgebra::Vector2::new(0.3, 0.2)).norm() <= tol,
         "piston at {x:?}"
     );
+}
+
+/// Archimedes for a held body, with no coupling dynamics in the way: a 16 d x 8 d box held
+/// still (kinematic, at rest) with its bottom `depth` spacings below the water level, in a
+/// 1 m x 0.3 m pool (d = 1 cm, PCISPH, α = 0.5 to damp the sloshing that carving the box out
+/// starts: the pressures at rest do not depend on α), settled for 3 s. Returns the shortfall
+/// of the fluid's vertical force on the box against `ρ0 g b z` over the next 2 s (z: the
+/// bottom's depth below the level), as a depth: `(ρ0 g b z − F) / (ρ0 g b d)` spacings. The
+/// level is the zero of the hydrostatic fit `p/(ρ0 g) + y` in the fluid beside the side walls,
+/// averaged over both sides (the pool's first sloshing mode moves them in opposition and has
+/// its node at the box).
+fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
+    let (d, rho0, g, b, h, level) = (0.01, 1000.0, 9.81, 0.16, 0.08, 0.3);
+    let bottom = level - depth * d;
+    let text = format!(
+        r#"
+dimension = 2
+spacing = {d}
+sound_speed = 25.0
+viscosity = 0.5
+gravity = [0.0, -{g}]
+gravity_ramp = 0.3
+solver = "pcisph"
+boundary_pressure = "{boundary_pressure}"
+[[container]]
+min = [0.0, 0.0]
+max = [1.0, 0.6]
+[[fluid]]
+min = [0.0, 0.0]
+max = [1.0, {level}]
+[[body]]
+name = "held"
+kind = "kinematic"
+shape = "cuboid"
+half_extents = [{}, {}]
+position = [0.5, {}]
+carve = true
+"#,
+        b / 2.0,
+        h / 2.0,
+        bottom + h / 2.0
+    );
+    let s = splashdown::Scene::from_toml_str(&text, "held.toml").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&s).unwrap();
+    while sim.time() < 3.0 {
+        sim.step().unwrap();
+    }
+    let (mut deficit, mut samples) = (0.0, 0.0);
+    while sim.time() < 5.0 {
+        for _ in 0..20 {
+            sim.step().unwrap();
+        }
+        let (x, p) = (
+            sim.field(splashdown::Field::Positions),
+            sim.field(splashdown::Field::Pressures),
+        );
+        let mut sides = [(0.0, 0.0); 2];
+        for (xi, pi) in x.chunks(2).zip(&p) {
+            let side = match xi[0] {
+                x if x > 0.05 && x < 0.3 => 0,
+                x if x > 0.7 && x < 0.95 => 1,
+                _ => continue,
+            };
+            if xi[1] > 0.05 && xi[1] < 0.2 {
+                sides[side].0 += pi / (rho0 * g) + xi[1];
+                sides[side].1 += 1.0;
+            }
+        }
+        let far_level = 0.5 * (sides[0].0 / sides[0].1 + sides[1].0 / sides[1].1);
+        let force = sim.bodies()[0].force[1];
+        deficit += (rho0 * g * b * (far_level - bottom) - force) / (rho0 * g * b * d);
+        samples += 1.0;
+    }
+    deficit / samples
+}
+
+/// A held box 8 spacings deep feels Archimedes' buoyancy within 3% (0.24 d of depth: the
+/// floating-draft target of the strong-coupling work applied to the force that sets the
+/// draft) with extrapolated wall pressures; measured short by 0.115 d. Under the paper's
+/// eq. (16) it falls short by 0.26 d (3.3%): asserted above 0.15 d, so that the test is
+/// shown to see it. The same shortfall is why light floating boxes sit 0.25-0.37 d too
+/// deep (docs/known-gaps.md; the depths' table: [`held_box_buoyancy_at_three_depths`]).
+#[test]
+fn held_box_feels_archimedes_buoyancy() {
+    let extrapolated = held_box_buoyancy_deficit(8.0, "extrapolated");
+    let one_sided = held_box_buoyancy_deficit(8.0, "one-sided");
+    println!(
+        "held box 8 d deep: buoyancy short by {extrapolated:+.3} d of depth with extrapolated \
+         wall pressures, {one_sided:+.3} d under eq. (16)"
+    );
+    assert!(
+        extrapolated.abs() < 0.03 * 8.0,
+        "extrapolated walls: buoyancy off by {extrapolated:+.3} d of the 8 d depth"
+    );
+    assert!(
+        one_sided > 0.15,
+        "eq. (16): the buoyancy shortfall ({one_sided:+.3} d) is no longer seen"
+    );
+}
+
+/// The held box's buoyancy shortfall at 2, 4 and 8 spacings deep under both wall pressures,
+/// for docs/results.md: `cargo test --test suite bodies::held_box_buoyancy_at -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn held_box_buoyancy_at_three_depths() {
+    for depth in [2.0, 4.0, 8.0] {
+        for wall in ["one-sided", "extrapolated"] {
+            let deficit = held_box_buoyancy_deficit(depth, wall);
+            println!(
+                "held box {depth} d deep, {wall}: buoyancy short by {deficit:+.3} d of depth \
+                 ({:+.1}% of Archimedes)",
+                100.0 * deficit / depth
+            );
+        }
+    }
 }
