@@ -199,17 +199,16 @@ path = [[0.0, 0.1, 0.3], [0.1, 0.1, 0.2], [0.2, 0.3, 0.2]]
     );
 }
 
+/// The held box's pool: spacing, `ρ0`, `g`, the box's width and height, the water level.
+const HELD: (f64, f64, f64, f64, f64, f64) = (0.01, 1000.0, 9.81, 0.16, 0.08, 0.3);
+
 /// Archimedes for a held body, with no coupling dynamics in the way: a 16 d x 8 d box held
 /// still (kinematic, at rest) with its bottom `depth` spacings below the water level, in a
 /// 1 m x 0.3 m pool (d = 1 cm, PCISPH, α = 0.5 to damp the sloshing that carving the box out
-/// starts: the pressures at rest do not depend on α), settled for 3 s. Returns the shortfall
-/// of the fluid's vertical force on the box against `ρ0 g b z` over the next 2 s (z: the
-/// bottom's depth below the level), as a depth: `(ρ0 g b z − F) / (ρ0 g b d)` spacings. The
-/// level is the zero of the hydrostatic fit `p/(ρ0 g) + y` in the fluid beside the side walls,
-/// averaged over both sides (the pool's first sloshing mode moves them in opposition and has
-/// its node at the box).
-fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
-    let (d, rho0, g, b, h, level) = (0.01, 1000.0, 9.81, 0.16, 0.08, 0.3);
+/// starts: the pressures at rest do not depend on α), settled for 3 s. Returns the running
+/// simulation and the box's bottom (m).
+fn held_box(depth: f64, boundary_pressure: &str) -> (splashdown::SceneSimulation, f64) {
+    let (d, _, g, b, h, level) = HELD;
     let bottom = level - depth * d;
     let text = format!(
         r#"
@@ -244,30 +243,46 @@ carve = true
     while sim.time() < 3.0 {
         sim.step().unwrap();
     }
+    (sim, bottom)
+}
+
+/// The water level away from the held box: the zero of the hydrostatic fit `p/(ρ0 g) + y`
+/// in the fluid beside the side walls, averaged over both sides (the pool's first sloshing
+/// mode moves them in opposition and has its node at the box).
+fn far_level(sim: &splashdown::SceneSimulation) -> f64 {
+    let (_, rho0, g, ..) = HELD;
+    let (x, p) = (
+        sim.field(splashdown::Field::Positions),
+        sim.field(splashdown::Field::Pressures),
+    );
+    let mut sides = [(0.0, 0.0); 2];
+    for (xi, pi) in x.chunks(2).zip(&p) {
+        let side = match xi[0] {
+            x if x > 0.05 && x < 0.3 => 0,
+            x if x > 0.7 && x < 0.95 => 1,
+            _ => continue,
+        };
+        if xi[1] > 0.05 && xi[1] < 0.2 {
+            sides[side].0 += pi / (rho0 * g) + xi[1];
+            sides[side].1 += 1.0;
+        }
+    }
+    0.5 * (sides[0].0 / sides[0].1 + sides[1].0 / sides[1].1)
+}
+
+/// The shortfall of the fluid's vertical force on the held box ([`held_box`]) against
+/// `ρ0 g b z` over 2 s (100 samples; z: the bottom's depth below [`far_level`]), as a depth:
+/// `(ρ0 g b z − F) / (ρ0 g b d)` spacings.
+fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
+    let (d, rho0, g, b, ..) = HELD;
+    let (mut sim, bottom) = held_box(depth, boundary_pressure);
     let (mut deficit, mut samples) = (0.0, 0.0);
     while sim.time() < 5.0 {
         for _ in 0..20 {
             sim.step().unwrap();
         }
-        let (x, p) = (
-            sim.field(splashdown::Field::Positions),
-            sim.field(splashdown::Field::Pressures),
-        );
-        let mut sides = [(0.0, 0.0); 2];
-        for (xi, pi) in x.chunks(2).zip(&p) {
-            let side = match xi[0] {
-                x if x > 0.05 && x < 0.3 => 0,
-                x if x > 0.7 && x < 0.95 => 1,
-                _ => continue,
-            };
-            if xi[1] > 0.05 && xi[1] < 0.2 {
-                sides[side].0 += pi / (rho0 * g) + xi[1];
-                sides[side].1 += 1.0;
-            }
-        }
-        let far_level = 0.5 * (sides[0].0 / sides[0].1 + sides[1].0 / sides[1].1);
         let force = sim.bodies()[0].force[1];
-        deficit += (rho0 * g * b * (far_level - bottom) - force) / (rho0 * g * b * d);
+        deficit += (rho0 * g * b * (far_level(&sim) - bottom) - force) / (rho0 * g * b * d);
         samples += 1.0;
     }
     deficit / samples
@@ -312,5 +327,57 @@ fn held_box_buoyancy_at_three_depths() {
                 100.0 * deficit / depth
             );
         }
+    }
+}
+
+/// Where the held box's fluid rests: the distance from the box's boundary particles (set
+/// inside its surface by the inset, `sph_coupling::sampling::solid_inset`: the rest gap
+/// minus d/2) to the first fluid row under its bottom and beside its sides, 8 d deep, over
+/// 2 s. The inset assumes the fluid rests one rest gap off (1.11 d for `single` at h = d);
+/// resting closer, it leaves the box displacing as if smaller on every face. For
+/// docs/results.md: `cargo test --test suite bodies::held_box_standoff -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn held_box_standoff() {
+    let (d, _, _, b, ..) = HELD;
+    for wall in ["one-sided", "extrapolated"] {
+        let (mut sim, bottom) = held_box(8.0, wall);
+        // The box's particles are the boundary particles inside its outline.
+        let (positions, _) = sim.boundary_loads();
+        let inside: Vec<&[f64]> = positions
+            .chunks(2)
+            .filter(|q| (q[0] - 0.5).abs() < b / 2.0 && q[1] > bottom && q[1] < bottom + 0.08)
+            .collect();
+        let row = inside.iter().map(|q| q[1]).fold(f64::MAX, f64::min);
+        let side = inside
+            .iter()
+            .map(|q| (q[0] - 0.5).abs())
+            .fold(0.0, f64::max);
+        let (mut under, mut beside) = ((0.0, 0.0), (0.0, 0.0));
+        while sim.time() < 5.0 {
+            for _ in 0..20 {
+                sim.step().unwrap();
+            }
+            for x in sim.field(splashdown::Field::Positions).chunks(2) {
+                let across = (x[0] - 0.5).abs();
+                if across < 0.05 && x[1] < row && row - x[1] < 1.6 * d {
+                    under.0 += row - x[1];
+                    under.1 += 1.0;
+                }
+                let level_with_sides = x[1] > bottom + 0.01 && x[1] < bottom + 0.06;
+                if level_with_sides && across > side && across - side < 1.6 * d {
+                    beside.0 += across - side;
+                    beside.1 += 1.0;
+                }
+            }
+        }
+        println!(
+            "held box 8 d deep, {wall}: particles {:.3} d inside the surface; first fluid row \
+             {:.3} d off them under the bottom, {:.3} d beside the sides",
+            (row - bottom) / d,
+            under.0 / under.1 / d,
+            beside.0 / beside.1 / d
+        );
     }
 }
