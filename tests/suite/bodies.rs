@@ -316,7 +316,7 @@ fn held_box_feels_archimedes_buoyancy() {
 /// for docs/results.md: `cargo test --test suite bodies::held_box_buoyancy_at -- --ignored
 /// --nocapture`.
 #[test]
-#[ignore]
+#[ignore = "six held-box runs, about 2 minutes; the suite runs the 8 d case"]
 fn held_box_buoyancy_at_three_depths() {
     for depth in [2.0, 4.0, 8.0] {
         for wall in ["one-sided", "extrapolated"] {
@@ -338,7 +338,7 @@ fn held_box_buoyancy_at_three_depths() {
 /// docs/results.md: `cargo test --test suite bodies::held_box_standoff -- --ignored
 /// --nocapture`.
 #[test]
-#[ignore]
+#[ignore = "a measurement of about a minute; its figures are in docs/results.md"]
 fn held_box_standoff() {
     let (d, _, _, b, ..) = HELD;
     for wall in ["one-sided", "extrapolated"] {

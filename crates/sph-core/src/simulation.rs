@@ -546,11 +546,12 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             eta: real(divergence_eta),
             norm,
             background_pressure: T::zero(),
-            // At a free surface only compressing velocity fields are corrected.
+            // At a free surface only compressing velocity fields are corrected (`P^v`
+            // carries no background pressure); elsewhere the floor is the solver's.
             pressure_floor: if self.params.free_surface {
                 T::zero()
             } else {
-                -T::max_value().unwrap_or_else(|| real(f64::MAX))
+                self.params.pressure_floor()
             },
             warm_start: real(warm_start),
             min_iterations: divergence_min_iterations,
