@@ -108,6 +108,12 @@ impl Scene {
                 return Err(self.invalid("run.end_time", format!("{t} must be finite and > 0")));
             }
         }
+        if let Some(cfl) = self.dfsph.cfl {
+            // Checked here: the solver would name `time_step.cfl` for it.
+            if !(cfl > 0.0 && cfl < 1.0) {
+                return Err(self.invalid("dfsph.cfl", format!("{cfl} must lie in (0, 1)")));
+            }
+        }
         if !(self.reorder_interval >= 1.0 && self.reorder_interval.fract() == 0.0) {
             return Err(self.invalid(
                 "reorder_interval",
@@ -255,7 +261,7 @@ impl Scene {
         {
             let p = b.params_mut();
             p.smoothing_ratio = r(self.smoothing_ratio);
-            p.cfl = r(self.time_step.cfl);
+            p.cfl = r(self.step_cfl());
             p.viscous_cfl = r(self.time_step.viscous);
             p.force_cfl = r(self.time_step.force);
             p.max_dt = r(self.time_step.max_dt);

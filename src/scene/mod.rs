@@ -186,6 +186,11 @@ pub struct DfsphConfig {
     pub divergence_max_iterations: u32,
     /// Fraction of the previous step's pressures both solves start from, in [0, 1].
     pub warm_start: f64,
+    /// `C_cfl` of eq. (30) when the solver is DFSPH, in (0, 1); absent: `[time_step] cfl`.
+    /// The divergence-free solve keeps longer steps stable, so a scene can ask DFSPH for
+    /// longer ones without changing the step of its WCSPH or PCISPH runs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cfl: Option<f64>,
 }
 
 impl Default for DfsphConfig {
@@ -215,6 +220,7 @@ impl Default for DfsphConfig {
             divergence_min_iterations,
             divergence_max_iterations,
             warm_start,
+            cfl: None,
         }
     }
 }
@@ -587,6 +593,15 @@ impl Scene {
             velocities: o.fields.contains(&LogField::Velocity),
             densities: o.fields.contains(&LogField::Density),
         })
+    }
+
+    /// `C_cfl` of eq. (30) for this scene's solver: `[dfsph] cfl` under DFSPH where given,
+    /// else `[time_step] cfl`.
+    pub fn step_cfl(&self) -> f64 {
+        match (self.solver, self.dfsph.cfl) {
+            (Solver::Dfsph, Some(cfl)) => cfl,
+            _ => self.time_step.cfl,
+        }
     }
 
     /// The solver choice with its settings.

@@ -98,6 +98,11 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ncfl = 1.0",
+            "dfsph.cfl",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ndivergence_eta = 0.0",
             "dfsph.divergence_eta",
         ),

@@ -159,6 +159,42 @@ fn dam_break_front_dfsph() {
     check("dfsph");
 }
 
+/// DFSPH's longer steps (`[dfsph] cfl = 0.6`, the speed scenes' setting, against the
+/// default 0.4) leave the flow where it was: the front and column-height errors against
+/// Martin & Moyce, with no fitted parameter, move by less than one point each. A point is
+/// 0.4 spacings of front at T = 3 (a/d = 40, Z ≈ 3.2), the same order as reading the front
+/// to half a spacing, and a tenth of the front's 8-11% lead that the study reports; a step
+/// change that moved the flow would show as a lead or lag of several points, as the
+/// divergence-free solve's 2 points do (`dam_break_front_dfsph`).
+#[test]
+fn dfsph_longer_steps_keep_the_flow() {
+    let mut errors = Vec::new();
+    for cfl in [None, Some(0.6)] {
+        let mut scene = common::scene("dam_break_2d");
+        scene.solver = "dfsph".parse().unwrap();
+        scene.dfsph.cfl = cfl;
+        let (hist, heights, escaped, penetrating) = front_history_of::<f64>(&scene);
+        let front = study::front_error(&hist).unwrap().rms_all;
+        let height = study::height_error(&heights).unwrap();
+        println!(
+            "dfsph cfl {:.1}: front RMS {:.2}%, column height RMS {:.2}% (no fitted parameter)",
+            scene.step_cfl(),
+            100.0 * front,
+            100.0 * height
+        );
+        assert_eq!(
+            (escaped, penetrating),
+            (0, 0),
+            "cfl {cfl:?}: particles left the fluid"
+        );
+        errors.push((front, height));
+    }
+    let (f0, h0) = errors[0];
+    let (f1, h1) = errors[1];
+    assert!((f1 - f0).abs() < 0.01, "front error {f0} -> {f1}");
+    assert!((h1 - h0).abs() < 0.01, "height error {h0} -> {h1}");
+}
+
 /// Single precision follows double precision: the same scene in f32 gives the same front
 /// within 2% of the travelled distance at every tabulated time (f32 round-off over 5,000
 /// steps perturbs individual particles, not the bulk flow).

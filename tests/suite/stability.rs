@@ -218,9 +218,9 @@ fn stress(name: &str, text: &str, solver: &str, time: f64, load: Load) -> Extrem
         };
         // (30): the sound speed bounds WCSPH's step; PCISPH's only the flow's speed.
         let cfl = if pcisph {
-            scene.time_step.cfl * h / vmax.max(1e-300)
+            scene.step_cfl() * h / vmax.max(1e-300)
         } else {
-            scene.time_step.cfl * h / (scene.sound_speed + vmax)
+            scene.step_cfl() * h / (scene.sound_speed + vmax)
         };
         assert!(
             stats.dt > 0.0 && stats.dt.is_finite() && stats.dt <= cfl * (1.0 + 1e-9),
