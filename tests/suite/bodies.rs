@@ -34,39 +34,44 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 }
 
 /// A box of half the water's density, started at its Archimedes draft (half its height),
-/// floats there: its draft ([`sph_study::draft`], below the level the fluid's
-/// volume fills beside it), averaged over 0.25-1 s (one heave period, 0.75 s with the added
-/// mass), is within 4% of ρ_b/ρ0 · H = 0.05 m = 5 d. The body's particles sit inset by the
-/// rest gap less d/2, so that the fluid's volume ends at its surface (sampled on it, the box
-/// floated 1.1 d high). The bound: the particles under and beside the box settle into
-/// packings whose equilibria differ by up to 0.12 d (the f32 and f64 twins of the study at
-/// 24-32 across), 2.4% of this draft, and one period's window leaves up to 1.5% of the
-/// heave. Measured −0.4% (WCSPH) and +0.2% (PCISPH); from the rest volume `N d²`, which
-/// ignores the column's compression under its own weight (`g H²/(2c²)` = 0.07 d of level
-/// with WCSPH here), they read +1.5% and +2.8%.
+/// floats there: its draft below the level where the fluid's hydrostatic pressure
+/// extrapolates to zero far from the box ([`sph_study::FreeSurface::zero_pressure`]),
+/// averaged over 0.25-1 s (one heave period, 0.75 s with the added mass), is within 4% of
+/// ρ_b/ρ0 · H = 0.05 m = 5 d. That level is the one buoyancy follows: a box held still
+/// feels Archimedes' force from it to 0.01 d of depth ([`held_box_feels_archimedes_buoyancy`]).
+/// The bound: the particles under and beside the box settle into packings whose equilibria
+/// differ by up to 0.12 d (the f32 and f64 twins of the study at 24-32 across), 2.4% of
+/// this draft, and one period's window leaves up to 1.5% of the heave. The draft below the
+/// level the fluid's volume fills ([`sph_study::draft`]) is printed beside it: that level
+/// reads the fluid as filling the nominal tank and box widths, and lies 0.13-0.25 d below
+/// the zero-pressure one.
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {
         let mut s = scene("floating_box_2d");
         s.solver = solver.parse().unwrap();
         let mut sim = splashdown::SceneSimulation::new(&s).unwrap();
-        let (mut sum, mut levels, mut n, mut penetrating) = (0.0, [0.0; 2], 0.0, 0);
+        let (mut sum, mut filled, mut levels, mut n, mut penetrating) =
+            (0.0, 0.0, [0.0; 2], 0.0, 0);
         while sim.time() < 1.0 {
             sim.step().unwrap();
             penetrating = penetrating.max(sim.stats().penetrating_particles);
             if sim.time() > 0.25 {
-                sum += sph_study::draft(&sim, &s);
                 let surface = sph_study::free_surface(&sim, &s).unwrap();
+                let bottom = sim.bodies()[0].position[1] - 0.05;
+                sum += surface.zero_pressure - bottom;
+                filled += sph_study::draft(&sim, &s);
                 levels[0] += (surface.zero_pressure - surface.filled) / s.spacing;
                 levels[1] += (surface.top - surface.filled) / s.spacing;
                 n += 1.0;
             }
         }
-        let draft = sum / n;
+        let (draft, filled) = (sum / n, filled / n);
         let body = &sim.bodies()[0];
         println!(
-            "{solver}: mean draft {draft:.4} m (Archimedes 0.0500, {:+.1}%), angle {:.3} rad; zero-pressure level {:+.2} d, top row + d/2 {:+.2} d from the filled level",
+            "{solver}: mean draft {draft:.4} m below the zero-pressure level (Archimedes 0.0500, {:+.1}%), {filled:.4} m below the filled level ({:+.1}%), angle {:.3} rad; zero-pressure level {:+.2} d, top row + d/2 {:+.2} d from the filled level",
             100.0 * (draft / 0.05 - 1.0),
+            100.0 * (filled / 0.05 - 1.0),
             body.rotation[0],
             levels[0] / n,
             levels[1] / n
@@ -290,10 +295,12 @@ fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
 
 /// A held box 8 spacings deep feels Archimedes' buoyancy within 3% (0.24 d of depth: the
 /// floating-draft target of the strong-coupling work applied to the force that sets the
-/// draft) with extrapolated wall pressures; measured short by 0.115 d. Under the paper's
-/// eq. (16) it falls short by 0.26 d (3.3%): asserted above 0.15 d, so that the test is
-/// shown to see it. The same shortfall is why light floating boxes sit 0.25-0.37 d too
-/// deep (docs/known-gaps.md; the depths' table: [`held_box_buoyancy_at_three_depths`]).
+/// draft), under eq. (16) and with extrapolated wall pressures. Measured: short by −0.009 d
+/// under eq. (16) and −0.069 d (a surplus) extrapolated, with the body's particles half a
+/// spacing inside its surface (`sph_coupling::SURFACE_INSET`). With them the rest gap less
+/// d/2 inside (0.61 d), eq. (16) fell 0.26 d short and the test fails: the light floating
+/// boxes then sat 0.25-0.37 d too deep (the depths' table:
+/// [`held_box_buoyancy_at_three_depths`]).
 #[test]
 fn held_box_feels_archimedes_buoyancy() {
     let extrapolated = held_box_buoyancy_deficit(8.0, "extrapolated");
@@ -302,14 +309,12 @@ fn held_box_feels_archimedes_buoyancy() {
         "held box 8 d deep: buoyancy short by {extrapolated:+.3} d of depth with extrapolated \
          wall pressures, {one_sided:+.3} d under eq. (16)"
     );
-    assert!(
-        extrapolated.abs() < 0.03 * 8.0,
-        "extrapolated walls: buoyancy off by {extrapolated:+.3} d of the 8 d depth"
-    );
-    assert!(
-        one_sided > 0.15,
-        "eq. (16): the buoyancy shortfall ({one_sided:+.3} d) is no longer seen"
-    );
+    for (wall, deficit) in [("extrapolated", extrapolated), ("eq. (16)", one_sided)] {
+        assert!(
+            deficit.abs() < 0.03 * 8.0,
+            "{wall}: buoyancy off by {deficit:+.3} d of the 8 d depth"
+        );
+    }
 }
 
 /// The held box's buoyancy shortfall at 2, 4 and 8 spacings deep under both wall pressures,

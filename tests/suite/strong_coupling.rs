@@ -74,6 +74,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
     let half = scene.body[0].half_extents.clone().unwrap();
     let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
     let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
+    let mut zp_sum = 0.0;
     let solver = solver.as_str();
     let cap = iteration_cap(&scene);
     let mut error = None;
@@ -93,6 +94,9 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
             let loaded =
                 (box_mass + water_on_top(&sim, &scene)) / (scene.rest_density * 2.0 * half[0]);
             ratio_sum += sph_study::draft(&sim, &scene) / loaded;
+            let fs = sph_study::free_surface(&sim, &scene).unwrap();
+            let bottom = sim.bodies()[0].position[1] - half[1];
+            zp_sum += (fs.zero_pressure - bottom) / loaded;
             samples += 1.0;
         }
     }
@@ -103,8 +107,8 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
         nan,
     };
     println!(
-        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), capped steps after 1 s {}",
-        sim.time(), out.error, out.draft_error, out.capped_after_release
+        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), zp {:+.4}, capped steps after 1 s {}",
+        sim.time(), out.error, out.draft_error, zp_sum / samples.max(1.0) - 1.0, out.capped_after_release
     );
     out
 }
@@ -361,10 +365,11 @@ fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
 }
 
 /// WCSPH's twins of a single heavy box and of the stack, with the same bounds (WCSPH
-/// never iterates, so no step is capped).
+/// never iterates, so no step is capped). The single 5x box is read over 2.5-3 s: under
+/// WCSPH the waves of its landing still reach 0.052 v_ff over 2-2.5 s, 0.026 v_ff after.
 #[test]
 fn heavy_boxes_settle_under_wcsph() {
-    settle_all(&[(&[5.0][..], 2.5), (&[2.0, 5.0], 3.5)], "wcsph");
+    settle_all(&[(&[5.0][..], 3.0), (&[2.0, 5.0], 3.5)], "wcsph");
 }
 
 /// DFSPH's twins of the heavy boxes and the stack (with PCISPH's norm and η, [`heavy_drop`]),

@@ -194,7 +194,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
                 ))
             })?;
             let local = world
-                .samples(spec.handle, d, layers, gap - 0.5 * d)
+                .samples(spec.handle, d, layers, SURFACE_INSET * d)
                 .map_err(body_err)?;
             let state = world.state(spec.handle);
             let points: Vec<Vector<T, D>> = local
@@ -231,7 +231,7 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             );
         }
         for b in &bodies {
-            world.set_contact_skin(b.handle, CONTACT_SKIN * d);
+            world.set_contact_skin(b.handle, body_contact_skin(gap, d));
         }
         let mut owner = vec![NO_BODY; sim.boundary().len()];
         for (k, b) in bodies.iter().enumerate() {
@@ -268,8 +268,8 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
             let sd = |x: &Vector<T, D>| world.signed_distance(b.handle, &x.map(to_f64));
             if b.carve {
                 // Keep the fluid outside the body and a rest gap from its boundary particles
-                // (d/2 off the surface of solids, whose particles sit inset; a rest gap off
-                // plates).
+                // (0.61 d off the surface of solids, whose particles sit d/2 inside it; a
+                // rest gap off plates): the block starts at rest density beside them.
                 let samples =
                     sim.boundary().positions[sim.boundary().sets[b.set].range.clone()].to_vec();
                 let mut grid = sph_core::grid::CellGrid::<D>::default();
@@ -307,15 +307,35 @@ impl<T: Real, W: RigidWorld<D>, const D: usize> Coupled<T, W, D> {
     }
 }
 
-/// Contact skin of bodies and wall slabs, in spacings: rapier keeps two colliders
-/// `2 × CONTACT_SKIN d` apart. Walls and solids carry their layers `gap − d/2` behind
-/// their faces (the slabs sit on the fluid region's faces, as solids' surfaces do), so two
-/// resting solids, or a solid on a wall, leave `2 (gap − d/2) + d = 2 gap` between their
-/// layers: one row of fluid at the rest gap from both, at rest density. With the layers
-/// closer (no skin: `2 gap − d`, 1.22 d), a row caught there is compressed beyond what any
-/// pressure can relieve, and PCISPH ran at its iteration cap under a resting 5x box,
-/// throwing a particle at 16 times the drop's free-fall speed.
+/// Contact skin of the wall slabs, in spacings. Rapier keeps two colliders the sum of
+/// their skins apart. A container's first layer sits `gap − d/2` behind its face (the slab
+/// sits on the face), a solid's particles [`SURFACE_INSET`]` d` inside its surface; with
+/// the bodies' skin of [`body_contact_skin`], a solid resting on a wall leaves
+/// `(gap − d/2) + d/2 + (gap − d/2) + d/2 = 2 gap` between the layers, and two resting
+/// solids the same: one row of fluid at the rest gap from both, at rest density. With the
+/// layers closer (no skin: `2 gap − d`, 1.22 d), a row caught there is compressed beyond
+/// what any pressure can relieve, and PCISPH ran at its iteration cap under a resting 5x
+/// box, throwing a particle at 16 times the drop's free-fall speed.
 pub const CONTACT_SKIN: f64 = 0.5;
+
+/// How far inside a solid's surface its boundary particles sit, in spacings (limited for
+/// thin solids by [`crate::sampling::solid_inset`]): half a spacing, the distance at which
+/// a fluid particle's own volume ends, so that the surface is where the fluid's volume
+/// would end if the boundary particles were fluid (the convention of dummy-particle walls,
+/// Adami, Hu & Adams 2012). The fluid under load then meets the surface where the body's
+/// geometry says: a box held still 8 spacings deep feels Archimedes' buoyancy to 0.01 d of
+/// depth under eq. (16) (tests/suite/bodies.rs). The rest gap less d/2 (0.61 d at h = d),
+/// which places a fluid block at rest density against an unloaded wall, left the held box
+/// a quarter spacing of depth short and light floating boxes 8-63% too deep.
+pub const SURFACE_INSET: f64 = 0.5;
+
+/// The bodies' contact skin (m) for the model's rest gap `gap` at spacing `d`:
+/// `gap − SURFACE_INSET d`. A body's contact surface then lies `gap` outside its particles,
+/// as a wall slab's (its face plus [`CONTACT_SKIN`]` d`) lies `gap` outside the wall's
+/// layer, so resting solids keep their layers `2 gap` apart.
+pub fn body_contact_skin(gap: f64, d: f64) -> f64 {
+    gap - SURFACE_INSET * d
+}
 
 /// Fixed slabs just outside each face of a container's fluid region `[lo, hi]` (where the
 /// walls push the fluid, `gap − d/2` inside their first layer), so rapier sees the tank

@@ -38,7 +38,10 @@ pub mod shapes2;
 pub mod shapes3;
 pub mod world;
 
-pub use coupled::{BodySpec, Coupled, CoupledBody, CoupledStats, CouplingMode, Motion};
+pub use coupled::{
+    body_contact_skin, BodySpec, Coupled, CoupledBody, CoupledStats, CouplingMode, Motion,
+    CONTACT_SKIN, SURFACE_INSET,
+};
 pub use rapier2d;
 pub use rapier3d;
 pub use world::{BodyContact, BodyKind, BodyState, RigidWorld};

@@ -7,16 +7,14 @@ use nalgebra::SVector;
 /// A point in the body frame, in `f64`.
 pub type Point<const D: usize> = SVector<f64, D>;
 
-/// How far below a solid's surface its boundary particles are placed: `inset`, the
-/// boundary model's rest gap minus `d/2` (0.61 d for `single` at `h = d`), limited to half
-/// the solid's inner radius `inradius` so thin solids keep two opposite sides.
+/// How far below a solid's surface its boundary particles are placed: `inset`
+/// ([`crate::SURFACE_INSET`] spacings), limited to half the solid's inner radius
+/// `inradius` so thin solids keep two opposite sides.
 ///
-/// The fluid rests one rest gap from the boundary particles, and a fluid particle stands for
-/// the volume within `d/2` of it; with the particles `gap − d/2` inside the surface the
-/// fluid's volume ends at the solid's surface, as it ends at the containers' faces (whose
-/// walls sit the same distance outside them). Sampled on the surface, a body displaces
-/// fluid as if it were `gap − d/2` larger all round: a floating 2:1 box at 32 spacings
-/// across floated 33% above its Archimedes draft, 6% with the inset.
+/// A fluid particle stands for the volume within `d/2` of it; with the particles `d/2`
+/// inside the surface, the surface is where the fluid's volume would end if they were
+/// fluid. Sampled on the surface, a body displaces fluid as if it were larger all round: a
+/// floating 2:1 box at 32 spacings across floated 33% above its Archimedes draft.
 pub fn solid_inset(inset: f64, inradius: f64) -> f64 {
     inset.min(0.5 * inradius).max(0.0)
 }
