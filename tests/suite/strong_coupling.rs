@@ -107,7 +107,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
         nan,
     };
     println!(
-        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top), zp {:+.4}, capped steps after 1 s {}",
+        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top; {:+.4} from the zero-pressure level), capped steps after 1 s {}",
         sim.time(), out.error, out.draft_error, zp_sum / samples.max(1.0) - 1.0, out.capped_after_release
     );
     out
