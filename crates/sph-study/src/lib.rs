@@ -545,7 +545,15 @@ pub fn convergence_orders(rows: &[Row]) -> Vec<(String, String, String, String, 
 /// wall_time_s, metric, error` (fraction; empty if the run failed), `pareto` (0/1),
 /// `failure` (the error message of a failed run), `secondary_metric, secondary_error`.
 pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
-    let mut out = String::from("scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure,secondary_metric,secondary_error\n");
+    std::fs::write(path, format!("{CSV_HEADER}\n{}", csv_lines(rows)))
+}
+
+/// The header line of the study's CSV ([`write_csv`]).
+pub const CSV_HEADER: &str = "scene,resolution,spacing_m,solver,boundary,precision,particles,steps,sim_time_s,wall_time_s,metric,error,pareto,failure,secondary_metric,secondary_error";
+
+/// The CSV lines of `rows`, without the header ([`write_csv`]).
+pub fn csv_lines(rows: &[Row]) -> String {
+    let mut out = String::new();
     let value = |e: f64| {
         if e.is_finite() {
             format!("{e:.6e}")
@@ -575,7 +583,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
             value(r.secondary_error)
         );
     }
-    std::fs::write(path, out)
+    out
 }
 
 /// A number that may be NaN as JSON, which has none: NaN is written as null and null read
