@@ -58,9 +58,9 @@ fn floating_box_holds_its_archimedes_draft() {
             penetrating = penetrating.max(sim.stats().penetrating_particles);
             if sim.time() > 0.25 {
                 let surface = sph_study::free_surface(&sim, &s).unwrap();
-                let bottom = sim.bodies()[0].position[1] - 0.05;
-                sum += surface.zero_pressure - bottom;
-                filled += sph_study::draft(&sim, &s);
+                let drafts = sph_study::drafts(&sim, &s);
+                filled += drafts[0];
+                sum += drafts[1];
                 levels[0] += (surface.zero_pressure - surface.filled) / s.spacing;
                 levels[1] += (surface.top - surface.filled) / s.spacing;
                 n += 1.0;

@@ -93,10 +93,9 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
         if sim.time() > end - 1.0 {
             let loaded =
                 (box_mass + water_on_top(&sim, &scene)) / (scene.rest_density * 2.0 * half[0]);
-            ratio_sum += sph_study::draft(&sim, &scene) / loaded;
-            let fs = sph_study::free_surface(&sim, &scene).unwrap();
-            let bottom = sim.bodies()[0].position[1] - half[1];
-            zp_sum += (fs.zero_pressure - bottom) / loaded;
+            let drafts = sph_study::drafts(&sim, &scene);
+            ratio_sum += drafts[0] / loaded;
+            zp_sum += drafts[1] / loaded;
             samples += 1.0;
         }
     }

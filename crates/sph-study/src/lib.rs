@@ -12,8 +12,8 @@ pub mod metrics;
 
 use metrics::*;
 pub use metrics::{
-    archimedes_draft, channel_profile_error, draft, free_surface, front_error, height_error,
-    interpolate, martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit,
+    archimedes_draft, channel_profile_error, draft, drafts, free_surface, front_error,
+    height_error, interpolate, martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit,
     FRONT_SAMPLE_DT,
 };
 use serde::{Deserialize, Serialize};

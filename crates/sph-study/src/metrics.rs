@@ -512,8 +512,9 @@ pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
 }
 
 /// The draft read from the level the fluid's volume fills, and from the level where its
-/// hydrostatic pressure extrapolates to zero ([`FreeSurface`]).
-pub(crate) fn drafts(sim: &SceneSimulation, scene: &Scene) -> Probe {
+/// hydrostatic pressure extrapolates to zero ([`FreeSurface`]), in that order; NaN as
+/// [`draft`].
+pub fn drafts(sim: &SceneSimulation, scene: &Scene) -> Vec<f64> {
     let (Some(surface), Some(body), Some(half)) = (
         free_surface(sim, scene),
         sim.bodies().into_iter().next(),
