@@ -4,8 +4,10 @@
 //! `sph_study::write_csv`), `benches/results/orders.csv` (observed order of
 //! convergence per configuration), then draws one PNG per scene (wall time against error,
 //! Pareto front marked) with `benches/plot_study.py`. `--quick` runs the test suite's
-//! quick mode instead. `--scene NAME` reruns one scene's runs and replaces its rows (and
-//! its orders) in the existing CSVs, leaving the other scenes' as they were.
+//! quick mode instead. `--scene NAME` reruns one scene's runs, `--solver PREFIX` the runs of
+//! the solver settings whose label starts with `PREFIX` (`dfsph`: every DFSPH setting), both
+//! together their intersection: the rerun rows replace theirs in the existing `study.csv`,
+//! the others are kept as they were, and the Pareto fronts and orders are recomputed.
 
 use sph_study::{self as study, Mode};
 use std::path::Path;
@@ -18,10 +20,12 @@ fn main() {
     let threads = rayon::current_num_threads();
     eprintln!("runtime-vs-error study ({mode:?}), {threads} threads");
     let args: Vec<String> = std::env::args().collect();
-    let only = args
-        .iter()
-        .position(|a| a == "--scene")
-        .map(|k| args.get(k + 1).cloned().unwrap_or_default());
+    let flag = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .map(|k| args.get(k + 1).cloned().unwrap_or_default())
+    };
+    let (only_scene, only_solver) = (flag("--scene"), flag("--solver"));
     let report = |r: &study::Row| {
         eprintln!(
             "{:16} n={:3} {:12} {:18} {:3} {:7} particles {:7.2} s  error {:.4e} {}",
@@ -50,50 +54,51 @@ fn main() {
         lines
     };
     const ORDERS_HEADER: &str = "scene,solver,boundary,precision,order";
-    match only {
-        None => {
-            let rows = study::run(mode, &root.join("scenes"), report)
-                .unwrap_or_else(|e| fail(e.to_string()));
-            study::write_csv(&rows, &csv).expect("study.csv written");
-            std::fs::write(
-                &orders_csv,
-                format!("{ORDERS_HEADER}\n{}", orders_of(&rows)),
-            )
-            .expect("orders.csv written");
+    let rows = if only_scene.is_none() && only_solver.is_none() {
+        study::run(mode, &root.join("scenes"), report).unwrap_or_else(|e| fail(e.to_string()))
+    } else {
+        let chosen = |scene: &str, solver: &str| {
+            only_scene.as_deref().is_none_or(|s| s == scene)
+                && only_solver.as_deref().is_none_or(|p| solver.starts_with(p))
+        };
+        let tasks =
+            study::tasks(mode, &root.join("scenes")).unwrap_or_else(|e| fail(e.to_string()));
+        let tasks: Vec<_> = tasks
+            .into_iter()
+            .filter(|t| chosen(&t.case, &t.solver))
+            .collect();
+        if tasks.is_empty() {
+            fail(format!(
+                "--scene {only_scene:?} --solver {only_solver:?}: the study has no such runs"
+            ));
         }
-        Some(scene) => {
-            let tasks =
-                study::tasks(mode, &root.join("scenes")).unwrap_or_else(|e| fail(e.to_string()));
-            let tasks: Vec<_> = tasks.into_iter().filter(|t| t.case == scene).collect();
-            if tasks.is_empty() {
-                fail(format!("--scene {scene:?}: the study has no such scene"));
-            }
-            let mut rows: Vec<study::Row> = tasks
-                .iter()
-                .map(|t| {
-                    let r = study::run_task(t);
-                    report(&r);
-                    r
-                })
-                .collect();
-            study::pareto(&mut rows);
-            // The other scenes' lines as they were (the Pareto fronts are per scene).
-            let keep = |path: &Path, header: &str| {
-                let old = std::fs::read_to_string(path).unwrap_or_default();
-                let prefix = format!("{scene},");
-                let mut text = format!("{header}\n");
-                for line in old.lines().skip(1).filter(|l| !l.starts_with(&prefix)) {
-                    text += line;
-                    text.push('\n');
-                }
-                text
-            };
-            let text = keep(&csv, study::CSV_HEADER) + &study::csv_lines(&rows);
-            std::fs::write(&csv, text).expect("study.csv written");
-            let text = keep(&orders_csv, ORDERS_HEADER) + &orders_of(&rows);
-            std::fs::write(&orders_csv, text).expect("orders.csv written");
+        let old = std::fs::read_to_string(&csv)
+            .map_err(|e| format!("{}: {e}", csv.display()))
+            .and_then(|text| study::parse_csv(&text))
+            .unwrap_or_else(|e| fail(e));
+        let mut scenes: Vec<String> = old.iter().map(|r| r.scene.clone()).collect();
+        scenes.dedup();
+        let mut rows: Vec<study::Row> = old
+            .into_iter()
+            .filter(|r| !chosen(&r.scene, &r.solver))
+            .collect();
+        for t in &tasks {
+            let r = study::run_task(t);
+            report(&r);
+            rows.push(r);
         }
-    }
+        // Each scene's rows together, in the file's order of scenes.
+        let place = |r: &study::Row| scenes.iter().position(|s| *s == r.scene);
+        rows.sort_by_key(|r| place(r).unwrap_or(usize::MAX));
+        study::pareto(&mut rows);
+        rows
+    };
+    study::write_csv(&rows, &csv).expect("study.csv written");
+    std::fs::write(
+        &orders_csv,
+        format!("{ORDERS_HEADER}\n{}", orders_of(&rows)),
+    )
+    .expect("orders.csv written");
     eprintln!("wrote {}", out.join("study.csv").display());
     let plot = std::process::Command::new("python3")
         .arg(root.join("benches/plot_study.py"))

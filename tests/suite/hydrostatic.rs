@@ -174,11 +174,14 @@ fn check(name: &str, r: &Report, promise: Promise) {
     // of about 1.3% (computed for the square lattice), plus the residual of the ring-down.
     // DFSPH's pressure also holds the divergence-free solve's, which corrects only
     // compressing velocity fields, so its noise at rest adds a positive part: in 2D 1.84%
-    // without that solve and 2.12% with it (3D: 2.15%); reporting the constant-density
-    // pressure alone, which leaves part of the load to the divergence-free solve, read 5.4%
-    // in 3D. The bound for DFSPH is 2.5%.
+    // without that solve and 2.12% with it at a warm start of ½ (3D: 2.15%); reporting the
+    // constant-density pressure alone, which leaves part of the load to the divergence-free
+    // solve, read 5.4% in 3D. At the default warm start of ¼ (a tank at rest settles,
+    // `dfsph_tank_settles_at_its_defaults`) each step rebuilds more of its pressure within
+    // the iteration, whose mean-norm stop leaves its residual in the field: 2D 2.52%. The
+    // bound for DFSPH is 3%, a point above PCISPH's for the divergence-free solve's share.
     let bound = if matches!(promise, Promise::Mean { .. }) {
-        0.025
+        0.03
     } else {
         0.02
     };
@@ -284,6 +287,55 @@ fn hydrostatic_2d_dfsph() {
 fn hydrostatic_3d_dfsph() {
     let r = hydrostatic::<f64, 3>("hydrostatic_3d", Some("dfsph"));
     check("3D DFSPH", &r, dfsph_promise("hydrostatic_3d"));
+}
+
+/// DFSPH at its defaults (mean norm, η = η_v = 1%, warm start ¼) lets a tank at rest settle:
+/// a 0.6 m x 0.3 m column (d = 1 cm, α = 0.05, c = 25 m/s, no gravity ramp, so the loading
+/// transient is a sharp one) whose fastest particle over 2-2.5 s stays below 5% of
+/// `√(2 g H)` (2.43 m/s; the bound of the heavy bodies' settling tests), measured 1.6%.
+/// The same tank with the warm start of ½ (SPlisHSPlasH's, the former default) is asserted
+/// above it, measured 26%: its constant-density solve stops on the mean norm with part of
+/// the carried-over pressure still to rebuild, and the two solves trade the column's load
+/// from step to step.
+#[test]
+fn dfsph_tank_settles_at_its_defaults() {
+    let fastest = |warm_start: Option<f64>| {
+        let warm = warm_start.map_or(String::new(), |w| format!("[dfsph]\nwarm_start = {w}\n"));
+        let text = format!(
+            "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+             solver = \"dfsph\"\n{warm}[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.4]\n\
+             [[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n"
+        );
+        let scene = splashdown::Scene::from_toml_str(&text, "tank at rest").unwrap();
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        let mut vmax = 0.0f64;
+        while sim.time() < 2.5 {
+            sim.step().unwrap();
+            if sim.time() > 2.0 {
+                let v = sim.field(splashdown::Field::Velocities);
+                let fastest = v
+                    .chunks(2)
+                    .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
+                    .fold(0.0, f64::max);
+                vmax = vmax.max(fastest);
+            }
+        }
+        vmax / (2.0 * G * 0.3f64).sqrt()
+    };
+    let defaults = fastest(None);
+    let half = fastest(Some(0.5));
+    println!(
+        "DFSPH tank at rest, fastest particle over 2-2.5 s: {defaults:.4} √(2gH) at the \
+         defaults, {half:.4} with a warm start of 1/2"
+    );
+    assert!(
+        defaults < 0.05,
+        "the tank does not settle: {defaults:.4} √(2gH)"
+    );
+    assert!(
+        half > 0.05,
+        "the warm start of 1/2 now settles too: {half:.4} √(2gH)"
+    );
 }
 
 /// The compression PCISPH predicts is the one the step realises, in either norm of its

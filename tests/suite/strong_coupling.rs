@@ -27,15 +27,22 @@ fn light_box_scene_at(ratio: f64, mode: &str, solver: &str, spacing: f64) -> spl
 struct Outcome {
     error: Option<String>,
     /// Mean draft over the last second over the draft Archimedes gives the box together
-    /// with the water resting on its top, minus one.
+    /// with the water resting on its top, minus one (the draft read from the filled level).
     draft_error: f64,
+    /// The same from the zero-pressure level.
+    zero_pressure_error: f64,
+    /// Archimedes' draft of the box with the water on its top, mean over the last second, in
+    /// spacings: the offsets in spacings are the errors times this, not times the box's
+    /// own draft (the water on top adds about half a spacing to it).
+    loaded_draft_in_d: f64,
     capped_after_release: u64,
     nan: bool,
 }
 
 /// Water resting on the box's top (fluid particles above it within its width): a surfaced
 /// flat-topped box carries the row or two of particles that rose with it, whose weight
-/// Archimedes' balance must include (measured: 1.5 to 2 rows on the 16-spacing top).
+/// Archimedes' balance must include (measured: about 0.49 d of water, eight particles, on the 16-spacing top at every
+/// ratio, which adds half a spacing to Archimedes' draft).
 fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) -> f64 {
     let body = &sim.bodies()[0];
     let half = scene.body[0].half_extents.as_ref().unwrap();
@@ -74,7 +81,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
     let half = scene.body[0].half_extents.clone().unwrap();
     let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
     let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
-    let mut zp_sum = 0.0;
+    let (mut zp_sum, mut loaded_sum) = (0.0, 0.0);
     let solver = solver.as_str();
     let cap = iteration_cap(&scene);
     let mut error = None;
@@ -96,18 +103,34 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
             let drafts = sph_study::drafts(&sim, &scene);
             ratio_sum += drafts[0] / loaded;
             zp_sum += drafts[1] / loaded;
+            loaded_sum += loaded;
             samples += 1.0;
         }
     }
+    let samples = samples.max(1.0);
     let out = Outcome {
         error,
-        draft_error: ratio_sum / samples.max(1.0) - 1.0,
+        draft_error: ratio_sum / samples - 1.0,
+        zero_pressure_error: zp_sum / samples - 1.0,
+        loaded_draft_in_d: loaded_sum / samples / scene.spacing,
         capped_after_release: capped,
         nan,
     };
+    let own_draft = ratio * 2.0 * half[1] / scene.spacing;
     println!(
-        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, draft {:+.4} of Archimedes (with the water on top; {:+.4} from the zero-pressure level), capped steps after 1 s {}",
-        sim.time(), out.error, out.draft_error, zp_sum / samples.max(1.0) - 1.0, out.capped_after_release
+        "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
+         (the box's own {own_draft:.2} d, the water on top {:.2} d); draft off by {:+.3} d \
+         ({:+.4}) from the filled level, {:+.3} d ({:+.4}) from the zero-pressure level; \
+         capped steps after 1 s {}",
+        sim.time(),
+        out.error,
+        out.loaded_draft_in_d,
+        out.loaded_draft_in_d - own_draft,
+        out.draft_error * out.loaded_draft_in_d,
+        out.draft_error,
+        out.zero_pressure_error * out.loaded_draft_in_d,
+        out.zero_pressure_error,
+        out.capped_after_release
     );
     out
 }
@@ -117,8 +140,10 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
 /// spacing of Archimedes' draft with the water resting on the box counted. Half a spacing
 /// is the resolution of the reading, not a fit: the SPH free surface's three level
 /// readings (volume-filled, zero-pressure, top particles) span 0.45 d in the floating-box
-/// scene. Measured offsets (docs/results.md) are +0.27 to +0.36 d, so the relative errors
-/// of the shallow drafts (0.4 d at ratio 0.05) are far above the 3% of a resolved draft. Under weak coupling the
+/// scene. Measured offsets (docs/results.md), from the filled level: +0.24, +0.23, +0.21 and
+/// +0.12 d at ratios 0.05, 0.1, 0.2 and 0.5 (from the zero-pressure level +0.09 to +0.12 d
+/// and +0.04 d), so the relative errors of the shallow drafts (Archimedes' 0.89 d at ratio
+/// 0.05, half of it the water on top) are far above the 3% of a resolved draft. Under weak coupling the
 /// ratio 0.1 box blows up within 25 steps (the added-mass instability): asserted, so that
 /// this test shows what the strong coupling changes.
 #[test]
@@ -137,8 +162,9 @@ fn light_boxes_rise_and_float() {
 /// its steps), but its steps are short (bounded by the sound speed: a mean Δt of 1.6e-4 s
 /// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
 /// body's response lags the fluid by a twentieth of a PCISPH step: the same bounds as
-/// PCISPH's must hold, with no iteration to cap. Measured: +0.34 d (ratio 0.1) and +0.32 d
-/// (0.5) against Archimedes with the water on top, PCISPH's +0.27 to +0.36 d.
+/// PCISPH's must hold, with no iteration to cap. Measured from the filled level: +0.27 d
+/// (ratio 0.1) and +0.03 d (0.5) against Archimedes with the water on top, PCISPH's +0.23 d
+/// and +0.12 d.
 #[test]
 fn light_boxes_rise_and_float_under_wcsph() {
     for ratio in [0.1, 0.5] {
@@ -152,8 +178,8 @@ fn floats(ratio: f64, solver: &str) {
     let o = release(ratio, "strong", solver, 3.0);
     assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
     assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
-    // The draft in spacings: Archimedes' is 8 ratio d (0.4 d at ratio 0.05).
-    let off_in_d = o.draft_error * ratio * 8.0;
+    // The offset in spacings, of Archimedes' draft with the water on top.
+    let off_in_d = o.draft_error * o.loaded_draft_in_d;
     assert!(
         off_in_d.abs() < 0.5,
         "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
@@ -179,13 +205,16 @@ fn light_box_draft_at_two_resolutions() {
                 scene.boundary_pressure = model;
                 let o = release_scene(&scene, 3.0);
                 assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
-                let draft_in_d = 0.08 * ratio / spacing;
                 println!(
-                    "{} ratio {ratio}, d = {spacing} m: draft {draft_in_d:.1} d, off by \
-                     {:+.3} d ({:+.1}%), capped steps after 1 s {}",
+                    "{} ratio {ratio}, d = {spacing} m: Archimedes' draft {:.2} d, off by \
+                     {:+.3} d ({:+.1}%) from the filled level, {:+.3} d ({:+.1}%) from the \
+                     zero-pressure level, capped steps after 1 s {}",
                     model.name(),
-                    o.draft_error * draft_in_d,
+                    o.loaded_draft_in_d,
+                    o.draft_error * o.loaded_draft_in_d,
                     100.0 * o.draft_error,
+                    o.zero_pressure_error * o.loaded_draft_in_d,
+                    100.0 * o.zero_pressure_error,
                     o.capped_after_release
                 );
             }
@@ -224,7 +253,7 @@ fn light_box_twins_agree_across_solvers() {
                     o.error
                 );
                 assert_eq!(o.capped_after_release, 0, "{solver} {ratio}: capped steps");
-                offsets.push(o.draft_error * 8.0 * ratio);
+                offsets.push(o.draft_error * o.loaded_draft_in_d);
             }
             let (lo, hi) = offsets
                 .iter()
@@ -257,11 +286,11 @@ fn light_boxes_rise_and_float_under_dfsph() {
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
 /// floor, under `solver` (with strong coupling where it has a pressure solve). DFSPH runs
-/// with PCISPH's settings here, the max norm at η = η_v = 1%. At its defaults (the mean norm
-/// at 1%) this tank does not come to rest even without a body (fastest particle 0.62 m/s,
-/// 0.41 v_ff, over 2-2.5 s: the constant-density solve's warm start feeds it;
-/// docs/known-gaps.md), and in the stack the 5x box lands on the 2x one through a film the
-/// mean norm does not see: particles thrown at 33 m/s, 2 left inside a body.
+/// with PCISPH's settings here, the max norm at η = η_v = 1%: under the mean norm the 5x box
+/// of the stack lands on the 2x one through a film the norm does not see (particles thrown
+/// at 33 m/s, 2 left inside a body; docs/known-gaps.md). (With the former default warm start
+/// of ½ this tank did not come to rest under the mean norm even without a body:
+/// `hydrostatic::dfsph_tank_settles_at_its_defaults`.)
 fn heavy_drop(ratios: &[f64], solver: &str) -> String {
     let dfsph = if solver == "dfsph" {
         "[dfsph]\nnorm = \"max\"\neta = 0.01\ndivergence_eta = 0.01\n"

@@ -285,6 +285,13 @@ fn quick_study() {
         text.lines().all(|l| fields(l) == 16),
         "a CSV line without 16 fields"
     );
+    // The file reads back to the same rows (a partial rerun keeps the others from it), and
+    // a damaged line is named.
+    let back = study::parse_csv(&text).unwrap();
+    assert_eq!(study::csv_lines(&back), study::csv_lines(&rows));
+    let damaged = text.replacen('\n', "\nnot,a,row\n", 1);
+    let e = study::parse_csv(&damaged).unwrap_err();
+    assert!(e.contains("line 2"), "{e}");
     std::fs::remove_file(&path).ok();
     for scene in ["hydrostatic_2d", "poiseuille_2d"] {
         for (setting, boundary, precision) in study::configurations(true, false) {

@@ -33,9 +33,15 @@
 //!   surface.
 //! - Warm starts: the constant-density solve starts from `γ P^ρ` of the previous step, the
 //!   divergence-free solve from `γ` times the previous step's impulse `Δt P^v` over the new
-//!   `Δt` (`P^v` scales as `1/Δt`), `γ = ½` by default as in SPlisHSPlasH. Since pressures
+//!   `Δt` (`P^v` scales as `1/Δt`), `γ = ¼` by default (SPlisHSPlasH: ½). Since pressures
 //!   only grow within a solve, `γ = 1` ratchets them up from step to step: the 2D
-//!   hydrostatic tank left the domain after 750 steps.
+//!   hydrostatic tank left the domain after 750 steps. With `γ = ½` a 0.6 m x 0.3 m tank at
+//!   rest (d = 1 cm, α = 0.05, c = 25 m/s) never settles: the constant-density solve stops
+//!   on the mean norm with half of the carried-over pressure still to rebuild, and the two
+//!   solves trade the column's load from step to step (kinetic energy 1.37 J/m after 2.5 s,
+//!   4.0 iterations a step); with `γ = ¼` it reads 2.3e-3 J/m (6.2 iterations). On the 20k
+//!   dam break's first 0.5 s `γ = ¼` takes 2.8 iterations a step against 2.2 (mean density
+//!   error 0.89% against 0.80%), so the speed scenes ask for ½.
 //! - Bodies coupled strongly ([`crate::rigid`]) move inside both solves; the impulse of the
 //!   divergence-free solve is carried into the constant-density solve's start, and the
 //!   reactions handed to the rigid solver after the step are those of `P^v + P^ρ`, which

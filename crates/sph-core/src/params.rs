@@ -80,7 +80,8 @@ impl SolverKind {
 
     /// DFSPH with target `eta` on the mean norm, `η_v` = `eta`, iteration bounds 2..=100
     /// for the constant-density solve and 1..=100 for the divergence-free solve (the
-    /// minima of Bender & Koschier's implementation in SPlisHSPlasH), and a warm start of ½.
+    /// minima of Bender & Koschier's implementation in SPlisHSPlasH), and a warm start of ¼
+    /// ([`crate::dfsph`]: ½, SPlisHSPlasH's, does not let a tank settle).
     ///
     /// One divergence-free iteration suffices where its first stop test passes: that test
     /// reads the warm-started velocities before the iteration's correction, so the step
@@ -96,7 +97,7 @@ impl SolverKind {
             max_iterations: 100,
             divergence_min_iterations: 1,
             divergence_max_iterations: 100,
-            warm_start: 0.5,
+            warm_start: 0.25,
         }
     }
 

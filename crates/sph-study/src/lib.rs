@@ -586,6 +586,68 @@ pub fn csv_lines(rows: &[Row]) -> String {
     out
 }
 
+/// The rows of a `study.csv` written by [`write_csv`] (header first), so that a partial
+/// rerun can replace some rows and keep the others. Errors name the line and the field.
+pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
+    let mut lines = text.lines();
+    match lines.next() {
+        Some(h) if h == CSV_HEADER => {}
+        _ => return Err(format!("study.csv: the first line is not `{CSV_HEADER}`")),
+    }
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
+        let at = k + 2;
+        // Fields split at commas outside double quotes (the writer quotes the text ones).
+        let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
+        for c in line.chars() {
+            match c {
+                '"' => quoted = !quoted,
+                ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                c => field.push(c),
+            }
+        }
+        fields.push(field);
+        if fields.len() != 16 {
+            return Err(format!(
+                "study.csv line {at}: {} fields, not 16",
+                fields.len()
+            ));
+        }
+        let number = |i: usize| -> Result<f64, String> {
+            if fields[i].is_empty() {
+                return Ok(f64::NAN);
+            }
+            fields[i]
+                .parse()
+                .map_err(|_| format!("study.csv line {at}, field {}: {:?}", i + 1, fields[i]))
+        };
+        let count = |i: usize| -> Result<u64, String> {
+            fields[i]
+                .parse()
+                .map_err(|_| format!("study.csv line {at}, field {}: {:?}", i + 1, fields[i]))
+        };
+        rows.push(Row {
+            scene: fields[0].clone(),
+            resolution: count(1)? as u32,
+            spacing: number(2)?,
+            solver: fields[3].clone(),
+            boundary: fields[4].clone(),
+            precision: fields[5].clone(),
+            particles: count(6)? as usize,
+            steps: count(7)?,
+            sim_time: number(8)?,
+            wall_time_s: number(9)?,
+            metric: fields[10].clone(),
+            error: number(11)?,
+            pareto: fields[12] == "1",
+            failure: fields[13].clone(),
+            secondary_metric: fields[14].clone(),
+            secondary_error: number(15)?,
+        });
+    }
+    Ok(rows)
+}
+
 /// A number that may be NaN as JSON, which has none: NaN is written as null and null read
 /// back as NaN.
 mod nan_as_null {
