@@ -148,13 +148,13 @@ fn dam_break_front_pcisph() {
     check("pcisph");
 }
 
-/// DFSPH's front runs ahead of the experiment: the lag the fit needs (0.205) is above the
-/// early data's (0.200), and the front error without a fitted parameter is 10.5% (PCISPH:
-/// 8.8%). Its divergence-free solve, which corrects only compressing velocity fields, pushes
-/// the front (8.8% with it turned off). A known gap (docs/known-gaps.md), run with
-/// `cargo test --test suite dam_break:: -- --ignored`.
+/// DFSPH's front against the experiment, as the other solvers': at its default warm start
+/// of ¼ the lag the fit needs is 0.186 (the early data's 0.200), the RMS error for T ≥ 1.4
+/// with it 1.6%, and without a fitted parameter 9.0% (PCISPH: 8.8%). With the warm start
+/// of ½ the lag was 0.205 and the test failed (10.5% without the lag): the divergence-free
+/// solve, which corrects only compressing velocity fields, pushes the front (8.8% with it
+/// turned off), the more the more pressure it carries over.
 #[test]
-#[ignore = "known gap: DFSPH's dam-break front runs ahead of Martin & Moyce (docs/known-gaps.md)"]
 fn dam_break_front_dfsph() {
     check("dfsph");
 }
