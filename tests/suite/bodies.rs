@@ -213,7 +213,12 @@ const HELD: (f64, f64, f64, f64, f64, f64) = (0.01, 1000.0, 9.81, 0.16, 0.08, 0.
 /// starts: the pressures at rest do not depend on α), settled for 3 s. Returns the running
 /// simulation and the box's bottom (m).
 fn held_box(depth: f64, boundary_pressure: &str) -> (splashdown::SceneSimulation, f64) {
-    let (d, _, g, b, h, level) = HELD;
+    held_box_at(depth, boundary_pressure, HELD.0)
+}
+
+/// [`held_box`] at spacing `d` (m), `depth` in those spacings.
+fn held_box_at(depth: f64, boundary_pressure: &str, d: f64) -> (splashdown::SceneSimulation, f64) {
+    let (_, _, g, b, h, level) = HELD;
     let bottom = level - depth * d;
     let text = format!(
         r#"
@@ -279,8 +284,13 @@ fn far_level(sim: &splashdown::SceneSimulation) -> f64 {
 /// `ρ0 g b z` over 2 s (100 samples; z: the bottom's depth below [`far_level`]), as a depth:
 /// `(ρ0 g b z − F) / (ρ0 g b d)` spacings.
 fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
-    let (d, rho0, g, b, ..) = HELD;
-    let (mut sim, bottom) = held_box(depth, boundary_pressure);
+    held_box_buoyancy_deficit_at(depth, boundary_pressure, HELD.0)
+}
+
+/// [`held_box_buoyancy_deficit`] at spacing `d` (m), `depth` and the result in spacings.
+fn held_box_buoyancy_deficit_at(depth: f64, boundary_pressure: &str, d: f64) -> f64 {
+    let (_, rho0, g, b, ..) = HELD;
+    let (mut sim, bottom) = held_box_at(depth, boundary_pressure, d);
     let (mut deficit, mut samples) = (0.0, 0.0);
     while sim.time() < 5.0 {
         for _ in 0..20 {
@@ -330,6 +340,27 @@ fn held_box_buoyancy_at_three_depths() {
                 "held box {depth} d deep, {wall}: buoyancy short by {deficit:+.3} d of depth \
                  ({:+.1}% of Archimedes)",
                 100.0 * deficit / depth
+            );
+        }
+    }
+}
+
+/// The held box as shallow as the light floating box of density ratio 0.1 (12.5 mm, its
+/// Archimedes draft with the water on its top) at d = 1 cm and 5 mm: whether the buoyancy
+/// shortfall, in millimetres, grows with resolution as that floating box's draft error does
+/// (docs/results.md). A measurement: `cargo test --test suite bodies::held_box_shallow --
+/// --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement of several minutes; its figures are in docs/results.md"]
+fn held_box_shallow_at_two_resolutions() {
+    for d in [0.01, 0.005] {
+        for wall in ["one-sided", "extrapolated"] {
+            let deficit = held_box_buoyancy_deficit_at(0.0125 / d, wall, d);
+            println!(
+                "held box 12.5 mm deep, d = {d} m, {wall}: buoyancy short by {deficit:+.3} d = \
+                 {:+.2} mm of depth ({:+.1}% of Archimedes)",
+                1000.0 * deficit * d,
+                100.0 * deficit * d / 0.0125
             );
         }
     }
