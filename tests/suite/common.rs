@@ -31,3 +31,11 @@ pub fn run_until<T: Real, const D: usize>(
         f(sim);
     }
 }
+
+/// The fastest fluid particle's speed (m/s) of a 2D scene simulation.
+pub fn fastest_speed_2d(sim: &splashdown::SceneSimulation) -> f64 {
+    sim.field(splashdown::Field::Velocities)
+        .chunks(2)
+        .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
+        .fold(0.0, f64::max)
+}

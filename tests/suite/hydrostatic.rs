@@ -312,12 +312,7 @@ fn dfsph_tank_settles_at_its_defaults() {
         while sim.time() < 2.5 {
             sim.step().unwrap();
             if sim.time() > 2.0 {
-                let v = sim.field(splashdown::Field::Velocities);
-                let fastest = v
-                    .chunks(2)
-                    .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
-                    .fold(0.0, f64::max);
-                vmax = vmax.max(fastest);
+                vmax = vmax.max(common::fastest_speed_2d(&sim));
             }
         }
         vmax / (2.0 * G * 0.3f64).sqrt()

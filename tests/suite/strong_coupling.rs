@@ -40,9 +40,9 @@ struct Outcome {
 }
 
 /// Water resting on the box's top (fluid particles above it within its width): a surfaced
-/// flat-topped box carries the row or two of particles that rose with it, whose weight
-/// Archimedes' balance must include (measured: about 0.49 d of water, eight particles, on the 16-spacing top at every
-/// ratio, which adds half a spacing to Archimedes' draft).
+/// flat-topped box carries the particles that rose with it, whose weight Archimedes'
+/// balance must include (measured: about 0.49 d of water, eight particles, on the
+/// 16-spacing top at every ratio, which adds half a spacing to Archimedes' draft).
 fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) -> f64 {
     let body = &sim.bodies()[0];
     let half = scene.body[0].half_extents.as_ref().unwrap();
@@ -349,11 +349,7 @@ fn settle(ratios: &[f64], end: f64, solver: &str) -> Settled {
         out.escaped = out.escaped.max(st.escaped_particles);
         if sim.time() > end - 0.5 {
             out.capped_after_settling += (st.iterations >= cap) as u64;
-            let v = sim.field(Field::Velocities);
-            let vmax = v
-                .chunks(2)
-                .map(|c| (c[0] * c[0] + c[1] * c[1]).sqrt())
-                .fold(0.0, f64::max);
+            let vmax = crate::common::fastest_speed_2d(&sim);
             out.speed_ratio = out.speed_ratio.max(vmax / v_ff);
         }
     }

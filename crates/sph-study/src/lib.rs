@@ -613,18 +613,13 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
                 fields.len()
             ));
         }
-        let number = |i: usize| -> Result<f64, String> {
+        let count = |i: usize| field_at::<u64>(&fields, i, at);
+        let number = |i: usize| {
             if fields[i].is_empty() {
-                return Ok(f64::NAN);
+                Ok(f64::NAN)
+            } else {
+                field_at::<f64>(&fields, i, at)
             }
-            fields[i]
-                .parse()
-                .map_err(|_| format!("study.csv line {at}, field {}: {:?}", i + 1, fields[i]))
-        };
-        let count = |i: usize| -> Result<u64, String> {
-            fields[i]
-                .parse()
-                .map_err(|_| format!("study.csv line {at}, field {}: {:?}", i + 1, fields[i]))
         };
         rows.push(Row {
             scene: fields[0].clone(),
@@ -646,6 +641,13 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         });
     }
     Ok(rows)
+}
+
+/// Field `i` of line `at` of study.csv, parsed, or an error naming both.
+fn field_at<T: std::str::FromStr>(fields: &[String], i: usize, at: usize) -> Result<T, String> {
+    fields[i]
+        .parse()
+        .map_err(|_| format!("study.csv line {at}, field {}: {:?}", i + 1, fields[i]))
 }
 
 /// A number that may be NaN as JSON, which has none: NaN is written as null and null read
