@@ -13,8 +13,8 @@ pub mod metrics;
 use metrics::*;
 pub use metrics::{
     archimedes_draft, channel_profile_error, draft, drafts, free_surface, front_error,
-    height_error, interpolate, martin_moyce, martin_moyce_height, Channel, FreeSurface, FrontFit,
-    FRONT_SAMPLE_DT,
+    height_error, interpolate, martin_moyce, martin_moyce_height, zero_pressure_fit, Channel,
+    FreeSurface, FrontFit, FRONT_SAMPLE_DT,
 };
 use serde::{Deserialize, Serialize};
 use splashdown::core::{BoundaryModel, BoundaryPressure, DensityForm};

@@ -441,7 +441,13 @@ pub struct FreeSurface {
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top row and
     /// farther than two supports from the walls and the body (the continuum's `p = 0`).
-    /// It lies 0.13-0.17 d above `filled` (time-averaged, `floating_box_2d`).
+    /// It lies 0.13-0.17 d above `filled` (time-averaged, `floating_box_2d`). The reading
+    /// takes the pressure's gradient as `ρ0 g`; the settled pressure is about 2% steeper at
+    /// `h = d` (`hydrostatic::settled_pool_carries_gravity_with_its_discrete_gradient`), which
+    /// puts this level above the `p = 0` isobar by 2% of the samples' mean depth. Fitting
+    /// the slope instead ([`zero_pressure_fit`]) does not pin the isobar better: the
+    /// extrapolation over the column's depth moves it by 1-2% of a shallow draft with the
+    /// window (docs/results.md).
     pub zero_pressure: f64,
     /// The top particle plus `d/2`, averaged over columns one spacing wide farther than
     /// four spacings from the body. The top rows, their pressure clamped at zero with half
@@ -500,6 +506,27 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
         zero_pressure: mean(&heads),
         top: mean(&tops),
     })
+}
+
+/// The level `y` where pressure samples `(y, p)` extrapolate to zero along their
+/// least-squares line `p = a + b y`, and the line's gradient `−b` over `rho0_g` (`ρ0 g`).
+/// `None` with fewer than two distinct heights or a line that does not fall upwards.
+pub fn zero_pressure_fit(
+    samples: impl Iterator<Item = (f64, f64)>,
+    rho0_g: f64,
+) -> Option<(f64, f64)> {
+    let (mut n, mut sy, mut sp, mut syy, mut syp) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (y, p) in samples {
+        n += 1.0;
+        sy += y;
+        sp += p;
+        syy += y * y;
+        syp += y * p;
+    }
+    let (my, mp) = (sy / n, sp / n);
+    let (var, cov) = (syy / n - my * my, syp / n - my * mp);
+    let slope = cov / var;
+    (n >= 2.0 && var > 0.0 && slope < 0.0).then(|| (my - mp / slope, -slope / rho0_g))
 }
 
 /// The draft of the scene's first body, a cuboid: from the level its fluid's volume fills
