@@ -281,6 +281,7 @@ impl Scene {
             p.free_surface = self.free_surface;
             p.particle_shifting = r(self.particle_shifting);
             p.boundary_pressure = self.boundary_pressure;
+            p.pressure_gradient = self.pressure_gradient;
             p.density_form = self.density_form;
             p.density_diffusion = r(self.density_diffusion);
         }

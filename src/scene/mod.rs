@@ -10,7 +10,8 @@ pub use body::{Body, Shape};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sph_core::{
-    BoundaryModel, BoundaryPressure, DensityForm, DensityNorm, SolverKind, SolverParams, SphError,
+    BoundaryModel, BoundaryPressure, DensityForm, DensityNorm, PressureGradient, SolverKind,
+    SolverParams, SphError,
 };
 use sph_mcap::Compression;
 use std::path::Path;
@@ -462,6 +463,11 @@ pub struct Scene {
     /// `"extrapolated"` (wall pressures extrapolated from the fluid, Adami et al. 2012).
     #[serde(default)]
     pub boundary_pressure: BoundaryPressure,
+    /// How the pressure sums turn pressures into forces: `"symmetric"` (eq. 28) or
+    /// `"renormalised"` (each `P_i` weighted by the inverse of its packing's gradient
+    /// moment, `sph_core::PressureGradient`).
+    #[serde(default)]
+    pub pressure_gradient: PressureGradient,
     /// WCSPH's densities: `"summation"` (eq. 15) or `"continuity"` (the continuity equation
     /// with δ-SPH diffusion, `sph_core::continuity`).
     #[serde(default = "default_density_form")]

@@ -153,6 +153,16 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\npressure_gradient = \"corrected\"",
+            "pressure_gradient",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\npressure_gradient = \"renormalised\"\nboundary_pressure = \"extrapolated\"",
+            "pressure_gradient",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nboundary_pressure = \"extrapolated\"\ndensity_form = \"continuity\"\ndensity_diffusion = -0.1",
             "density_diffusion",
         ),

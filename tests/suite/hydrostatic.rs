@@ -448,27 +448,18 @@ fn pcisph_converges_on_one_sided_neighbourhoods_3d() {
     println!("{} steps, at most {most} iterations, worst mean compression {worst_mean:.2e}, worst max {worst_max:.3}", sim.steps());
 }
 
-/// The settled pressure is as steep as eq. (18)'s discrete gradient needs it to be to carry
-/// gravity, and at `h = d` that is about 2% steeper than `ρ0 g`. A 1 m x 0.3 m pool
-/// (d = 1 cm, PCISPH, α = 0.5 to damp the loading's sloshing; the pressures at rest do not
-/// depend on α), settled for 2 s, then sampled every 20 steps for 1 s: over the interior
-/// (farther than 20 d from the side walls, 5 d from the floor and the surface), the fitted
-/// pressure gradient over `ρ0 g` (`G`, [`sph_study::zero_pressure_fit`]), and the kernel
-/// gradient moment `M = Σ_j V_j (y_j − y_i) ∂W_ij/∂y_i` of the settled packing, averaged
-/// over the same particles (`V_j = m/ρ_j`; 1 for an exact gradient). In the interior
-/// eq. (18) turns a pressure field of gradient `G ρ0 g` into the acceleration
-/// `(ρ0/ρ) M G g` (a linear field, `Σ_j V_j ∇W_ij = 0`), so at rest `M G = ρ/ρ0`: asserted to
-/// 1%, the margin for `ρ/ρ0` (1.001-1.003 here) and the sampling noise of the fit, while a
-/// pressure that followed `ρ0 g` exactly (`G = 1`) would miss it by `|M − 1|`, asserted
-/// above 1%. Measured: M = 0.981 (a square lattice at `h = d` gives 1.013, a hexagonal one
-/// 0.978), G = 1.02. Every level read as `y + p/(ρ0 g)` inherits that 2% (the floating
-/// drafts' zero-pressure level is a fit for this reason: `sph_study::FreeSurface`).
-#[test]
-fn settled_pool_carries_gravity_with_its_discrete_gradient() {
+/// A 1 m x 0.3 m pool (d = 1 cm, PCISPH, α = 0.5 to damp the loading's sloshing; the
+/// pressures at rest do not depend on α) with the scene keys `extra`, settled for 2 s, then
+/// sampled every 20 steps for 1 s over the interior (farther than 20 d from the side walls,
+/// 5 d from the floor and the surface): the fitted pressure gradient over `ρ0 g`
+/// ([`sph_study::zero_pressure_fit`]), and the kernel gradient moment
+/// `M = Σ_j V_j (y_j − y_i) ∂W_ij/∂y_i` of the settled packing averaged over the same
+/// particles (`V_j = m/ρ_j`; 1 for an exact gradient).
+fn settled_pool(extra: &str) -> (f64, f64) {
     let (d, rho0, g) = (0.01, 1000.0, G);
     let text = format!(
         "dimension = 2\nspacing = {d}\nsound_speed = 25.0\nviscosity = 0.5\n\
-         gravity = [0.0, -{g}]\ngravity_ramp = 0.3\nsolver = \"pcisph\"\n\
+         gravity = [0.0, -{g}]\ngravity_ramp = 0.3\nsolver = \"pcisph\"\n{extra}\n\
          [[container]]\nmin = [0.0, 0.0]\nmax = [1.0, 0.6]\n\
          [[fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 0.3]\n"
     );
@@ -478,8 +469,7 @@ fn settled_pool_carries_gravity_with_its_discrete_gradient() {
         sim.step().unwrap();
     }
     let interior = |x: &[f64]| x[0] > 0.2 && x[0] < 0.8 && x[1] > 0.05 && x[1] < 0.25;
-    let h = scene.smoothing_ratio * d;
-    let kernel = splashdown::core::CubicSpline::<f64, 2>::new(h);
+    let kernel = splashdown::core::CubicSpline::<f64, 2>::new(scene.smoothing_ratio * d);
     let (mut samples, mut moment, mut counted) = (Vec::new(), 0.0, 0.0);
     while sim.time() < 3.0 {
         for _ in 0..20 {
@@ -502,11 +492,28 @@ fn settled_pool_carries_gravity_with_its_discrete_gradient() {
             counted += 1.0;
         }
     }
-    let moment = moment / counted;
     let (_, gradient) = sph_study::zero_pressure_fit(samples.into_iter(), rho0 * g).unwrap();
+    (gradient, moment / counted)
+}
+
+/// The settled pressure is as steep as eq. (28)'s discrete gradient needs it to be to carry
+/// gravity, and at `h = d` that is about 2% steeper than `ρ0 g` ([`settled_pool`]). In the
+/// interior eq. (28) turns a pressure field of gradient `G ρ0 g` into the acceleration
+/// `(ρ0/ρ) M G g` (a linear field, `Σ_j V_j ∇W_ij = 0`), so at rest `M G = ρ/ρ0`: asserted
+/// to 1%, the margin for `ρ/ρ0` (1.001-1.003 here) and the sampling noise of the fit, while a
+/// pressure that followed `ρ0 g` exactly (`G = 1`) would miss it by `|M − 1|`, asserted
+/// above 1%. Measured: M = 0.982 (a square lattice at `h = d` gives 1.013, a hexagonal one
+/// 0.978), G = 1.022. With `pressure_gradient = "renormalised"` every `P_i` is weighted by
+/// `1/M_i` and the same pool's pressure follows `ρ0 g`: `G` within 1% of 1 (the same
+/// margin), where the symmetric form's is 2% off. Every level read as `y + p/(ρ0 g)`
+/// inherits the symmetric form's 2% (`sph_study::FreeSurface::zero_pressure`).
+#[test]
+fn settled_pool_carries_gravity_with_its_discrete_gradient() {
+    let (gradient, moment) = settled_pool("");
+    let (renormalised, _) = settled_pool("pressure_gradient = \"renormalised\"");
     println!(
         "settled pool, h = d: pressure gradient {gradient:.4} ρ0 g, kernel gradient moment \
-         {moment:.4}, product {:.4}",
+         {moment:.4}, product {:.4}; renormalised: pressure gradient {renormalised:.4} ρ0 g",
         gradient * moment
     );
     assert!(
@@ -518,5 +525,9 @@ fn settled_pool_carries_gravity_with_its_discrete_gradient() {
         (moment - 1.0).abs() > 0.01,
         "the settled packing's gradient moment {moment:.4} is within 1% of exact: the \
          2% steeper pressure documented here is gone"
+    );
+    assert!(
+        (renormalised - 1.0).abs() < 0.01,
+        "renormalised: the pressure gradient is {renormalised:.4} ρ0 g"
     );
 }

@@ -169,6 +169,7 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             boundary_positions: pb.boundary_positions,
             boundary_velocities: pb.boundary_velocities,
             boundary_masses: pb.boundary_masses,
+            correction: pb.correction,
             body_acceleration: Vector::<T, D>::zeros(),
             mass: pb.mass,
             rest_density: pb.rest_density,

@@ -40,24 +40,106 @@ pub fn density_of<T: Real, const D: usize>(
     mass * fluid + wall
 }
 
+/// How the pressure sums turn pressures into forces.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum PressureGradient {
+    /// Eq. (28) as it stands: `−Σ_j m (P_i + P_j) ∇W_ij`. Its gradient of a linear field is
+    /// the field's times the packing's moment `M_i` ([`gradient_corrections`]), 0.98 in a
+    /// settled column at `h = d`, so the pressure that carries gravity is 2% steeper than
+    /// `ρ0 g`.
+    #[default]
+    Symmetric,
+    /// Eq. (28) with every `P_i` weighted by `c_i = 1/M_i` (a scalar renormalisation,
+    /// after Randles & Libersky 1996 and Bonet & Lok 1999): `−Σ_j m (c_i P_i + c_j P_j) ∇W_ij`,
+    /// exact for a linear pressure where the support is full, and still antisymmetric
+    /// pair by pair, so momentum is conserved and walls and bodies get the exact reaction.
+    Renormalised,
+}
+
+impl PressureGradient {
+    /// Name used in scenes: `"symmetric"` or `"renormalised"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PressureGradient::Symmetric => "symmetric",
+            PressureGradient::Renormalised => "renormalised",
+        }
+    }
+}
+
+/// The bounds of the moment `M_i` that [`gradient_corrections`] inverts. A particle with
+/// part of its support empty (at the free surface) has a small `M_i` and no full
+/// neighbourhood to renormalise; its pressure is near zero there (eq. 6's clamp), and the
+/// bound keeps `c_i` within 5% of 1, the range of packings in the bulk (a square lattice
+/// at `h = d` gives 1.013, a hexagonal one 0.978).
+const MOMENT_BOUNDS: (f64, f64) = (0.95, 1.05);
+
+/// The corrections `c_i = 1/M_i` of [`PressureGradient::Renormalised`], with the moment
+/// `M_i = −(1/D) (Σ_j (m/ρ_j) x_ij·∇W_ij + Σ_b (m̂_b/ρ0) x_ib·∇W_ib)`, the trace of the
+/// gradient of `x` the sums give (1 for an exact gradient), `M_i` bounded by
+/// [`MOMENT_BOUNDS`].
+pub fn gradient_corrections<T: Real, const D: usize>(
+    nb: &NeighborSearch<T, D>,
+    fluid: &FluidParticles<T, D>,
+    boundary: &BoundaryParticles<T, D>,
+    rest_density: T,
+    out: &mut [T],
+) {
+    let (m, x, rho, xb) = (
+        fluid.mass,
+        &fluid.positions,
+        &fluid.densities,
+        &boundary.positions,
+    );
+    let (lo, hi) = (real::<T>(MOMENT_BOUNDS.0), real::<T>(MOMENT_BOUNDS.1));
+    let per_axis = T::one() / real::<T>(D as f64);
+    nb.par_map(out, |i, n| {
+        let xi = x[i];
+        let fluid_sum = n.fluid.iter().fold(T::zero(), |s, (j, _, g)| {
+            s + n.separation(&xi, &x[j]).dot(g) * (m / rho[j])
+        });
+        let wall_sum = n.boundary.iter().fold(T::zero(), |s, (b, _, g)| {
+            s + n.separation(&xi, &xb[b]).dot(g) * (boundary.masses[b] / rest_density)
+        });
+        let moment = -(fluid_sum + wall_sum) * per_axis;
+        T::one() / moment.max(lo).min(hi)
+    });
+}
+
 /// Pressure acceleration of particle `i`, eqs. (28) + (16):
 /// `a_i = −Σ_j m (P_i + P_j) ∇W_ij − Σ_b m̂_b (P_i + P_b) ∇W_ib`, with `P_b = 0` (eq. 16
 /// itself) when `boundary_p_over_rho2` is empty, or the boundary pressures of
-/// [`crate::wall_pressure`] otherwise.
+/// [`crate::wall_pressure`] otherwise. With `correction` (the `c_i` of
+/// [`gradient_corrections`], empty for eq. 28 as it stands) each fluid particle's `P`
+/// enters as `c P`.
 #[inline]
 pub fn pressure_acceleration<T: Real, const D: usize>(
     i: usize,
     n: &Neighbors<'_, T, D>,
     mass: T,
     p_over_rho2: &[T],
+    correction: &[T],
     boundary_mass: &[T],
     boundary_p_over_rho2: &[T],
 ) -> Vector<T, D> {
-    let pi = p_over_rho2[i];
     let mut a = Vector::<T, D>::zeros();
-    for (j, _, g) in n.fluid.iter() {
-        a -= g * (mass * (pi + p_over_rho2[j]));
-    }
+    let pi = if correction.is_empty() {
+        let pi = p_over_rho2[i];
+        for (j, _, g) in n.fluid.iter() {
+            a -= g * (mass * (pi + p_over_rho2[j]));
+        }
+        pi
+    } else {
+        let pi = correction[i] * p_over_rho2[i];
+        for (j, _, g) in n.fluid.iter() {
+            a -= g * (mass * (pi + correction[j] * p_over_rho2[j]));
+        }
+        pi
+    };
     if boundary_p_over_rho2.is_empty() {
         for (b, _, g) in n.boundary.iter() {
             a -= g * (boundary_mass[b] * pi);
@@ -199,17 +281,20 @@ pub fn boundary_reactions<T: Real, const D: usize>(
     nb: &NeighborSearch<T, D>,
     fluid: &FluidParticles<T, D>,
     p_over_rho2: &[T],
+    correction: &[T],
     boundary_p_over_rho2: &[T],
     visc: &Viscosity<T>,
     boundary: &mut BoundaryParticles<T, D>,
 ) {
     let wall = |b: usize| boundary_p_over_rho2.get(b).copied().unwrap_or(T::zero());
+    let c = |i: usize| correction.get(i).copied().unwrap_or(T::one());
     let m = fluid.mass;
     let periodic = nb.periodic();
     nb.for_each_boundary_pair(|i, b, _, g| {
         let x_ib = periodic.image(fluid.positions[i] - boundary.positions[b]);
         let v_ib = fluid.velocities[i] - boundary.velocities[b];
         let viscous = visc.boundary_pair(&v_ib, &x_ib, g, fluid.densities[i]);
-        boundary.forces[b] += (g * (p_over_rho2[i] + wall(b)) - viscous) * (m * boundary.masses[b]);
+        let pressure = c(i) * p_over_rho2[i] + wall(b);
+        boundary.forces[b] += (g * pressure - viscous) * (m * boundary.masses[b]);
     });
 }

@@ -54,6 +54,7 @@ pub use builder::SimulationBuilder;
 pub use continuity::DensityForm;
 pub use error::SphError;
 pub use fluid::FluidParticles;
+pub use forces::PressureGradient;
 pub use kernel::CubicSpline;
 pub use nalgebra::SVector;
 pub use params::{DensityNorm, SolverKind, SolverParams};

@@ -194,6 +194,8 @@ pub struct SolverParams<T: Real, const D: usize> {
     /// How walls take part in the pressure force: eq. (16) (the default) or extrapolated
     /// wall pressures (see [`crate::wall_pressure`]).
     pub boundary_pressure: BoundaryPressure,
+    /// How the pressure sums turn pressures into forces ([`crate::PressureGradient`]).
+    pub pressure_gradient: crate::PressureGradient,
     /// WCSPH's densities: eq. (15) every step (the default) or the continuity equation with
     /// δ-SPH diffusion ([`crate::continuity`]). The incompressible solvers need eq. (15).
     pub density_form: DensityForm,
@@ -248,6 +250,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             solver: SolverKind::Wcsph,
             boundary_model: BoundaryModel::Single,
             boundary_pressure: BoundaryPressure::OneSided,
+            pressure_gradient: crate::PressureGradient::Symmetric,
             density_form: DensityForm::Summation,
             density_diffusion: crate::real(0.5),
             cfl: crate::real(0.4),
@@ -463,6 +466,18 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                      form does not raise as a particle nears the wall, and the tank's corners leak",
                     self.boundary_pressure.name()
                 ),
+            ));
+        }
+        if self.pressure_gradient == crate::PressureGradient::Renormalised
+            && self.boundary_pressure == BoundaryPressure::Extrapolated
+        {
+            return Err(SphError::param(
+                "pressure_gradient",
+                self.pressure_gradient.name(),
+                "is not combined with boundary_pressure \"extrapolated\": the walls' pressures \
+                 are extrapolated from the uncorrected fluid pressures, and the pair sums would \
+                 weigh the two sides of a wall pair differently; use \"symmetric\" or \
+                 boundary_pressure \"one-sided\"",
             ));
         }
         let skin = to_f64(self.skin());

@@ -100,6 +100,9 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub boundary_velocities: &'a [Vector<T, D>],
     /// Effective boundary masses `m̂_b`.
     pub boundary_masses: &'a [T],
+    /// The pressure sums' corrections `c_i` ([`crate::forces::gradient_corrections`]);
+    /// empty for eq. (28) as it stands.
+    pub correction: &'a [T],
     /// Fluid particle mass.
     pub mass: T,
     /// Rest density `ρ0`: the stop criterion measures compressions `ρ*_i/ρ0 − 1` against it.
@@ -175,6 +178,7 @@ impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
             boundary_positions: self.boundary_positions,
             boundary_velocities: self.boundary_velocities,
             boundary_masses: self.boundary_masses,
+            correction: self.correction,
             body_acceleration: self.gravity,
             mass: self.mass,
             rest_density: self.rest_density,
@@ -220,6 +224,9 @@ pub struct Iteration<'a, T: Real, const D: usize> {
     pub boundary_velocities: &'a [Vector<T, D>],
     /// Effective boundary masses `m̂_b`.
     pub boundary_masses: &'a [T],
+    /// The pressure sums' corrections `c_i` ([`crate::forces::gradient_corrections`]);
+    /// empty for eq. (28) as it stands.
+    pub correction: &'a [T],
     /// Acceleration of free bodies besides the fluid's (gravity; zero for the divergence
     /// source, whose step adds no external force).
     pub body_acceleration: Vector<T, D>,
@@ -284,13 +291,13 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
                 }
                 None => &[],
             };
-            let (m, mb) = (self.mass, self.boundary_masses);
+            let (m, mb, c) = (self.mass, self.boundary_masses, self.correction);
             match self.non_pressure {
                 Some(np) => self.nb.par_map(accelerations, |i, nbr| {
-                    np[i] + pressure_acceleration(i, &nbr, m, q, mb, wall_q)
+                    np[i] + pressure_acceleration(i, &nbr, m, q, c, mb, wall_q)
                 }),
                 None => self.nb.par_map(accelerations, |i, nbr| {
-                    pressure_acceleration(i, &nbr, m, q, mb, wall_q)
+                    pressure_acceleration(i, &nbr, m, q, c, mb, wall_q)
                 }),
             }
         };
@@ -318,6 +325,7 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
                 rigid.update(
                     self.mass,
                     q,
+                    self.correction,
                     wall_q,
                     self.boundary_masses,
                     self.boundary_positions,

@@ -269,7 +269,8 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
         }
     }
 
-    /// One update of the bodies' predictions from the pressures `P_i` (`p_over_rho2`) and
+    /// One update of the bodies' predictions from the pressures `P_i` (`p_over_rho2`, each
+    /// weighted by `correction`, [`crate::forces::pressure_acceleration`]) and
     /// `P_b` (`wall`, empty for eq. 16); returns the largest change of a sample's predicted
     /// velocity (m/s).
     #[allow(clippy::too_many_arguments)]
@@ -277,6 +278,7 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
         &mut self,
         mass: T,
         p_over_rho2: &[T],
+        correction: &[T],
         wall: &[T],
         boundary_masses: &[T],
         boundary_positions: &[Vector<T, D>],
@@ -292,7 +294,8 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
             let (i, b) = (i as usize, b as usize);
             let k = owner[b] as usize;
             let pb = wall.get(b).copied().unwrap_or(T::zero());
-            let f = lift(&(g * ((p_over_rho2[i] + pb) * mass * boundary_masses[b])));
+            let pi = correction.get(i).copied().unwrap_or(T::one()) * p_over_rho2[i];
+            let f = lift(&(g * ((pi + pb) * mass * boundary_masses[b])));
             let r = lift(&boundary_positions[b]) - bodies[k].center_of_mass;
             let load = &mut loads[k];
             load.0 += f;

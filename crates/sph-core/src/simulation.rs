@@ -7,7 +7,10 @@ use crate::continuity::{Continuity, DensityForm};
 use crate::dfsph::DfsphState;
 use crate::error::SphError;
 use crate::fluid::FluidParticles;
-use crate::forces::{boundary_reactions, densities, pressure_acceleration, Viscosity};
+use crate::forces::{
+    boundary_reactions, densities, gradient_corrections, pressure_acceleration, PressureGradient,
+    Viscosity,
+};
 use crate::kernel::CubicSpline;
 use crate::neighbors::NeighborSearch;
 use crate::params::{SolverKind, SolverParams};
@@ -38,6 +41,9 @@ pub struct Simulation<T: Real, const D: usize> {
     pub(crate) containers: Vec<sampling::BoxContainer<T, D>>,
     domain: Option<(Vector<T, D>, Vector<T, D>)>,
     p_over_rho2: Vec<T>,
+    /// The pressure sums' corrections `c_i` ([`crate::forces::gradient_corrections`]);
+    /// empty unless the pressure gradient is renormalised.
+    gradient_correction: Vec<T>,
     non_pressure: Vec<Vector<T, D>>,
     /// `dρ/dt` of the continuity form ([`crate::continuity`]); empty for eq. (15).
     density_rates: Vec<T>,
@@ -141,6 +147,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             containers: Vec::new(),
             domain,
             p_over_rho2: vec![T::zero(); n],
+            gradient_correction: Vec::new(),
             non_pressure: vec![Vector::<T, D>::zeros(); n],
             density_rates: Vec::new(),
             pcisph: PcisphState::default(),
@@ -240,6 +247,18 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     fn advance(&mut self) -> Result<(), SphError> {
         self.refresh();
+        if self.params.pressure_gradient == PressureGradient::Renormalised {
+            self.gradient_correction.resize(self.fluid.len(), T::one());
+            gradient_corrections(
+                &self.nb,
+                &self.fluid,
+                &self.boundary,
+                self.params.rest_density,
+                &mut self.gradient_correction,
+            );
+        } else {
+            self.gradient_correction.clear();
+        }
         let rho0 = self.params.rest_density;
         let n = self.fluid.len();
         let nb = &self.nb;
@@ -337,9 +356,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let (iterations, solver_err) = match self.params.solver {
             SolverKind::Wcsph => {
                 let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
-                let qb = &self.wall_pressure.p_over_rho2;
+                let (qb, c) = (&self.wall_pressure.p_over_rho2, &self.gradient_correction);
                 self.nb.par_map(&mut self.non_pressure, |i, nbr| {
-                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, mb, qb)
+                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, c, mb, qb)
                 });
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
                 (1, 0.0)
@@ -356,6 +375,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     densities: &self.fluid.densities,
                     boundary_velocities: &self.boundary.velocities,
                     boundary_masses: &self.boundary.masses,
+                    correction: &self.gradient_correction,
                     active_boundary: self.boundary.active(),
                     boundary_positions: &self.boundary.positions,
                     gravity: g,
@@ -390,6 +410,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             &self.nb,
             &self.fluid,
             &self.p_over_rho2,
+            &self.gradient_correction,
             &self.wall_pressure.p_over_rho2,
             &self.viscosity,
             &mut self.boundary,
@@ -536,6 +557,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             densities: &[],
             boundary_velocities: &self.boundary.velocities,
             boundary_masses: &self.boundary.masses,
+            correction: &self.gradient_correction,
             active_boundary: self.boundary.active(),
             boundary_positions: &self.boundary.positions,
             gravity: Vector::<T, D>::zeros(),
@@ -896,7 +918,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 ..n
             };
             let no_boundary = BoundaryParticles::default();
-            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[], &[])
+            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[], &[], &[])
                 + visc.acceleration(i, &fluid_only, f, &no_boundary))
                 * f.mass
         });

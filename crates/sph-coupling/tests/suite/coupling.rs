@@ -76,7 +76,7 @@ fn reactions_are_the_negative_of_fluid_forces() {
                 },
                 ..nbr
             };
-            let a = pressure_acceleration(i, &one, f.mass, &q, &b.masses, &[])
+            let a = pressure_acceleration(i, &one, f.mass, &q, &[], &b.masses, &[])
                 + visc.acceleration(i, &one, f, b);
             from_fluid[nbr.boundary.index[k] as usize] += a * f.mass;
         }
