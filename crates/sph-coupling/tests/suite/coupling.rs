@@ -97,6 +97,14 @@ fn reactions_are_the_negative_of_fluid_forces() {
 }
 
 fn free_body_scene(model: BoundaryModel, solver: SolverKind) -> Coupled2<f64> {
+    free_body_scene_with(model, solver, sph_core::PressureGradient::Symmetric)
+}
+
+fn free_body_scene_with(
+    model: BoundaryModel,
+    solver: SolverKind,
+    gradient: sph_core::PressureGradient,
+) -> Coupled2<f64> {
     let d = 0.01;
     let mut world = d2::World::new();
     let body = world.physics.insert_body(
@@ -109,13 +117,14 @@ fn free_body_scene(model: BoundaryModel, solver: SolverKind) -> Coupled2<f64> {
         Some(body),
     );
     // A blob flying at the body, off-centre so it spins: no gravity, no walls.
-    let fluid = SimulationBuilder::<f64, 2>::new(d, 1000.0)
+    let mut fluid = SimulationBuilder::<f64, 2>::new(d, 1000.0)
         .solver(solver)
         .sound_speed(30.0)
         .viscosity(0.1)
         .boundary_model(model)
         .gravity(V::zeros())
         .fluid_block_with_velocity(V::new(0.0, 0.0), V::new(0.12, 0.12), V::new(2.0, 0.0));
+    fluid.params_mut().pressure_gradient = gradient;
     Coupled2::new(
         fluid,
         world,
@@ -191,6 +200,19 @@ fn momentum_is_conserved_under_strong_coupling() {
     let mut c = free_body_scene(BoundaryModel::Single, SolverKind::pcisph(0.01));
     assert_eq!(c.mode(), sph_coupling::CouplingMode::Strong);
     check_momentum("PCISPH strong", &mut c, 1000);
+}
+
+/// The same with the renormalised pressure sums (`PressureGradient::Renormalised`): each
+/// `P_i` enters weighted by its own `c_i`, but every pair term is still the negative of its
+/// partner's (the sum `c_i P_i + c_j P_j` is symmetric), so the same round-off bound holds.
+#[test]
+fn momentum_is_conserved_with_renormalised_pressure_sums() {
+    let mut c = free_body_scene_with(
+        BoundaryModel::Single,
+        SolverKind::pcisph(0.01),
+        sph_core::PressureGradient::Renormalised,
+    );
+    check_momentum("PCISPH strong, renormalised", &mut c, 1000);
 }
 
 /// The same in 3D with a ball (isotropic inertia, so rapier's rotation update keeps `I ω`
