@@ -81,7 +81,7 @@ const MOMENT_BOUNDS: (f64, f64) = (0.95, 1.05);
 /// The corrections `c_i = 1/M_i` of [`PressureGradient::Renormalised`], with the moment
 /// `M_i = −(1/D) (Σ_j (m/ρ_j) x_ij·∇W_ij + Σ_b (m̂_b/ρ0) x_ib·∇W_ib)`, the trace of the
 /// gradient of `x` the sums give (1 for an exact gradient), `M_i` bounded by
-/// [`MOMENT_BOUNDS`].
+/// `MOMENT_BOUNDS` (0.95-1.05).
 pub fn gradient_corrections<T: Real, const D: usize>(
     nb: &NeighborSearch<T, D>,
     fluid: &FluidParticles<T, D>,
