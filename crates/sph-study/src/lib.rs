@@ -17,7 +17,7 @@ pub use metrics::{
     FreeSurface, FrontFit, FRONT_SAMPLE_DT,
 };
 use serde::{Deserialize, Serialize};
-use splashdown::core::{BoundaryModel, BoundaryPressure, DensityForm};
+use splashdown::core::{BoundaryModel, BoundaryPressure, DensityForm, PressureGradient};
 use splashdown::coupling::CouplingMode;
 use splashdown::scene::{name_of, Precision, Solver};
 use splashdown::{RunError, Scene, SceneError, SceneSimulation};
@@ -39,7 +39,7 @@ pub struct SolverSetting {
     /// Label in the CSV: `wcsph-c1`, `wcsph-c2` (twice the scene's sound speed),
     /// `pcisph-1%`, `pcisph-0.1%`, `dfsph-1%`, `dfsph-0.1%`; `-ext` for the extrapolated
     /// boundary pressure, `wcsph-delta` for the continuity form with δ-SPH diffusion,
-    /// `-weak` for the explicit body coupling.
+    /// `-weak` for the explicit body coupling, `-renorm` for the renormalised pressure sums.
     pub label: &'static str,
     /// The pressure solver.
     pub solver: Solver,
@@ -49,6 +49,8 @@ pub struct SolverSetting {
     pub eta: f64,
     /// How the walls take part in the pressure force.
     pub boundary_pressure: BoundaryPressure,
+    /// How the pressure sums turn pressures into forces.
+    pub pressure_gradient: PressureGradient,
     /// Densities from the sum (15) or the continuity equation with δ-SPH diffusion at the
     /// scene's `density_diffusion`.
     pub density_form: DensityForm,
@@ -67,6 +69,7 @@ const fn setting(label: &'static str, solver: Solver, factor: f64, eta: f64) -> 
         sound_speed_factor: factor,
         eta,
         boundary_pressure: BoundaryPressure::OneSided,
+        pressure_gradient: PressureGradient::Symmetric,
         density_form: DensityForm::Summation,
         every_model: true,
         coupling: CouplingMode::Strong,
@@ -91,12 +94,21 @@ const fn extrapolated(base: SolverSetting, label: &'static str) -> SolverSetting
     }
 }
 
+const fn renormalised(base: SolverSetting, label: &'static str) -> SolverSetting {
+    SolverSetting {
+        label,
+        pressure_gradient: PressureGradient::Renormalised,
+        every_model: false,
+        ..base
+    }
+}
+
 const WCSPH: SolverSetting = setting("wcsph-c1", Solver::Wcsph, 1.0, 0.01);
 const PCISPH: SolverSetting = setting("pcisph-1%", Solver::Pcisph, 1.0, 0.01);
 const DFSPH: SolverSetting = setting("dfsph-1%", Solver::Dfsph, 1.0, 0.01);
 
 /// The solver settings every scene runs with.
-pub const SOLVERS: [SolverSetting; 12] = [
+pub const SOLVERS: [SolverSetting; 14] = [
     WCSPH,
     setting("wcsph-c2", Solver::Wcsph, 2.0, 0.01),
     PCISPH,
@@ -114,6 +126,8 @@ pub const SOLVERS: [SolverSetting; 12] = [
     extrapolated(DFSPH, "dfsph-1%-ext"),
     weak(PCISPH, "pcisph-1%-weak"),
     weak(DFSPH, "dfsph-1%-weak"),
+    renormalised(WCSPH, "wcsph-c1-renorm"),
+    renormalised(PCISPH, "pcisph-1%-renorm"),
 ];
 
 /// Boundary models (scenes without walls run only the first).
@@ -383,6 +397,7 @@ pub fn tasks(mode: Mode, scenes_dir: &Path) -> Result<Vec<Task>, SceneError> {
                 scene.dfsph.divergence_eta = setting.eta;
                 scene.boundary = boundary;
                 scene.boundary_pressure = setting.boundary_pressure;
+                scene.pressure_gradient = setting.pressure_gradient;
                 scene.density_form = setting.density_form;
                 scene.coupling.mode = setting.coupling;
                 scene.precision = precision;
