@@ -110,6 +110,15 @@ pub fn gradient_corrections<T: Real, const D: usize>(
     });
 }
 
+/// `c_i P_i`: particle `i`'s `P` as the pressure sums weigh it, with `correction` the `c_i`
+/// of [`gradient_corrections`] (empty: `P_i` itself, eq. 28 as it stands).
+#[inline]
+pub fn weighted_pressure<T: Real>(p_over_rho2: &[T], correction: &[T], i: usize) -> T {
+    correction
+        .get(i)
+        .map_or(p_over_rho2[i], |&c| c * p_over_rho2[i])
+}
+
 /// Pressure acceleration of particle `i`, eqs. (28) + (16):
 /// `a_i = −Σ_j m (P_i + P_j) ∇W_ij − Σ_b m̂_b (P_i + P_b) ∇W_ib`, with `P_b = 0` (eq. 16
 /// itself) when `boundary_p_over_rho2` is empty, or the boundary pressures of
@@ -127,19 +136,18 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     boundary_p_over_rho2: &[T],
 ) -> Vector<T, D> {
     let mut a = Vector::<T, D>::zeros();
-    let pi = if correction.is_empty() {
-        let pi = p_over_rho2[i];
+    let pi = weighted_pressure(p_over_rho2, correction, i);
+    // Two loops rather than `weighted_pressure` per pair: the uncorrected sum, the default,
+    // keeps its one gather per pair.
+    if correction.is_empty() {
         for (j, _, g) in n.fluid.iter() {
             a -= g * (mass * (pi + p_over_rho2[j]));
         }
-        pi
     } else {
-        let pi = correction[i] * p_over_rho2[i];
         for (j, _, g) in n.fluid.iter() {
             a -= g * (mass * (pi + correction[j] * p_over_rho2[j]));
         }
-        pi
-    };
+    }
     if boundary_p_over_rho2.is_empty() {
         for (b, _, g) in n.boundary.iter() {
             a -= g * (boundary_mass[b] * pi);
@@ -287,14 +295,13 @@ pub fn boundary_reactions<T: Real, const D: usize>(
     boundary: &mut BoundaryParticles<T, D>,
 ) {
     let wall = |b: usize| boundary_p_over_rho2.get(b).copied().unwrap_or(T::zero());
-    let c = |i: usize| correction.get(i).copied().unwrap_or(T::one());
     let m = fluid.mass;
     let periodic = nb.periodic();
     nb.for_each_boundary_pair(|i, b, _, g| {
         let x_ib = periodic.image(fluid.positions[i] - boundary.positions[b]);
         let v_ib = fluid.velocities[i] - boundary.velocities[b];
         let viscous = visc.boundary_pair(&v_ib, &x_ib, g, fluid.densities[i]);
-        let pressure = c(i) * p_over_rho2[i] + wall(b);
+        let pressure = weighted_pressure(p_over_rho2, correction, i) + wall(b);
         boundary.forces[b] += (g * pressure - viscous) * (m * boundary.masses[b]);
     });
 }

@@ -270,7 +270,7 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
     }
 
     /// One update of the bodies' predictions from the pressures `P_i` (`p_over_rho2`, each
-    /// weighted by `correction`, [`crate::forces::pressure_acceleration`]) and
+    /// weighted by `correction`, [`crate::forces::weighted_pressure`]) and
     /// `P_b` (`wall`, empty for eq. 16); returns the largest change of a sample's predicted
     /// velocity (m/s).
     #[allow(clippy::too_many_arguments)]
@@ -294,7 +294,7 @@ impl<T: Real, const D: usize> RigidCoupling<T, D> {
             let (i, b) = (i as usize, b as usize);
             let k = owner[b] as usize;
             let pb = wall.get(b).copied().unwrap_or(T::zero());
-            let pi = correction.get(i).copied().unwrap_or(T::one()) * p_over_rho2[i];
+            let pi = crate::forces::weighted_pressure(p_over_rho2, correction, i);
             let f = lift(&(g * ((pi + pb) * mass * boundary_masses[b])));
             let r = lift(&boundary_positions[b]) - bodies[k].center_of_mass;
             let load = &mut loads[k];
