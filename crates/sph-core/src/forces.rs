@@ -202,8 +202,8 @@ impl<T: Real> Viscosity<T> {
     /// laminar term: `−Π_ij ∇W_ij + ν (ρ_i + ρ_j)/(ρ_i ρ_j) (x_ij·∇W_ij)/(|x_ij|² + εh²) v_ij`,
     /// with `rho_j = ρ0` for a boundary partner (eq. 17).
     ///
-    /// `Π_ij` is evaluated for every pair and zeroed for receding ones by a selection, not a
-    /// branch: about half the pairs approach, in no order a branch predictor could learn.
+    /// `Π_ij` is evaluated for every pair and zeroed for receding ones by `min(v_ij·x_ij, 0)`,
+    /// not a branch: about half the pairs approach, in no order a branch predictor could learn.
     /// Each term takes one division (their latency, not the multiplications, sets the cost
     /// of the pass).
     #[inline(always)]
@@ -219,8 +219,11 @@ impl<T: Real> Viscosity<T> {
         let r2 = x_ij.norm_squared() + self.eps_h2;
         let mut a = Vector::<T, D>::zeros();
         if self.two_alpha_h_c > T::zero() {
-            let pi = -self.two_alpha_h_c * vx / ((rho_i + rho_j) * r2);
-            a -= grad * if vx < T::zero() { pi } else { T::zero() };
+            // `min(v·x, 0)` zeroes the receding pairs arithmetically: written as a
+            // conditional, the compiler skips the division with a branch, mispredicted on
+            // about every other pair.
+            let pi = -self.two_alpha_h_c * vx.min(T::zero()) / ((rho_i + rho_j) * r2);
+            a -= grad * pi;
         }
         if self.laminar > T::zero() {
             a += v_ij * (self.laminar * (rho_i + rho_j) * x_ij.dot(grad) / (rho_i * rho_j * r2));

@@ -20,33 +20,50 @@ pub const CHUNK: usize = 512;
 const NONE: u32 = u32::MAX;
 
 /// Pairs of a block of particles in compressed-row form.
+///
+/// The arrays only grow: a step writes its pairs over the previous step's from the front
+/// and `len` marks how many are this step's, so filling a row costs its evaluations, not
+/// a zero fill of the row first (a `Vec` resized per row clears the new slots, two small
+/// `memset` calls per particle: 6% of a WCSPH step on the 20k dam break, one thread).
 #[derive(Clone, Debug, Default)]
 pub struct PairBlock<T: Real, const D: usize> {
     offsets: Vec<u32>,
     index: Vec<u32>,
     w: Vec<T>,
     grad: Vec<Vector<T, D>>,
+    len: usize,
 }
 
 impl<T: Real, const D: usize> PairBlock<T, D> {
     fn clear(&mut self) {
         self.offsets.clear();
         self.offsets.push(0);
-        self.index.clear();
-        self.w.clear();
-        self.grad.clear();
+        self.len = 0;
+    }
+
+    /// Makes room for `extra` more pairs after the `len` written ones.
+    #[inline]
+    fn reserve_pairs(&mut self, extra: usize) {
+        let need = self.len + extra;
+        if self.index.len() < need {
+            let grow = need.max(2 * self.index.len());
+            self.index.resize(grow, 0);
+            self.w.resize(grow, T::zero());
+            self.grad.resize(grow, Vector::zeros());
+        }
     }
 
     #[inline]
     fn push(&mut self, j: u32, w: T, g: Vector<T, D>) {
-        self.index.push(j);
-        self.w.push(w);
-        self.grad.push(g);
+        self.reserve_pairs(1);
+        let k = self.len;
+        (self.index[k], self.w[k], self.grad[k]) = (j, w, g);
+        self.len += 1;
     }
 
     #[inline]
     fn close_row(&mut self) {
-        self.offsets.push(self.index.len() as u32);
+        self.offsets.push(self.len as u32);
     }
 
     /// Appends one row: the pairs `(r, |r|², j)` of `near`, with their kernel values.
@@ -54,17 +71,18 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
     /// evaluations of a row independent of each other (no length update between them).
     #[inline]
     fn push_row(&mut self, kernel: &CubicSpline<T, D>, near: &[Near<T, D>]) {
-        self.index.extend(near.iter().map(|p| p.2));
-        let start = self.w.len();
-        self.w.resize(start + near.len(), T::zero());
-        self.grad.resize(start + near.len(), Vector::zeros());
-        for ((w, g), (r, r2, _)) in self.w[start..]
+        self.reserve_pairs(near.len());
+        let (start, end) = (self.len, self.len + near.len());
+        for (((j, w), g), (r, r2, nj)) in self.index[start..end]
             .iter_mut()
-            .zip(&mut self.grad[start..])
+            .zip(&mut self.w[start..end])
+            .zip(&mut self.grad[start..end])
             .zip(near)
         {
+            *j = *nj;
             (*w, *g) = kernel.w_and_grad(r, *r2);
         }
+        self.len = end;
         self.close_row();
     }
 
@@ -80,12 +98,12 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
 
     /// Number of pairs in the block.
     pub fn len(&self) -> usize {
-        self.index.len()
+        self.len
     }
 
     /// True if the block holds no pair.
     pub fn is_empty(&self) -> bool {
-        self.index.is_empty()
+        self.len == 0
     }
 }
 
@@ -155,7 +173,10 @@ fn compact_within<T: Real, const D: usize>(
     skip: u32,
     candidates: impl ExactSizeIterator<Item = (Vector<T, D>, u32)>,
 ) -> usize {
-    near.resize(candidates.len() + 1, (Vector::zeros(), T::zero(), 0));
+    // Grown, never shrunk: a shorter list leaves the slots beyond it as they are.
+    if near.len() <= candidates.len() {
+        near.resize(candidates.len() + 1, (Vector::zeros(), T::zero(), 0));
+    }
     let mut m = 0;
     for (r, j) in candidates {
         let r2 = r.norm_squared();
@@ -446,11 +467,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     cand_j.clear();
                     let c = c as usize;
                     for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
-                        for &j in fg.points_in(nc) {
-                            cand_x.push(x[j as usize]);
-                            cand_j.push(j);
-                        }
+                        cand_j.extend_from_slice(fg.points_in(nc));
                     }
+                    cand_x.extend(cand_j.iter().map(|&j| x[j as usize]));
                     if periodic.is_periodic() {
                         let coord = fg.cells[c].coord;
                         let lo =
