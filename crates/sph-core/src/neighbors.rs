@@ -177,13 +177,55 @@ fn compact_within<T: Real, const D: usize>(
     if near.len() <= candidates.len() {
         near.resize(candidates.len() + 1, (Vector::zeros(), T::zero(), 0));
     }
-    let mut m = 0;
+    compact_from(near, 0, r2max, skip, candidates)
+}
+
+/// [`compact_within`] appending after the first `m` entries of `near`, which must have
+/// room for every candidate.
+#[inline(always)]
+fn compact_from<T: Real, const D: usize>(
+    near: &mut [Near<T, D>],
+    mut m: usize,
+    r2max: T,
+    skip: u32,
+    candidates: impl Iterator<Item = (Vector<T, D>, u32)>,
+) -> usize {
     for (r, j) in candidates {
         let r2 = r.norm_squared();
         near[m] = (r, r2, j);
         m += ((r2 < r2max) & (j != skip)) as usize;
     }
     m
+}
+
+/// True when the cell whose lowest corner is `lo` (edge `edge`) lies farther than `√r2max`
+/// from `x`: none of its points can be a neighbour. The box is widened by a ten-thousandth
+/// of its edge, so that the rounding of `lo` (computed from the cell's integer
+/// coordinate, in `T`) never culls a point the grid put inside the cell.
+#[inline(always)]
+fn cell_out_of_reach<T: Real, const D: usize>(
+    x: &Vector<T, D>,
+    lo: &Vector<T, D>,
+    edge: T,
+    r2max: T,
+) -> bool {
+    let margin = edge * crate::real::<T>(1e-4);
+    let mut d2 = T::zero();
+    for a in 0..D {
+        let below = lo[a] - margin - x[a];
+        let above = x[a] - (lo[a] + edge + margin);
+        let e = below.max(above).max(T::zero());
+        d2 += e * e;
+    }
+    d2 >= r2max
+}
+
+/// Whether the grid sweep skips, particle by particle, the neighbour cells beyond the
+/// support: in 3D a particle reaches about 21 of its 27 cells (the 8 corners with
+/// probability π/6, the 12 edges with π/4), so the test saves a quarter of the candidates;
+/// in 2D it would skip 0.9 of 9 cells, less than the tests cost.
+const fn culls_cells(d: usize) -> bool {
+    d >= 3
 }
 
 /// Candidate lists (Verlet lists) of a block: indices within `support + skin`.
@@ -456,6 +498,10 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
+            // Per neighbour cell: its candidates' range in `cand_x` and its lowest corner
+            // (`None` for the own cell and the periodic images, which are always tested).
+            let mut ranges: Vec<(usize, usize, Option<Vector<T, D>>)> = Vec::new();
+            let edge = crate::real::<T>(cell);
             let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for i in ci * CHUNK..end {
@@ -465,9 +511,18 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     cand_cell = c;
                     cand_x.clear();
                     cand_j.clear();
+                    ranges.clear();
                     let c = c as usize;
                     for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
+                        let start = cand_j.len();
                         cand_j.extend_from_slice(fg.points_in(nc));
+                        // The particle's own cell is never culled (a point clamped to
+                        // the grid's range lies outside its cell's box).
+                        let coord = fg.cells[nc as usize].coord;
+                        let lo = (nc as usize != c).then(|| {
+                            Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell))
+                        });
+                        ranges.push((start, cand_j.len(), lo));
                     }
                     cand_x.extend(cand_j.iter().map(|&j| x[j as usize]));
                     if periodic.is_periodic() {
@@ -475,15 +530,35 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                         let lo =
                             Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell));
                         let hi = lo.add_scalar(radius);
+                        let start = cand_j.len();
                         images(fg, x, &lo, &hi, &mut |xj, j| {
                             cand_x.push(xj);
                             cand_j.push(j);
                         });
+                        ranges.push((start, cand_j.len(), None));
                     }
                 }
-                // About a third of the candidates lie within `radius`.
-                let candidates = cand_x.iter().zip(&cand_j).map(|(xj, &j)| (xi - xj, j));
-                let m = compact_within(&mut near, r2max, i as u32, candidates);
+                // About a third of the candidates lie within `radius` (2D).
+                let m = if culls_cells(D) {
+                    if near.len() <= cand_j.len() {
+                        near.resize(cand_j.len() + 1, (Vector::zeros(), T::zero(), 0));
+                    }
+                    let mut m = 0;
+                    for (a, b, lo) in &ranges {
+                        if lo.is_some_and(|lo| cell_out_of_reach(&xi, &lo, edge, r2max)) {
+                            continue;
+                        }
+                        let candidates = cand_x[*a..*b]
+                            .iter()
+                            .zip(&cand_j[*a..*b])
+                            .map(|(xj, &j)| (xi - xj, j));
+                        m = compact_from(&mut near, m, r2max, i as u32, candidates);
+                    }
+                    m
+                } else {
+                    let candidates = cand_x.iter().zip(&cand_j).map(|(xj, &j)| (xi - xj, j));
+                    compact_within(&mut near, r2max, i as u32, candidates)
+                };
                 match kernel {
                     Some(k) => ch.fluid.push_row(k, &near[..m]),
                     None => {
@@ -583,6 +658,67 @@ mod tests {
     use super::*;
 
     fn sorted_pairs(nb: &NeighborSearch<f64, 2>, n: usize) -> Vec<(usize, usize, bool)> {
+        let mut out = Vec::new();
+        for i in 0..n {
+            let nbr = nb.of(i);
+            out.extend(nbr.fluid.index.iter().map(|&j| (i, j as usize, false)));
+            out.extend(nbr.boundary.index.iter().map(|&b| (i, b as usize, true)));
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// In 3D, where the sweep skips the neighbour cells beyond the support particle by
+    /// particle, both the fresh search and the candidate lists find exactly the pairs of
+    /// a brute-force test of every pair, with and without a periodic axis.
+    #[test]
+    fn search_3d_matches_brute_force() {
+        for periodic in [
+            Periodic::<f64, 3>::default(),
+            Periodic::default().with_axis(1, 0.0, 0.2),
+        ] {
+            let kernel = CubicSpline::<f64, 3>::new(0.01);
+            let mut seed = 11u64;
+            let mut rnd = move || {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let x: Vec<Vector<f64, 3>> = (0..4000)
+                .map(|_| Vector::<f64, 3>::new(rnd() * 0.2, rnd() * 0.2, rnd() * 0.1))
+                .collect();
+            let xb: Vec<Vector<f64, 3>> = (0..400)
+                .map(|k| {
+                    Vector::<f64, 3>::new((k % 20) as f64 * 0.01, (k / 20) as f64 * 0.01, -0.005)
+                })
+                .collect();
+            let r2 = kernel.support_sq();
+            let mut brute = Vec::new();
+            for (i, xi) in x.iter().enumerate() {
+                for (j, xj) in x.iter().enumerate() {
+                    if i != j && periodic.image(xi - xj).norm_squared() < r2 {
+                        brute.push((i, j, false));
+                    }
+                }
+                for (b, p) in xb.iter().enumerate() {
+                    if periodic.image(xi - p).norm_squared() < r2 {
+                        brute.push((i, b, true));
+                    }
+                }
+            }
+            brute.sort_unstable();
+            for skin in [0.0, 0.003] {
+                let mut nb = NeighborSearch::<f64, 3>::default();
+                nb.set_periodic(periodic);
+                nb.index_boundary(&xb, &kernel, skin);
+                nb.update(&x, &xb, &kernel, skin);
+                assert_eq!(sorted_pairs3(&nb, x.len()), brute, "skin {skin}");
+            }
+        }
+    }
+
+    fn sorted_pairs3(nb: &NeighborSearch<f64, 3>, n: usize) -> Vec<(usize, usize, bool)> {
         let mut out = Vec::new();
         for i in 0..n {
             let nbr = nb.of(i);
