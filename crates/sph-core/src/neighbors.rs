@@ -657,7 +657,10 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
 mod tests {
     use super::*;
 
-    fn sorted_pairs(nb: &NeighborSearch<f64, 2>, n: usize) -> Vec<(usize, usize, bool)> {
+    fn sorted_pairs<const D: usize>(
+        nb: &NeighborSearch<f64, D>,
+        n: usize,
+    ) -> Vec<(usize, usize, bool)> {
         let mut out = Vec::new();
         for i in 0..n {
             let nbr = nb.of(i);
@@ -666,6 +669,16 @@ mod tests {
         }
         out.sort_unstable();
         out
+    }
+
+    /// Uniform numbers in [0, 1) from a linear congruential generator seeded with `seed`.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
     }
 
     /// In 3D, where the sweep skips the neighbour cells beyond the support particle by
@@ -678,13 +691,7 @@ mod tests {
             Periodic::default().with_axis(1, 0.0, 0.2),
         ] {
             let kernel = CubicSpline::<f64, 3>::new(0.01);
-            let mut seed = 11u64;
-            let mut rnd = move || {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (seed >> 11) as f64 / (1u64 << 53) as f64
-            };
+            let mut rnd = uniform(11);
             let x: Vec<Vector<f64, 3>> = (0..4000)
                 .map(|_| Vector::<f64, 3>::new(rnd() * 0.2, rnd() * 0.2, rnd() * 0.1))
                 .collect();
@@ -713,20 +720,9 @@ mod tests {
                 nb.set_periodic(periodic);
                 nb.index_boundary(&xb, &kernel, skin);
                 nb.update(&x, &xb, &kernel, skin);
-                assert_eq!(sorted_pairs3(&nb, x.len()), brute, "skin {skin}");
+                assert_eq!(sorted_pairs(&nb, x.len()), brute, "skin {skin}");
             }
         }
-    }
-
-    fn sorted_pairs3(nb: &NeighborSearch<f64, 3>, n: usize) -> Vec<(usize, usize, bool)> {
-        let mut out = Vec::new();
-        for i in 0..n {
-            let nbr = nb.of(i);
-            out.extend(nbr.fluid.index.iter().map(|&j| (i, j as usize, false)));
-            out.extend(nbr.boundary.index.iter().map(|&b| (i, b as usize, true)));
-        }
-        out.sort_unstable();
-        out
     }
 
     /// Reused candidate lists give exactly the pairs of a fresh (skinless) search, also
@@ -740,13 +736,7 @@ mod tests {
 
     fn verlet_lists_match_fresh_search_in(periodic: Periodic<f64, 2>) {
         let kernel = CubicSpline::<f64, 2>::new(0.01);
-        let mut seed = 7u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(7);
         let mut x: Vec<Vector<f64, 2>> = (0..3000)
             .map(|_| Vector::<f64, 2>::new(rnd() * 0.5, rnd() * 0.5))
             .collect();
