@@ -3,6 +3,9 @@
 //! pair computed once per step and reused by every pass (density, pressure iterations,
 //! viscosity, boundary reactions).
 //!
+//! In 3D the sweep skips, particle by particle, the neighbour cells whose box lies beyond
+//! the support (a quarter of the 27 cells on average).
+//!
 //! Pairs are stored per chunk of [`CHUNK`] consecutive fluid particles, so each rayon task
 //! fills and later reads its own block without synchronisation or per-pair allocation.
 //! The boundary grid is rebuilt only when a boundary set moved: static walls are indexed once.
