@@ -176,11 +176,17 @@ fn compact_within<T: Real, const D: usize>(
     skip: u32,
     candidates: impl ExactSizeIterator<Item = (Vector<T, D>, u32)>,
 ) -> usize {
-    // Grown, never shrunk: a shorter list leaves the slots beyond it as they are.
-    if near.len() <= candidates.len() {
-        near.resize(candidates.len() + 1, (Vector::zeros(), T::zero(), 0));
-    }
+    make_room(near, candidates.len());
     compact_from(near, 0, r2max, skip, candidates)
+}
+
+/// Grows `near` to hold `n` candidates and the one slot the compaction writes past them.
+/// Grown, never shrunk: a shorter list leaves the slots beyond it as they are.
+#[inline]
+fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
+    if near.len() <= n {
+        near.resize(n + 1, (Vector::zeros(), T::zero(), 0));
+    }
 }
 
 /// [`compact_within`] appending after the first `m` entries of `near`, which must have
@@ -501,10 +507,14 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
-            // Per neighbour cell: its candidates' range in `cand_x` and its lowest corner
-            // (`None` for the own cell and the periodic images, which are always tested).
+            // Per neighbour cell, where cells are culled: its candidates' range in `cand_x`
+            // and its lowest corner (`None` for the own cell and the periodic images,
+            // which are always tested).
             let mut ranges: Vec<(usize, usize, Option<Vector<T, D>>)> = Vec::new();
             let edge = crate::real::<T>(cell);
+            let corner = |coord: &[i64; D]| {
+                Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell))
+            };
             let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for i in ci * CHUNK..end {
@@ -519,33 +529,31 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                         let start = cand_j.len();
                         cand_j.extend_from_slice(fg.points_in(nc));
-                        // The particle's own cell is never culled (a point clamped to
-                        // the grid's range lies outside its cell's box).
-                        let coord = fg.cells[nc as usize].coord;
-                        let lo = (nc as usize != c).then(|| {
-                            Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell))
-                        });
-                        ranges.push((start, cand_j.len(), lo));
+                        if culls_cells(D) {
+                            // The particle's own cell is never culled (a point clamped to
+                            // the grid's range lies outside its cell's box).
+                            let lo =
+                                (nc as usize != c).then(|| corner(&fg.cells[nc as usize].coord));
+                            ranges.push((start, cand_j.len(), lo));
+                        }
                     }
                     cand_x.extend(cand_j.iter().map(|&j| x[j as usize]));
                     if periodic.is_periodic() {
-                        let coord = fg.cells[c].coord;
-                        let lo =
-                            Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell));
+                        let lo = corner(&fg.cells[c].coord);
                         let hi = lo.add_scalar(radius);
                         let start = cand_j.len();
                         images(fg, x, &lo, &hi, &mut |xj, j| {
                             cand_x.push(xj);
                             cand_j.push(j);
                         });
-                        ranges.push((start, cand_j.len(), None));
+                        if culls_cells(D) {
+                            ranges.push((start, cand_j.len(), None));
+                        }
                     }
                 }
                 // About a third of the candidates lie within `radius` (2D).
                 let m = if culls_cells(D) {
-                    if near.len() <= cand_j.len() {
-                        near.resize(cand_j.len() + 1, (Vector::zeros(), T::zero(), 0));
-                    }
+                    make_room(&mut near, cand_j.len());
                     let mut m = 0;
                     for (a, b, lo) in &ranges {
                         if lo.is_some_and(|lo| cell_out_of_reach(&xi, &lo, edge, r2max)) {
