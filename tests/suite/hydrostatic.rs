@@ -531,3 +531,53 @@ fn settled_pool_carries_gravity_with_its_discrete_gradient() {
         "renormalised: the pressure gradient is {renormalised:.4} ρ0 g"
     );
 }
+
+/// Columns at rest of three depths (30, 45 and 65 spacings; 1.62 m wide, d = 1 cm, α = 0.05,
+/// c = 25 m/s, a 0.2 s gravity ramp) under PCISPH and DFSPH at their defaults: the mean
+/// iterations per step and the steps at the iteration cap over 2-3 s, and the fastest
+/// particle over 2.5-3 s against `√(2 g H)`. PCISPH's cold-started Jacobi iteration carries
+/// the column's load up by about a support per iteration, so its iterations grow with the
+/// depth; DFSPH's warm start keeps its iterations few, and its stop test on the mean lets
+/// the deepest column stir. A measurement for docs/known-gaps.md: `cargo test --test suite
+/// hydrostatic::deep_columns_at_rest -- --ignored --nocapture` (about 2 minutes).
+#[test]
+#[ignore = "a measurement of about 2 minutes; its figures are in docs/known-gaps.md"]
+fn deep_columns_at_rest() {
+    for depth in [0.3, 0.45, 0.65] {
+        for solver in ["pcisph", "dfsph"] {
+            let text = format!(
+                "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+                 solver = \"{solver}\"\ngravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\n\
+                 max = [1.62, {}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.62, {depth}]\n",
+                depth + 0.3
+            );
+            let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
+            let cap = if solver == "dfsph" {
+                scene.dfsph.max_iterations
+            } else {
+                scene.pcisph.max_iterations
+            };
+            let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+            let (mut iterations, mut steps, mut capped, mut vmax) = (0u64, 0u64, 0u64, 0.0f64);
+            while sim.time() < 3.0 {
+                sim.step().unwrap();
+                if sim.time() > 2.0 {
+                    let st = sim.stats();
+                    iterations += st.iterations as u64;
+                    steps += 1;
+                    capped += (st.iterations >= cap) as u64;
+                }
+                if sim.time() > 2.5 {
+                    vmax = vmax.max(common::fastest_speed_2d(&sim));
+                }
+            }
+            println!(
+                "{solver}, {:.0} spacings deep: {:.1} iterations per step over 2-3 s, {capped} of \
+                 {steps} steps at the cap, fastest particle over 2.5-3 s {:.4} √(2gH)",
+                depth / 0.01,
+                iterations as f64 / steps as f64,
+                vmax / (2.0 * G * depth).sqrt()
+            );
+        }
+    }
+}

@@ -3,8 +3,6 @@
 //! explicit (weak) coupling goes unstable under PCISPH (WCSPH's short steps keep it stable:
 //! its twins float too).
 
-use splashdown::Field;
-
 /// A 2:1 box (0.16 x 0.08 m, 16 x 8 spacings) of density `ratio ρ0`, carved 0.18 m deep into
 /// a 0.3 m column in a 0.6 m tank, released at rest.
 fn light_box_scene(ratio: f64, mode: &str, solver: &str) -> splashdown::Scene {
@@ -31,29 +29,14 @@ struct Outcome {
     draft_error: f64,
     /// The same from the zero-pressure level.
     zero_pressure_error: f64,
+    /// The same from the undisturbed level far from the body (the top particles).
+    top_error: f64,
     /// Archimedes' draft of the box with the water on its top, mean over the last second, in
     /// spacings: the offsets in spacings are the errors times this, not times the box's
     /// own draft (the water on top adds about half a spacing to it).
     loaded_draft_in_d: f64,
     capped_after_release: u64,
     nan: bool,
-}
-
-/// Water resting on the box's top (fluid particles above it within its width): a surfaced
-/// flat-topped box carries the particles that rose with it, whose weight Archimedes'
-/// balance must include (measured: about 0.49 d of water, eight particles, on the
-/// 16-spacing top at every ratio, which adds half a spacing to Archimedes' draft).
-fn water_on_top(sim: &splashdown::SceneSimulation, scene: &splashdown::Scene) -> f64 {
-    let body = &sim.bodies()[0];
-    let half = scene.body[0].half_extents.as_ref().unwrap();
-    let x = sim.field(Field::Positions);
-    let m = scene.rest_density * scene.spacing * scene.spacing;
-    let top = body.position[1] + half[1];
-    let on = x
-        .chunks(2)
-        .filter(|p| (p[0] - body.position[0]).abs() < half[0] && p[1] > top)
-        .count();
-    on as f64 * m
 }
 
 /// The constant-density iteration's cap of the scene's solver (PCISPH's for WCSPH, which
@@ -67,10 +50,15 @@ fn iteration_cap(scene: &splashdown::Scene) -> u32 {
 }
 
 fn release(ratio: f64, mode: &str, solver: &str, end: f64) -> Outcome {
-    release_scene(&light_box_scene(ratio, mode, solver), end)
+    release_scene(&light_box_scene(ratio, mode, solver), end, 1.0)
 }
 
-fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
+/// Steps `scene` (a light body released under water) to `end` and averages its drafts over
+/// the last `window` seconds against Archimedes' draft of the body with the water resting
+/// on it (`sph_study::water_on_body`: about 0.49 d of water, eight particles, on the
+/// 16-spacing top of the light boxes at every ratio, which adds half a spacing to their
+/// Archimedes draft; none on a disc).
+fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
     let ratio = scene.body[0].density.unwrap() / scene.rest_density;
     let (mode, solver) = (
         scene.coupling.mode.name(),
@@ -78,10 +66,10 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
     );
     let scene = scene.clone();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-    let half = scene.body[0].half_extents.clone().unwrap();
-    let box_mass = 1000.0 * ratio * 4.0 * half[0] * half[1];
-    let (mut ratio_sum, mut samples, mut capped) = (0.0, 0.0f64, 0);
-    let (mut zp_sum, mut loaded_sum) = (0.0, 0.0);
+    let section = sph_study::Section::of(&scene.body[0]).unwrap();
+    let body_mass = scene.rest_density * ratio * section.area();
+    let (mut sums, mut samples, mut capped) = ([0.0; 3], 0.0f64, 0);
+    let mut loaded_sum = 0.0;
     let solver = solver.as_str();
     let cap = iteration_cap(&scene);
     let mut error = None;
@@ -93,16 +81,18 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
         }
         let st = sim.stats();
         nan |= !st.kinetic_energy.is_finite();
-        // After the release transient (the ramp and the rise: the boxes surface by 0.8 s).
+        // After the release transient (the ramp and the rise: the bodies surface by 0.8 s).
         if sim.time() > 1.0 {
             capped += (st.iterations >= cap) as u64;
         }
-        if sim.time() > end - 1.0 {
-            let loaded =
-                (box_mass + water_on_top(&sim, &scene)) / (scene.rest_density * 2.0 * half[0]);
+        if sim.time() > end - window {
+            let loaded = section.draft_holding(
+                (body_mass + sph_study::water_on_body(&sim, &scene)) / scene.rest_density,
+            );
             let drafts = sph_study::drafts(&sim, &scene);
-            ratio_sum += drafts[0] / loaded;
-            zp_sum += drafts[1] / loaded;
+            for (sum, draft) in sums.iter_mut().zip(&drafts) {
+                *sum += draft / loaded;
+            }
             loaded_sum += loaded;
             samples += 1.0;
         }
@@ -110,26 +100,27 @@ fn release_scene(scene: &splashdown::Scene, end: f64) -> Outcome {
     let samples = samples.max(1.0);
     let out = Outcome {
         error,
-        draft_error: ratio_sum / samples - 1.0,
-        zero_pressure_error: zp_sum / samples - 1.0,
+        draft_error: sums[0] / samples - 1.0,
+        zero_pressure_error: sums[1] / samples - 1.0,
+        top_error: sums[2] / samples - 1.0,
         loaded_draft_in_d: loaded_sum / samples / scene.spacing,
         capped_after_release: capped,
         nan,
     };
-    let own_draft = ratio * 2.0 * half[1] / scene.spacing;
+    let own_draft = section.draft_holding(ratio * section.area()) / scene.spacing;
+    let off = |e: f64| format!("{:+.3} d ({:+.2}%)", e * out.loaded_draft_in_d, 100.0 * e);
     println!(
         "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
-         (the box's own {own_draft:.2} d, the water on top {:.2} d); draft off by {:+.3} d \
-         ({:+.4}) from the filled level, {:+.3} d ({:+.4}) from the zero-pressure level; \
-         capped steps after 1 s {}",
+         (the body's own {own_draft:.2} d, the water on it {:.2} d); draft off by {} from the \
+         filled level, {} from the zero-pressure level, {} from the far level; capped steps \
+         after 1 s {}",
         sim.time(),
         out.error,
         out.loaded_draft_in_d,
         out.loaded_draft_in_d - own_draft,
-        out.draft_error * out.loaded_draft_in_d,
-        out.draft_error,
-        out.zero_pressure_error * out.loaded_draft_in_d,
-        out.zero_pressure_error,
+        off(out.draft_error),
+        off(out.zero_pressure_error),
+        off(out.top_error),
         out.capped_after_release
     );
     out
@@ -203,7 +194,7 @@ fn light_box_draft_at_two_resolutions() {
             for spacing in [0.01, 0.005] {
                 let mut scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
                 scene.boundary_pressure = model;
-                let o = release_scene(&scene, 3.0);
+                let o = release_scene(&scene, 3.0, 1.0);
                 assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
                 println!(
                     "{} ratio {ratio}, d = {spacing} m: Archimedes' draft {:.2} d, off by \
@@ -233,36 +224,10 @@ fn light_box_draft_at_two_resolutions() {
 #[test]
 #[ignore = "twelve releases, about 3 minutes; the suite runs the f64 ones"]
 fn light_box_twins_agree_across_solvers() {
-    use splashdown::scene::Precision;
     for ratio in [0.1, 0.5] {
-        let mut mean_and_spread = Vec::new();
-        for solver in ["pcisph", "wcsph"] {
-            let mut offsets = Vec::new();
-            for (precision, shift) in [
-                (Precision::F64, 0.0),
-                (Precision::F32, 0.0),
-                (Precision::F64, 0.002),
-            ] {
-                let mut scene = light_box_scene(ratio, "strong", solver);
-                scene.precision = precision;
-                scene.body[0].position[0] += shift;
-                let o = release_scene(&scene, 3.0);
-                assert!(
-                    o.error.is_none() && !o.nan,
-                    "{solver} {ratio}: {:?}",
-                    o.error
-                );
-                assert_eq!(o.capped_after_release, 0, "{solver} {ratio}: capped steps");
-                offsets.push(o.draft_error * o.loaded_draft_in_d);
-            }
-            let (lo, hi) = offsets
-                .iter()
-                .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-            let mean = offsets.iter().sum::<f64>() / offsets.len() as f64;
-            println!("{solver} ratio {ratio}: offsets {offsets:+.3?} d, mean {mean:+.3} d, spread {:.3} d", hi - lo);
-            mean_and_spread.push((mean, hi - lo));
-        }
-        let (p, w) = (mean_and_spread[0], mean_and_spread[1]);
+        let make = |solver: &str| light_box_scene(ratio, "strong", solver);
+        let [p, w] =
+            ["pcisph", "wcsph"].map(|solver| mean_and_spread(&twins(&make, solver, 3.0, 1.0), 0));
         assert!(
             (p.0 - w.0).abs() <= p.1.max(w.1),
             "ratio {ratio}: PCISPH {:+.3} d and WCSPH {:+.3} d differ beyond their twins' spread {:.3} d",
@@ -271,6 +236,145 @@ fn light_box_twins_agree_across_solvers() {
             p.1.max(w.1)
         );
     }
+}
+
+/// The offsets (in spacings) of the three twins of `make(solver)` (f64, f32, the body
+/// started 0.2 d to the side) from Archimedes' draft, read from the filled, zero-pressure
+/// and far levels, each run to `end` and averaged over its last `window` seconds; every
+/// twin floats without error, NaN or capped step.
+fn twins(
+    make: &dyn Fn(&str) -> splashdown::Scene,
+    solver: &str,
+    end: f64,
+    window: f64,
+) -> Vec<[f64; 3]> {
+    use splashdown::scene::Precision;
+    let mut offsets = Vec::new();
+    for (precision, shift) in [
+        (Precision::F64, 0.0),
+        (Precision::F32, 0.0),
+        (Precision::F64, 0.2),
+    ] {
+        let mut scene = make(solver);
+        scene.precision = precision;
+        scene.body[0].position[0] += shift * scene.spacing;
+        let o = release_scene(&scene, end, window);
+        assert!(o.error.is_none() && !o.nan, "{solver}: {:?}", o.error);
+        assert_eq!(o.capped_after_release, 0, "{solver}: capped steps");
+        let d = o.loaded_draft_in_d;
+        offsets.push([
+            o.draft_error * d,
+            o.zero_pressure_error * d,
+            o.top_error * d,
+        ]);
+    }
+    offsets
+}
+
+/// Mean and spread (max − min) of reading `k` of `twins`, printed.
+fn mean_and_spread(twins: &[[f64; 3]], k: usize) -> (f64, f64) {
+    let values: Vec<f64> = twins.iter().map(|t| t[k]).collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let reading = ["filled", "zero-pressure", "far"][k];
+    println!(
+        "  {reading} level: offsets {values:+.3?} d, mean {mean:+.3} d, spread {:.3} d",
+        hi - lo
+    );
+    (mean, hi - lo)
+}
+
+/// A disc of radius 0.12 m (12 spacings) and density `ratio ρ0`, its centre 0.15 m over
+/// the floor of a 0.64 m x 0.32 m column (its top 5 spacings under the surface), released
+/// at rest. At this size Archimedes' drafts are 2.3, 3.8, 6.1 and 12 spacings at ratios
+/// 0.05, 0.1, 0.2 and 0.5 (the light boxes': 0.9-4.5 d with the water on their tops), so
+/// 3% of the shallowest is 0.07 d. The column is 32 spacings deep: PCISPH at its defaults
+/// (max norm, η = 1%, a cold start) iterates about as many times per step as the column
+/// is deep (43 at rest here; 76 at 45 spacings, and a 65-spacing column runs into the cap
+/// of 100: docs/known-gaps.md), which bounds the disc's size.
+fn light_ball_scene(ratio: f64, solver: &str) -> splashdown::Scene {
+    let text = format!(
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
+         gravity_ramp = 0.2\n\
+         [[container]]\nmin = [0.0, 0.0]\nmax = [0.64, 0.6]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.64, 0.32]\n\
+         [[body]]\nname = \"ball\"\nshape = \"ball\"\nradius = 0.12\nposition = [0.32, 0.15]\n\
+         density = {}\ncarve = true\n",
+        1000.0 * ratio
+    );
+    splashdown::Scene::from_toml_str(&text, "light ball").unwrap()
+}
+
+/// The balls' run: 7 s, drafts averaged over the last 2. The disc heaves with a period of
+/// about 0.6 s after it surfaces (0.4 s after the release) and the heave decays slowly
+/// (kinetic energy 1.5 J/m at 1 s, 0.005 J/m at 5 s, ratio 0.1 under PCISPH), so the
+/// window opens once it has settled.
+const BALL_RUN: (f64, f64) = (7.0, 2.0);
+
+/// Discs of density ratio 0.05-0.5 under PCISPH's strong coupling rise, surface and float:
+/// no error, no NaN, no capped step after the rise, and Archimedes' draft within 3% (the
+/// target of strong coupling, docs/results.md) read from the zero-pressure level, within
+/// half a spacing from the filled and far levels (their reading's resolution, as for the
+/// boxes). Measured from the zero-pressure level: −1.8%, +1.6%, +0.2%, +0.1% at ratios
+/// 0.05, 0.1, 0.2, 0.5 (−0.04, +0.06, +0.01, +0.01 d); from the filled level −0.13, −0.05,
+/// −0.07, −0.10 d (−5.5%, −1.4%, −1.1%, −0.8%); from the far level −0.32 to −0.41 d
+/// (−17% to −2.9%). The twins' spreads (`light_ball_twins_agree_across_solvers`) are
+/// 0.03-0.09 d, 3.7% of the shallowest draft: at ratio 0.05 the 3% is not resolved.
+#[test]
+fn light_balls_rise_and_float() {
+    for ratio in [0.05, 0.1, 0.2, 0.5] {
+        let o = release_scene(&light_ball_scene(ratio, "pcisph"), BALL_RUN.0, BALL_RUN.1);
+        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
+        assert!(
+            o.zero_pressure_error.abs() < 0.03,
+            "ratio {ratio}: draft off by {:+.4} of Archimedes from the zero-pressure level",
+            o.zero_pressure_error
+        );
+        for (reading, e) in [("filled", o.draft_error), ("far", o.top_error)] {
+            let off_in_d = e * o.loaded_draft_in_d;
+            assert!(
+                off_in_d.abs() < 0.5,
+                "ratio {ratio}: draft off by {off_in_d:+.3} d from the {reading} level"
+            );
+        }
+    }
+}
+
+/// The balls' twins (f64, f32, shifted 0.2 d) under PCISPH with strong coupling and under
+/// WCSPH: the draft's offset from each reading with the twins' spread, and PCISPH and
+/// WCSPH agreeing from the filled level within the larger spread (as the boxes': the level
+/// is the fluid's volume, the same datum for both solvers; their zero-pressure levels read
+/// their own pressure fields). A measurement for docs/results.md: `cargo test --test suite
+/// strong_coupling::light_ball_twins -- --ignored --nocapture` (about 10 minutes on 2
+/// cores, WCSPH's short steps most of it).
+#[test]
+#[ignore = "24 releases, about 10 minutes; the suite runs the PCISPH f64 ones"]
+fn light_ball_twins_agree_across_solvers() {
+    let mut disagree = Vec::new();
+    for ratio in [0.05, 0.1, 0.2, 0.5] {
+        let make = |solver: &str| light_ball_scene(ratio, solver);
+        let mut filled = Vec::new();
+        for solver in ["pcisph", "wcsph"] {
+            let t = twins(&make, solver, BALL_RUN.0, BALL_RUN.1);
+            println!("{solver} ratio {ratio}:");
+            filled.push(mean_and_spread(&t, 0));
+            mean_and_spread(&t, 1);
+            mean_and_spread(&t, 2);
+        }
+        let (p, w) = (filled[0], filled[1]);
+        if (p.0 - w.0).abs() > p.1.max(w.1) {
+            disagree.push(format!(
+                "ratio {ratio}: PCISPH {:+.3} d and WCSPH {:+.3} d differ beyond their twins' \
+                 spread {:.3} d",
+                p.0,
+                w.0,
+                p.1.max(w.1)
+            ));
+        }
+    }
+    assert!(disagree.is_empty(), "{disagree:?}");
 }
 
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)

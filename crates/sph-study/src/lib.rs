@@ -7,14 +7,19 @@
 //! no other run of the same scene beats in both wall time and error, and
 //! [`convergence_orders`] fits the observed order `p` of `error ∝ d^p` per configuration.
 
+pub mod floating;
 pub mod hydrostatic;
 pub mod metrics;
 
+use floating::*;
+pub use floating::{
+    archimedes_draft, draft, drafts, free_surface, water_on_body, zero_pressure_fit, FreeSurface,
+    Section,
+};
 use metrics::*;
 pub use metrics::{
-    archimedes_draft, channel_profile_error, draft, drafts, free_surface, front_error,
-    height_error, interpolate, martin_moyce, martin_moyce_height, zero_pressure_fit, Channel,
-    FreeSurface, FrontFit, FRONT_SAMPLE_DT,
+    channel_profile_error, front_error, height_error, interpolate, martin_moyce,
+    martin_moyce_height, Channel, FrontFit, FRONT_SAMPLE_DT,
 };
 use serde::{Deserialize, Serialize};
 use splashdown::core::{BoundaryModel, BoundaryPressure, DensityForm, PressureGradient};
