@@ -37,6 +37,9 @@ pub struct Summary {
     pub mean_dt: f64,
     /// Mean pressure iterations per step (DFSPH: of the constant-density solve).
     pub mean_iterations: f64,
+    /// PCISPH, DFSPH: steps whose pressure solve stopped at its `max_iterations` with its
+    /// stop test unmet (`StepStats::capped`).
+    pub capped_steps: u64,
     /// DFSPH: mean iterations of the divergence-free solve per step (0 otherwise).
     pub mean_divergence_iterations: f64,
     /// Mean fluid-fluid pairs per step.
@@ -72,6 +75,7 @@ pub struct Accumulator {
     dt: f64,
     iterations: f64,
     divergence_iterations: f64,
+    capped: u64,
     ff: f64,
     fb: f64,
     active: f64,
@@ -91,6 +95,7 @@ impl Accumulator {
         self.dt += s.dt;
         self.iterations += s.iterations as f64;
         self.divergence_iterations += s.divergence_iterations as f64;
+        self.capped += s.capped as u64;
         self.ff += s.fluid_fluid_pairs as f64;
         self.fb += s.fluid_boundary_pairs as f64;
         self.active += s.active_boundary as f64;
@@ -115,6 +120,7 @@ impl Accumulator {
         out.mean_dt = self.dt / n;
         out.mean_iterations = self.iterations / n;
         out.mean_divergence_iterations = self.divergence_iterations / n;
+        out.capped_steps = self.capped;
         out.mean_fluid_fluid_pairs = self.ff / n;
         out.mean_fluid_boundary_pairs = self.fb / n;
         out.mean_active_boundary = self.active / n;

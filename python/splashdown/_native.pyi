@@ -90,7 +90,8 @@ class Simulation:
     @property
     def stats(self) -> Dict[str, Any]:
         """Statistics of the last step: step, time, dt, iterations, solver_density_error,
-        fluid_fluid_pairs, fluid_boundary_pairs, active_boundary, body_pair_evaluations,
+        capped (a pressure solve stopped at its cap with its stop test unmet),
+        divergence_iterations, divergence_error, fluid_fluid_pairs, fluid_boundary_pairs, active_boundary, body_pair_evaluations,
         max_density_error,
         mean_density_error, near_wall_particles, near_wall_density_error, kinetic_energy,
         linear_momentum, angular_momentum, escaped_particles, penetrating_particles."""

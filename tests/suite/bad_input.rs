@@ -351,6 +351,7 @@ fn cli_reports_errors_in_one_line() {
         "ns_per_particle_step",
         "mean_dt",
         "mean_iterations",
+        "capped_steps",
         "mean_fluid_fluid_pairs",
         "mean_fluid_boundary_pairs",
         "mean_active_boundary",

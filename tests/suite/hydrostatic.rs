@@ -532,6 +532,51 @@ fn settled_pool_carries_gravity_with_its_discrete_gradient() {
     );
 }
 
+/// A pressure solve that stops at its cap says so: a 0.3 m column (30 spacings, d = 1 cm)
+/// at rest needs about 50 PCISPH iterations a step at the defaults (max norm, η = 1%; see
+/// `deep_columns_at_rest`), so with `max_iterations = 5` every step after the gravity ramp
+/// stops at the cap with its error above η and is counted in the summary's `capped_steps`,
+/// and with the default cap of 100 none is (each step's flag agreeing with its iterations
+/// and error).
+#[test]
+fn capped_pressure_solves_are_counted() {
+    let run = |cap: u32| {
+        let text = format!(
+            "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+             solver = \"pcisph\"\ngravity_ramp = 0.2\n[pcisph]\nmax_iterations = {cap}\n\
+             [[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.4]\n[[fluid]]\nmin = [0.0, 0.0]\n\
+             max = [0.6, 0.3]\n"
+        );
+        let scene = splashdown::Scene::from_toml_str(&text, "capped column").unwrap();
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        let mut capped_after_ramp = 0;
+        let mut steps_after_ramp = 0;
+        while sim.time() < 0.5 {
+            sim.step().unwrap();
+            let st = sim.stats();
+            let unmet = st.iterations >= cap && st.solver_density_error >= 0.01;
+            assert_eq!(
+                st.capped, unmet,
+                "step {}: flag against the iteration",
+                st.step
+            );
+            if sim.time() > 0.3 {
+                steps_after_ramp += 1;
+                capped_after_ramp += st.capped as u64;
+            }
+        }
+        let summary = sim.summary();
+        (summary.capped_steps, capped_after_ramp, steps_after_ramp)
+    };
+    let (total, after, steps) = run(5);
+    println!("cap 5: {total} capped steps, {after} of {steps} after the ramp");
+    assert_eq!(after, steps, "with a cap of 5 some steps converged");
+    assert!(total >= after);
+    let (total, _, _) = run(100);
+    println!("cap 100: {total} capped steps");
+    assert_eq!(total, 0, "the default cap was reached");
+}
+
 /// Columns at rest of three depths (30, 45 and 65 spacings; 1.62 m wide, d = 1 cm, α = 0.05,
 /// c = 25 m/s, a 0.2 s gravity ramp) under PCISPH and DFSPH at their defaults: the mean
 /// iterations per step and the steps at the iteration cap over 2-3 s, and the fastest
@@ -552,11 +597,6 @@ fn deep_columns_at_rest() {
                 depth + 0.3
             );
             let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
-            let cap = if solver == "dfsph" {
-                scene.dfsph.max_iterations
-            } else {
-                scene.pcisph.max_iterations
-            };
             let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
             let (mut iterations, mut steps, mut capped, mut vmax) = (0u64, 0u64, 0u64, 0.0f64);
             while sim.time() < 3.0 {
@@ -565,7 +605,7 @@ fn deep_columns_at_rest() {
                     let st = sim.stats();
                     iterations += st.iterations as u64;
                     steps += 1;
-                    capped += (st.iterations >= cap) as u64;
+                    capped += st.capped as u64;
                 }
                 if sim.time() > 2.5 {
                     vmax = vmax.max(common::fastest_speed_2d(&sim));

@@ -37,6 +37,9 @@ pub struct Solve<T> {
     /// The predicted compressions `max(ρ*_i/ρ0 − 1, 0)` at the last iteration (for the
     /// divergence source: `max(Δt ρ̇_i/ρ0, 0)`), in the problem's norm.
     pub density_error: T,
+    /// True when the iteration stopped at its cap with its stop test unmet (false for a
+    /// solve that was not run).
+    pub capped: bool,
 }
 
 /// What a constant-density solve writes (`pressures` holding the previous step's `p_i` on
@@ -352,6 +355,7 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
         };
         let mut iterations = 0;
         let mut err = T::zero();
+        let mut capped = true;
         while iterations < self.max_iterations {
             // The sources from the predicted velocities.
             let (a, v, dt) = (&*accelerations, self.velocities, self.dt);
@@ -402,12 +406,14 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
             }
             let bodies_settled = body_residual * dt_f < crate::to_f64(self.eta) * spacing;
             if iterations >= self.min_iterations && err < self.eta && bodies_settled {
+                capped = false;
                 break;
             }
         }
         Solve {
             iterations,
             density_error: err,
+            capped,
         }
     }
 }

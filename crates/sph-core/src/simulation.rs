@@ -353,7 +353,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 visc.acceleration(i, nbr, fluid, boundary) + g
             }
         };
-        let (iterations, solver_err) = match self.params.solver {
+        let (iterations, solver_err, capped) = match self.params.solver {
             SolverKind::Wcsph => {
                 let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
                 let (qb, c) = (&self.wall_pressure.p_over_rho2, &self.gradient_correction);
@@ -361,7 +361,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, c, mb, qb)
                 });
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
-                (1, 0.0)
+                (1, 0.0, false)
             }
             solver => {
                 let (eta, norm, min_iterations, max_iterations, warm_start) =
@@ -403,7 +403,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 } else {
                     self.pcisph.solve(&problem, self.pcisph_prototype, out)
                 };
-                (s.iterations, to_f64(s.density_error))
+                (s.iterations, to_f64(s.density_error), s.capped)
             }
         };
         boundary_reactions(
@@ -504,6 +504,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             dt: to_f64(dt),
             iterations,
             solver_density_error: solver_err,
+            capped: capped || divergence.capped,
             divergence_iterations: divergence.iterations,
             divergence_error: to_f64(divergence.density_error),
             fluid_fluid_pairs: self.nb.fluid_fluid_pairs(),

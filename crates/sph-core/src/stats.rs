@@ -15,6 +15,11 @@ pub struct StepStats {
     /// PCISPH, DFSPH: predicted density error at the last iteration, in the stop criterion's norm
     /// (`pcisph.norm`: max or mean; 0 for WCSPH).
     pub solver_density_error: f64,
+    /// PCISPH, DFSPH: a pressure solve of the step (either of DFSPH's two) stopped at its
+    /// `max_iterations` with its stop test unmet, so the step went on with a density (or
+    /// divergence) error above `η`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub capped: bool,
     /// DFSPH: iterations of the divergence-free solve (0 for the other solvers).
     pub divergence_iterations: u32,
     /// DFSPH: the divergence-free solve's `max(Δt Dρ/Dt, 0)/ρ0` at its last iteration, in

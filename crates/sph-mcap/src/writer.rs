@@ -107,7 +107,7 @@ fn stamp(t: f64) -> Timestamp {
 
 const STATS_SCHEMA: &str = r#"{"type":"object","title":"splashdown.StepStats","properties":{
 "step":{"type":"integer"},"time":{"type":"number"},"dt":{"type":"number"},"iterations":{"type":"integer"},
-"solver_density_error":{"type":"number"},"divergence_iterations":{"type":"integer"},"divergence_error":{"type":"number"},
+"solver_density_error":{"type":"number"},"capped":{"type":"boolean"},"divergence_iterations":{"type":"integer"},"divergence_error":{"type":"number"},
 "fluid_fluid_pairs":{"type":"integer"},"fluid_boundary_pairs":{"type":"integer"},
 "active_boundary":{"type":"integer"},"body_pair_evaluations":{"type":"integer"},"max_density_error":{"type":"number"},"mean_density_error":{"type":"number"},
 "near_wall_particles":{"type":"integer"},"near_wall_density_error":{"type":"number"},"kinetic_energy":{"type":"number"},
