@@ -52,10 +52,17 @@ def test_dfsph_holds_its_mean_density_bound_from_python(scenes):
     # as in the Rust tests).
     scene = sd.Scene.load(scenes / "dam_break_2d.toml").set(solver="dfsph", dfsph={"eta": 0.01})
     sim = sd.Simulation(scene)
-    promised = False
+    promised, capped = False, 0
     for _ in range(150):
         stats = sim.step()
         assert stats["divergence_iterations"] >= 1 and stats["iterations"] >= 2
         if promised:
             assert stats["mean_density_error"] < 1.05 * 0.01, stats
-        promised = stats["iterations"] < scene["dfsph"].get("max_iterations", 100)
+        # A step whose solve stopped at its cap with the error unmet says so, and promises
+        # nothing; the summary counts those steps.
+        cap = scene["dfsph"].get("max_iterations", 100)
+        if stats["iterations"] >= cap and stats["solver_density_error"] >= 0.01:
+            assert stats["capped"], stats
+        capped += stats["capped"]
+        promised = not stats["capped"]
+    assert sim.summary()["capped_steps"] == capped
