@@ -377,6 +377,46 @@ fn light_ball_twins_agree_across_solvers() {
     assert!(disagree.is_empty(), "{disagree:?}");
 }
 
+/// Light boxes whose Archimedes draft is 4 spacings at every ratio (heights 80, 40, 20 and
+/// 8 d at ratios 0.05, 0.1, 0.2, 0.5; widths 1.2 times the least that keeps them upright,
+/// `b² > 6 s (1 − s) H²`), released with their bottoms 5 d over the floor and their tops
+/// 5 d under the surface, under PCISPH with strong coupling and `max_dt = 1 ms` (the
+/// 90-spacing column of the lightest does not hold still at the default steps:
+/// docs/known-gaps.md, "Deep columns"). A box held still 4 d deep lacks 0.03 d of buoyancy
+/// depth (docs/results.md), so at this draft 3% is 0.12 d, four times that. A measurement
+/// for docs/results.md: `cargo test --test suite strong_coupling::tall_light_boxes --
+/// --ignored --nocapture` (about 5 minutes).
+#[test]
+#[ignore = "a measurement of about 5 minutes; its figures are in docs/results.md"]
+fn tall_light_boxes_float_at_a_resolved_draft() {
+    for ratio in [0.05, 0.1, 0.2, 0.5] {
+        let height: f64 = 0.04 / ratio;
+        let least = (6.0 * ratio * (1.0 - ratio) as f64).sqrt() * height;
+        let width = (1.2 * least / 0.02).ceil() * 0.02;
+        let (tank, depth) = ((3.0 * width).max(0.6), height + 0.1);
+        let text = format!(
+            "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+             solver = \"pcisph\"\ngravity_ramp = 0.2\n[time_step]\nmax_dt = 0.001\n\
+             [[container]]\nmin = [0.0, 0.0]\nmax = [{tank}, {}]\n\
+             [[fluid]]\nmin = [0.0, 0.0]\nmax = [{tank}, {depth}]\n\
+             [[body]]\nname = \"box\"\nshape = \"cuboid\"\nhalf_extents = [{}, {}]\n\
+             position = [{}, {}]\ndensity = {}\ncarve = true\n",
+            depth + height,
+            width / 2.0,
+            height / 2.0,
+            tank / 2.0,
+            0.05 + height / 2.0,
+            1000.0 * ratio
+        );
+        let scene = splashdown::Scene::from_toml_str(&text, "tall light box").unwrap();
+        println!(
+            "ratio {ratio}: box {width:.2} x {height:.2} m in a {tank:.2} x {depth:.2} m column"
+        );
+        let o = release_scene(&scene, BALL_RUN.0, BALL_RUN.1);
+        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+    }
+}
+
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
 /// and a moderate one (0.5) rise and float without error, NaN or capped steps, with the
 /// same half-spacing bound on the draft.
