@@ -389,9 +389,9 @@ fn light_ball_twins_agree_across_solvers() {
 #[test]
 #[ignore = "a measurement of about 5 minutes; its figures are in docs/results.md"]
 fn tall_light_boxes_float_at_a_resolved_draft() {
-    for ratio in [0.05, 0.1, 0.2, 0.5] {
-        let height: f64 = 0.04 / ratio;
-        let least = (6.0 * ratio * (1.0 - ratio) as f64).sqrt() * height;
+    for ratio in [0.05f64, 0.1, 0.2, 0.5] {
+        let height = 0.04 / ratio;
+        let least = (6.0 * ratio * (1.0 - ratio)).sqrt() * height;
         let width = (1.2 * least / 0.02).ceil() * 0.02;
         let (tank, depth) = ((3.0 * width).max(0.6), height + 0.1);
         let text = format!(
