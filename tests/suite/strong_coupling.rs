@@ -86,10 +86,15 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
             capped += (st.iterations >= cap) as u64;
         }
         if sim.time() > end - window {
-            let loaded = section.draft_holding(
-                (body_mass + sph_study::water_on_body(&sim, &scene)) / scene.rest_density,
-            );
-            let drafts = sph_study::drafts(&sim, &scene);
+            // One reading of the surface serves the water on the body and the drafts.
+            let surface = sph_study::free_surface(&sim, &scene);
+            let (drafts, water) = surface.map_or((vec![f64::NAN; 3], 0.0), |s| {
+                (
+                    sph_study::drafts_from(&sim, &scene, &s),
+                    sph_study::water_on_body(&sim, &scene, &s),
+                )
+            });
+            let loaded = section.draft_holding((body_mass + water) / scene.rest_density);
             for (sum, draft) in sums.iter_mut().zip(&drafts) {
                 *sum += draft / loaded;
             }
@@ -306,11 +311,11 @@ fn light_ball_scene(ratio: f64, solver: &str) -> splashdown::Scene {
     splashdown::Scene::from_toml_str(&text, "light ball").unwrap()
 }
 
-/// The balls' run: 7 s, drafts averaged over the last 2. The disc heaves with a period of
-/// about 0.6 s after it surfaces (0.4 s after the release) and the heave decays slowly
-/// (kinetic energy 1.5 J/m at 1 s, 0.005 J/m at 5 s, ratio 0.1 under PCISPH), so the
-/// window opens once it has settled.
-const BALL_RUN: (f64, f64) = (7.0, 2.0);
+/// The run of the discs and the tall boxes: 7 s, drafts averaged over the last 2. The disc
+/// heaves with a period of about 0.6 s after it surfaces (0.4 s after the release) and the
+/// heave decays slowly (kinetic energy 1.5 J/m at 1 s, 0.005 J/m at 5 s, ratio 0.1 under
+/// PCISPH), so the window opens once it has settled.
+const SETTLED_RUN: (f64, f64) = (7.0, 2.0);
 
 /// Discs of density ratio 0.05-0.5 under PCISPH's strong coupling rise, surface and float:
 /// no error, no NaN, no capped step after the rise, and Archimedes' draft within 3% (the
@@ -324,7 +329,11 @@ const BALL_RUN: (f64, f64) = (7.0, 2.0);
 #[test]
 fn light_balls_rise_and_float() {
     for ratio in [0.05, 0.1, 0.2, 0.5] {
-        let o = release_scene(&light_ball_scene(ratio, "pcisph"), BALL_RUN.0, BALL_RUN.1);
+        let o = release_scene(
+            &light_ball_scene(ratio, "pcisph"),
+            SETTLED_RUN.0,
+            SETTLED_RUN.1,
+        );
         assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
         assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
         assert!(
@@ -357,7 +366,7 @@ fn light_ball_twins_agree_across_solvers() {
         let make = |solver: &str| light_ball_scene(ratio, solver);
         let mut filled = Vec::new();
         for solver in ["pcisph", "wcsph"] {
-            let t = twins(&make, solver, BALL_RUN.0, BALL_RUN.1);
+            let t = twins(&make, solver, SETTLED_RUN.0, SETTLED_RUN.1);
             println!("{solver} ratio {ratio}:");
             filled.push(mean_and_spread(&t, 0));
             mean_and_spread(&t, 1);
@@ -412,7 +421,7 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
         println!(
             "ratio {ratio}: box {width:.2} x {height:.2} m in a {tank:.2} x {depth:.2} m column"
         );
-        let o = release_scene(&scene, BALL_RUN.0, BALL_RUN.1);
+        let o = release_scene(&scene, SETTLED_RUN.0, SETTLED_RUN.1);
         assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
     }
 }

@@ -258,8 +258,12 @@ pub fn draft(sim: &SceneSimulation, scene: &Scene) -> f64 {
 /// hydrostatic pressure extrapolates to zero, and from the undisturbed level far from the
 /// body ([`FreeSurface`]), in that order; NaN as [`draft`].
 pub fn drafts(sim: &SceneSimulation, scene: &Scene) -> Vec<f64> {
-    let (Some(surface), Some(body), Some(section)) = (
-        free_surface(sim, scene),
+    free_surface(sim, scene).map_or(vec![f64::NAN; 3], |s| drafts_from(sim, scene, &s))
+}
+
+/// [`drafts`] from a `surface` already read ([`free_surface`]).
+pub fn drafts_from(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) -> Vec<f64> {
+    let (Some(body), Some(section)) = (
         sim.bodies().into_iter().next(),
         scene.body.first().and_then(Section::of),
     ) else {
@@ -274,12 +278,11 @@ pub fn drafts(sim: &SceneSimulation, scene: &Scene) -> Vec<f64> {
 }
 
 /// The fluid resting on the scene's first body (kg per metre of depth): particles within
-/// its width, above its upper surface and above the filled level ([`FreeSurface::filled`]).
-/// A surfaced flat-topped box carries the particles that rose with it, whose weight
-/// Archimedes' balance must include; a disc sheds them.
-pub fn water_on_body(sim: &SceneSimulation, scene: &Scene) -> f64 {
-    let (Some(surface), Some(body), Some(section)) = (
-        free_surface(sim, scene),
+/// its width, above its upper surface and above the filled level of `surface`
+/// ([`FreeSurface::filled`]). A surfaced flat-topped box carries the particles that rose
+/// with it, whose weight Archimedes' balance must include; a disc sheds them.
+pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) -> f64 {
+    let (Some(body), Some(section)) = (
         sim.bodies().into_iter().next(),
         scene.body.first().and_then(Section::of),
     ) else {

@@ -13,8 +13,8 @@ pub mod metrics;
 
 use floating::*;
 pub use floating::{
-    archimedes_draft, draft, drafts, free_surface, water_on_body, zero_pressure_fit, FreeSurface,
-    Section,
+    archimedes_draft, draft, drafts, drafts_from, free_surface, water_on_body, zero_pressure_fit,
+    FreeSurface, Section,
 };
 use metrics::*;
 pub use metrics::{
