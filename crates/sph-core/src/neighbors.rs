@@ -165,44 +165,51 @@ impl<T: Real, const D: usize> Neighbors<'_, T, D> {
 /// A neighbour `j` at separation `r = x_i − x_j` with `|r|²`.
 type Near<T, const D: usize> = (Vector<T, D>, T, u32);
 
-/// Writes the candidates `(r, j)` with `|r|² < r2max`, except `j = skip` (the particle
-/// itself), to the front of `near` and returns how many there are. The test is a
-/// selection, not a branch: between a third (grid sweep) and three quarters (Verlet lists)
-/// of the candidates pass, in no order a branch predictor could learn.
-#[inline]
-fn compact_within<T: Real, const D: usize>(
-    near: &mut Vec<Near<T, D>>,
-    r2max: T,
-    skip: u32,
-    candidates: impl ExactSizeIterator<Item = (Vector<T, D>, u32)>,
-) -> usize {
-    make_room(near, candidates.len());
-    compact_from(near, 0, r2max, skip, candidates)
-}
-
-/// Grows `near` to hold `n` candidates and the one slot the compaction writes past them.
-/// Grown, never shrunk: a shorter list leaves the slots beyond it as they are.
+/// Grows `near` to hold `n` candidates. Grown, never shrunk: a shorter list leaves the
+/// slots beyond it as they are.
 #[inline]
 fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
-    if near.len() <= n {
-        near.resize(n + 1, (Vector::zeros(), T::zero(), 0));
+    if near.len() < n {
+        near.resize(n, (Vector::zeros(), T::zero(), 0));
     }
 }
 
-/// [`compact_within`] appending after the first `m` entries of `near`, which must have
-/// room for every candidate.
+/// Appends to `near`, after its first `m` entries, the candidates `k < n` whose separation
+/// `r = separation(k)` has `|r|² < r2max`, except those with `id(k) = skip` (the particle
+/// itself), as `(r, |r|², id(k))` in the candidates' order, and returns the new length.
+/// `near` must have room for `m + n` entries.
+///
+/// The candidates are tested 64 at a time into a bit mask (tests independent of each
+/// other, with no store between them), then only the kept ones are visited, their
+/// separations computed again (the same operations, so the same values): between a third
+/// (grid sweep) and three quarters (Verlet lists) of the candidates pass, in no order a
+/// branch predictor could learn, so neither a branch per candidate nor a store of every
+/// candidate (a selection advancing the write position) is paid. Against that selection,
+/// a DFSPH step of the 20k dam break takes 6-8% less (docs/results.md).
 #[inline(always)]
-fn compact_from<T: Real, const D: usize>(
+fn select_within<T: Real, const D: usize>(
     near: &mut [Near<T, D>],
     mut m: usize,
+    n: usize,
     r2max: T,
     skip: u32,
-    candidates: impl Iterator<Item = (Vector<T, D>, u32)>,
+    separation: impl Fn(usize) -> Vector<T, D>,
+    id: impl Fn(usize) -> u32,
 ) -> usize {
-    for (r, j) in candidates {
-        let r2 = r.norm_squared();
-        near[m] = (r, r2, j);
-        m += ((r2 < r2max) & (j != skip)) as usize;
+    for start in (0..n).step_by(64) {
+        let end = (start + 64).min(n);
+        let mut mask = 0u64;
+        for k in start..end {
+            let keep = (separation(k).norm_squared() < r2max) & (id(k) != skip);
+            mask |= (keep as u64) << (k - start);
+        }
+        while mask != 0 {
+            let k = start + mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let r = separation(k);
+            near[m] = (r, r.norm_squared(), id(k));
+            m += 1;
+        }
     }
     m
 }
@@ -394,12 +401,15 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                    xs: &[Vector<T, D>],
                    near: &mut Vec<Near<T, D>>,
                    out: &mut PairBlock<T, D>| {
-            let m = compact_within(
-                near,
-                r2max,
-                NONE,
-                js.iter().map(|&j| (periodic.image(xi - xs[j as usize]), j)),
-            );
+            make_room(near, js.len());
+            let id = |k: usize| js[k];
+            let m = if periodic.is_periodic() {
+                let separation = |k: usize| periodic.image(xi - xs[js[k] as usize]);
+                select_within(near, 0, js.len(), r2max, NONE, separation, id)
+            } else {
+                let separation = |k: usize| xi - xs[js[k] as usize];
+                select_within(near, 0, js.len(), r2max, NONE, separation, id)
+            };
             out.push_row(kernel, &near[..m]);
         };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
@@ -559,16 +569,31 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                         if lo.is_some_and(|lo| cell_out_of_reach(&xi, &lo, edge, r2max)) {
                             continue;
                         }
-                        let candidates = cand_x[*a..*b]
-                            .iter()
-                            .zip(&cand_j[*a..*b])
-                            .map(|(xj, &j)| (xi - xj, j));
-                        m = compact_from(&mut near, m, r2max, i as u32, candidates);
+                        let (xs, js) = (&cand_x[*a..*b], &cand_j[*a..*b]);
+                        let separation = |k: usize| xi - xs[k];
+                        m = select_within(
+                            &mut near,
+                            m,
+                            js.len(),
+                            r2max,
+                            i as u32,
+                            separation,
+                            |k| js[k],
+                        );
                     }
                     m
                 } else {
-                    let candidates = cand_x.iter().zip(&cand_j).map(|(xj, &j)| (xi - xj, j));
-                    compact_within(&mut near, r2max, i as u32, candidates)
+                    make_room(&mut near, cand_j.len());
+                    let separation = |k: usize| xi - cand_x[k];
+                    select_within(
+                        &mut near,
+                        0,
+                        cand_j.len(),
+                        r2max,
+                        i as u32,
+                        separation,
+                        |k| cand_j[k],
+                    )
                 };
                 match kernel {
                     Some(k) => ch.fluid.push_row(k, &near[..m]),
