@@ -241,8 +241,9 @@ fn floating_rectangles_take_the_orientation_hydrostatics_gives() {
                 // Stable: back within twice the initial tilt (it rolls about upright with
                 // little damping). Unstable: off upright and past half the angle of least
                 // potential energy, so that a restoring moment strong enough to hold the
-                // body near upright fails; how far short of that angle it stops measures
-                // the boundary model's spurious restoring moment (printed, docs/results.md).
+                // body near upright fails; how far short of that angle it stops shows the
+                // boundary model's error of the moment (printed; measured on held bodies by
+                // `held_righting_arms`, docs/results.md).
                 let ok = r.error.is_none()
                     && if gm > 0.0 {
                         mean_late < 2.0 * tilt
@@ -303,4 +304,146 @@ fn second_resolution() {
             r.error
         );
     }
+}
+
+/// The righting arm of a rectangle held still, tilted by `theta`, at the height where it
+/// displaces `ratio b h` below the pool's level: the fluid's torque about the rectangle's
+/// centre divided by its vertical force, against hydrostatics' `GZ = x_B − x_G` (the
+/// centroid of the part below the level), PCISPH, d = h/10, a tank 6 widths wide and 3
+/// heights deep, settled for 3 s. A body held still has no dynamics of its own, so what
+/// the fluid's moment lacks or adds is read directly, in spacings of arm; as `ΔGZ / sin θ`
+/// it is the error of the metacentric height a floating body would feel. `GZ` counts
+/// positive when it turns the body back (clockwise for a positive `θ`, which lifts the
+/// rectangle's right side). The level is read far from the body (the top particles beside
+/// the side walls plus d/2). Returns the 1 s means over 3-9 s of `F / (ρ0 g A)` and of the
+/// measured and the exact `GZ`.
+fn held_righting_arm(b: f64, h: f64, ratio: f64, theta: f64, d: f64) -> Vec<(f64, f64, f64)> {
+    let (rho0, g) = (1000.0, 9.81);
+    let width = TANK.0 * b.max(h);
+    let depth = TANK.1 * h;
+    // The height of the centre whose turned rectangle has `ratio b h` below `depth`.
+    let turned = rectangle(b, h, theta);
+    let (mut lo, mut hi) = (-b - h, b + h);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if clipped_below(&turned, mid).0 < ratio * b * h {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let centre = [0.5 * width, depth - 0.5 * (lo + hi)];
+    let c = 10.0 * (2.0 * g * depth).sqrt();
+    let text = format!(
+        "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {}]\n\
+         [[fluid]]\nmin = [0.0, 0.0]\nmax = [{width}, {depth}]\n\
+         [[body]]\nname = \"held\"\nkind = \"kinematic\"\nshape = \"cuboid\"\n\
+         half_extents = [{}, {}]\nposition = [{}, {}]\nrotation = [{theta}]\ncarve = true\n",
+        depth + 2.0 * h,
+        0.5 * b,
+        0.5 * h,
+        centre[0],
+        centre[1],
+    );
+    let scene = splashdown::Scene::from_toml_str(&text, "held rectangle").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    while sim.time() < 3.0 {
+        sim.step().unwrap();
+    }
+    let mut blocks = Vec::new();
+    for second in 4..=9 {
+        let (mut force, mut torque, mut exact_force, mut exact_arm) = (0.0, 0.0, 0.0, 0.0);
+        while sim.time() < second as f64 {
+            sim.step().unwrap();
+            // The top particle of each spacing-wide column beside the side walls.
+            let x = sim.field(splashdown::Field::Positions);
+            let columns = (width / d).round() as usize;
+            let mut top = vec![f64::NEG_INFINITY; columns];
+            for xi in x.chunks(2) {
+                let k = ((xi[0] / d) as usize).min(columns - 1);
+                top[k] = top[k].max(xi[1]);
+            }
+            let beside: Vec<f64> = top
+                .iter()
+                .enumerate()
+                .filter(|(k, t)| {
+                    let xc = (*k as f64 + 0.5) * d;
+                    t.is_finite() && (xc < 0.25 * width || xc > 0.75 * width)
+                })
+                .map(|(_, t)| *t)
+                .collect();
+            let level = beside.iter().sum::<f64>() / beside.len() as f64 + 0.5 * d;
+            let (area, centroid) = clipped_below(&turned, level - centre[1]);
+            let body = &sim.bodies()[0];
+            let dt = sim.stats().dt;
+            force += body.force[1] * dt;
+            torque += body.torque[0] * dt;
+            exact_force += rho0 * g * area * dt;
+            exact_arm += rho0 * g * area * centroid[0] * dt;
+        }
+        blocks.push((
+            force / exact_force,
+            -torque / force,
+            -exact_arm / exact_force,
+        ));
+    }
+    blocks
+}
+
+/// Mean and standard error of the mean of `v` (its blocks taken as independent).
+fn mean_and_error(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+/// Prints the righting arm's error of the held rectangles `b/h` at the tilts `degrees`
+/// (`held_righting_arm`), at spacing `d`.
+fn print_righting_arms(bs: &[f64], degrees: &[f64], d: f64) {
+    let (h, ratio) = (0.1, 0.5);
+    for &b in bs {
+        for &deg in degrees {
+            let theta = deg.to_radians();
+            let blocks = held_righting_arm(b, h, ratio, theta, d);
+            let f = mean_and_error(&blocks.iter().map(|x| x.0).collect::<Vec<_>>());
+            let dgz: Vec<f64> = blocks.iter().map(|x| (x.1 - x.2) / d).collect();
+            let (lo, hi) = dgz.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+                (a.0.min(*v), a.1.max(*v))
+            });
+            let (dgz, err) = mean_and_error(&dgz);
+            let exact = blocks.iter().map(|x| x.2).sum::<f64>() / blocks.len() as f64 / d;
+            println!(
+                "d = h/{:.0}, b/h = {:.2} (GM = {:+.2} d), θ = {deg:4.1}°: F/(ρ0 g A) = {:.4} ± \
+                 {:.4}, exact GZ {exact:+.3} d (GM sin θ {:+.3} d), ΔGZ = {dgz:+.3} ± {err:.3} d \
+                 (1 s means {lo:+.3} to {hi:+.3} d)",
+                h / d,
+                b / h,
+                metacentric_height(b, h, ratio) / d,
+                f.0,
+                f.1,
+                metacentric_height(b, h, ratio) * theta.sin() / d,
+            );
+        }
+    }
+}
+
+/// Measurement (run with `--ignored`): the held rectangles' righting arms at the aspect
+/// ratios of the stability cases near the boundary and the square, tilted 0-20°, at
+/// d = h/10: `cargo test --test suite floating_stability::held_righting_arms --
+/// --ignored --nocapture` (about 4 minutes).
+#[test]
+#[ignore = "a measurement of a few minutes; its figures are in docs/results.md"]
+fn held_righting_arms() {
+    print_righting_arms(&[0.13, 0.115, 0.1], &[0.0, 5.0, 10.0, 20.0], 0.01);
+}
+
+/// Measurement (run with `--ignored`): the two bodies either side of the stability
+/// boundary at 10° (where their arms' errors at d = h/10 are largest) and upright, at
+/// d = h/20: whether the error scales with the spacing (about 8 minutes).
+#[test]
+#[ignore = "a measurement of several minutes; its figures are in docs/results.md"]
+fn held_righting_arms_at_h_over_20() {
+    print_righting_arms(&[0.13, 0.115], &[0.0, 10.0], 0.005);
 }
