@@ -4,9 +4,15 @@ scenes/dam_break_3d.toml, ours and SPlisHSPlasH's DFSPH at 1% mean density error
 Python wheel, through the harness in ../shared/peers/splishsplash), alternating on one
 machine, printed as the markdown table of docs/results.md.
 
-usage: python3 benches/peers.py [--threads 2] [--peers ../shared/peers/splishsplash]
-(builds `cargo build --release` first; about 5 minutes on 2 cores)
+usage: python3 benches/peers.py [--threads 2] [--repeat 3] [--peers ../shared/peers/splishsplash]
+(builds `cargo build --release` first; about 3 minutes per repetition on 2 cores)
+
+Each case runs `--repeat` times, the two codes alternating within each repetition. The
+machine's speed drifts by tens of percent over minutes, so one pair of runs can move the
+ratio by a tenth or more: each row is the repetition with the median ratio, and the last
+column lists every repetition's ratio.
 """
+import statistics
 import argparse
 import json
 import os
@@ -61,23 +67,34 @@ def peer(peers, scene, time, threads):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--peers", default=os.path.join(ROOT, "..", "shared", "peers", "splishsplash"))
     args = ap.parse_args()
+    if args.repeat < 1:
+        sys.exit("--repeat must be at least 1")
     subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {args.threads} threads per run\n")
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {args.threads} threads per run, "
+          f"{args.repeat} repetitions\n")
     print("| case | code | fluid particles | steps | wall s per simulated s | ns per particle-step "
-          "| iterations (div + density) | mean density error | max density error | SPlisHSPlasH / ours per particle |")
+          "| iterations (div + density) | mean density error | max density error "
+          "| SPlisHSPlasH / ours per particle (median; every repetition) |")
     print("| --- | --- | ---: | ---: | ---: | ---: | --- | --- | --- | ---: |")
     for case, scene, time, peer_scene in CASES:
-        ref = peer(args.peers, peer_scene, time, args.threads)
-        rows = [("SPlisHSPlasH 2.19 DFSPH 1%", ref)]
         for label, extra in SOLVERS:
-            rows.append((label, ours(scene, time, args.threads, extra)))
-        for label, r in rows:
-            ratio = (ref["per_sim_s"] / ref["particles"]) / (r["per_sim_s"] / r["particles"])
-            print(f"| {case}, first {time} s | {label} | {r['particles']:,} | {r['steps']} | "
-                  f"{r['per_sim_s']:.1f} | {r['ns']:.0f} | {r['its']} | {r['mean_err']} | {r['max_err']} | "
-                  f"{ratio:.2f}x |", flush=True)
+            reps = []
+            for _ in range(args.repeat):
+                ref = peer(args.peers, peer_scene, time, args.threads)
+                r = ours(scene, time, args.threads, extra)
+                ratio = (ref["per_sim_s"] / ref["particles"]) / (r["per_sim_s"] / r["particles"])
+                reps.append((ratio, ref, r))
+            median = statistics.median_low([x[0] for x in reps])
+            ratio, ref, r = next(x for x in reps if x[0] == median)
+            every = ", ".join(f"{x[0]:.2f}" for x in reps)
+            for code, row, cell in [("SPlisHSPlasH 2.19 DFSPH 1%", ref, "1.00x"),
+                                    (label, r, f"{ratio:.2f}x ({every})")]:
+                print(f"| {case}, first {time} s | {code} | {row['particles']:,} | {row['steps']} | "
+                      f"{row['per_sim_s']:.1f} | {row['ns']:.0f} | {row['its']} | {row['mean_err']} | "
+                      f"{row['max_err']} | {cell} |", flush=True)
 
 
 if __name__ == "__main__":

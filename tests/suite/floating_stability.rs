@@ -317,7 +317,14 @@ fn second_resolution() {
 /// rectangle's right side). The level is read far from the body (the top particles beside
 /// the side walls plus d/2). Returns the 1 s means over 3-9 s of `F / (ρ0 g A)` and of the
 /// measured and the exact `GZ`.
-fn held_righting_arm(b: f64, h: f64, ratio: f64, theta: f64, d: f64) -> Vec<(f64, f64, f64)> {
+fn held_righting_arm(
+    b: f64,
+    h: f64,
+    ratio: f64,
+    theta: f64,
+    d: f64,
+    wall: &str,
+) -> Vec<(f64, f64, f64)> {
     let (rho0, g) = (1000.0, 9.81);
     let width = TANK.0 * b.max(h);
     let depth = TANK.1 * h;
@@ -336,7 +343,8 @@ fn held_righting_arm(b: f64, h: f64, ratio: f64, theta: f64, d: f64) -> Vec<(f64
     let c = 10.0 * (2.0 * g * depth).sqrt();
     let text = format!(
         "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = 0.05\nsolver = \"pcisph\"\n\
-         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {}]\n\
+         boundary_pressure = \"{wall}\"\ngravity_ramp = 0.2\n\
+         [[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {}]\n\
          [[fluid]]\nmin = [0.0, 0.0]\nmax = [{width}, {depth}]\n\
          [[body]]\nname = \"held\"\nkind = \"kinematic\"\nshape = \"cuboid\"\n\
          half_extents = [{}, {}]\nposition = [{}, {}]\nrotation = [{theta}]\ncarve = true\n",
@@ -400,13 +408,13 @@ fn mean_and_error(v: &[f64]) -> (f64, f64) {
 }
 
 /// Prints the righting arm's error of the held rectangles `b/h` at the tilts `degrees`
-/// (`held_righting_arm`), at spacing `d`.
-fn print_righting_arms(bs: &[f64], degrees: &[f64], d: f64) {
+/// (`held_righting_arm`), at spacing `d`, with the wall pressure `wall`.
+fn print_righting_arms(bs: &[f64], degrees: &[f64], d: f64, wall: &str) {
     let (h, ratio) = (0.1, 0.5);
     for &b in bs {
         for &deg in degrees {
             let theta = deg.to_radians();
-            let blocks = held_righting_arm(b, h, ratio, theta, d);
+            let blocks = held_righting_arm(b, h, ratio, theta, d, wall);
             let f = mean_and_error(&blocks.iter().map(|x| x.0).collect::<Vec<_>>());
             let dgz: Vec<f64> = blocks.iter().map(|x| (x.1 - x.2) / d).collect();
             let (lo, hi) = dgz.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
@@ -415,7 +423,7 @@ fn print_righting_arms(bs: &[f64], degrees: &[f64], d: f64) {
             let (dgz, err) = mean_and_error(&dgz);
             let exact = blocks.iter().map(|x| x.2).sum::<f64>() / blocks.len() as f64 / d;
             println!(
-                "d = h/{:.0}, b/h = {:.2} (GM = {:+.2} d), θ = {deg:4.1}°: F/(ρ0 g A) = {:.4} ± \
+                "{wall}, d = h/{:.0}, b/h = {:.2} (GM = {:+.2} d), θ = {deg:4.1}°: F/(ρ0 g A) = {:.4} ± \
                  {:.4}, exact GZ {exact:+.3} d (GM sin θ {:+.3} d), ΔGZ = {dgz:+.3} ± {err:.3} d \
                  (1 s means {lo:+.3} to {hi:+.3} d)",
                 h / d,
@@ -436,7 +444,12 @@ fn print_righting_arms(bs: &[f64], degrees: &[f64], d: f64) {
 #[test]
 #[ignore = "a measurement of a few minutes; its figures are in docs/results.md"]
 fn held_righting_arms() {
-    print_righting_arms(&[0.13, 0.115, 0.1], &[0.0, 5.0, 10.0, 20.0], 0.01);
+    print_righting_arms(
+        &[0.13, 0.115, 0.1],
+        &[0.0, 5.0, 10.0, 20.0],
+        0.01,
+        "one-sided",
+    );
 }
 
 /// Measurement (run with `--ignored`): the two bodies either side of the stability
@@ -445,5 +458,14 @@ fn held_righting_arms() {
 #[test]
 #[ignore = "a measurement of several minutes; its figures are in docs/results.md"]
 fn held_righting_arms_at_h_over_20() {
-    print_righting_arms(&[0.13, 0.115], &[0.0, 10.0], 0.005);
+    print_righting_arms(&[0.13, 0.115], &[0.0, 10.0], 0.005, "one-sided");
+}
+
+/// Measurement (run with `--ignored`): the cases with the largest errors at d = h/10 with
+/// the extrapolated wall pressure (`boundary_pressure = "extrapolated"`), whether the
+/// error is eq. (16)'s (about 2 minutes).
+#[test]
+#[ignore = "a measurement of a few minutes; its figures are in docs/results.md"]
+fn held_righting_arms_extrapolated() {
+    print_righting_arms(&[0.13, 0.115, 0.1], &[0.0, 10.0], 0.01, "extrapolated");
 }
