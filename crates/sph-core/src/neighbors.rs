@@ -614,13 +614,15 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                         }
                     }
                 }
-                images(bg, xb, &xi, &xi, &mut |xj, b| {
-                    let r = xi - xj;
-                    let r2 = r.norm_squared();
-                    if r2 < r2max {
-                        keep(&mut ch.boundary_candidates, &mut ch.boundary, b, r, r2);
-                    }
-                });
+                if periodic.is_periodic() {
+                    images(bg, xb, &xi, &xi, &mut |xj, b| {
+                        let r = xi - xj;
+                        let r2 = r.norm_squared();
+                        if r2 < r2max {
+                            keep(&mut ch.boundary_candidates, &mut ch.boundary, b, r, r2);
+                        }
+                    });
+                }
                 close_rows(&mut ch.boundary_candidates, &mut ch.boundary);
             }
         });
