@@ -53,21 +53,28 @@ fn rectangle(b: f64, h: f64, theta: f64) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// Potential energy per unit weight, `y_G − y_B`, of the rectangle floating at `theta`
-/// with density ratio `ratio` (its waterline found by bisection so that the submerged
-/// area is `ratio b h`).
-fn potential(b: f64, h: f64, ratio: f64, theta: f64) -> f64 {
-    let p = rectangle(b, h, theta);
-    let (mut lo, mut hi) = (-b - h, b + h);
+/// The height `c` (in the frame of `p`) below which polygon `p` has area `area`, by
+/// bisection to round-off.
+fn waterline(p: &[[f64; 2]], area: f64) -> f64 {
+    let reach = p.iter().map(|q| q[1].abs()).fold(0.0, f64::max);
+    let (mut lo, mut hi) = (-reach, reach);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
-        if clipped_below(&p, mid).0 < ratio * b * h {
+        if clipped_below(p, mid).0 < area {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    let (_, centroid) = clipped_below(&p, 0.5 * (lo + hi));
+    0.5 * (lo + hi)
+}
+
+/// Potential energy per unit weight, `y_G − y_B`, of the rectangle floating at `theta`
+/// with density ratio `ratio` (its waterline found by bisection so that the submerged
+/// area is `ratio b h`).
+fn potential(b: f64, h: f64, ratio: f64, theta: f64) -> f64 {
+    let p = rectangle(b, h, theta);
+    let (_, centroid) = clipped_below(&p, waterline(&p, ratio * b * h));
     -centroid[1]
 }
 
@@ -330,16 +337,7 @@ fn held_righting_arm(
     let depth = TANK.1 * h;
     // The height of the centre whose turned rectangle has `ratio b h` below `depth`.
     let turned = rectangle(b, h, theta);
-    let (mut lo, mut hi) = (-b - h, b + h);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if clipped_below(&turned, mid).0 < ratio * b * h {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let centre = [0.5 * width, depth - 0.5 * (lo + hi)];
+    let centre = [0.5 * width, depth - waterline(&turned, ratio * b * h)];
     let c = 10.0 * (2.0 * g * depth).sqrt();
     let text = format!(
         "dimension = 2\nspacing = {d}\nsound_speed = {c}\nviscosity = 0.05\nsolver = \"pcisph\"\n\
