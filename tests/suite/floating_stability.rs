@@ -273,7 +273,7 @@ fn floating_rectangles_take_the_orientation_hydrostatics_gives() {
 /// Measurement (run with `--ignored`): bodies either side of the stability boundary and
 /// the square, in tanks of other widths and depths.
 #[test]
-#[ignore]
+#[ignore = "a measurement of about 5 minutes; its figures are in docs/results.md"]
 fn tank_size_and_the_unstable_body() {
     for (b, tank) in [0.115, 0.1, 0.13]
         .into_iter()
@@ -297,7 +297,7 @@ fn tank_size_and_the_unstable_body() {
 
 /// Measurement (run with `--ignored`): the same bodies at 20 spacings per body height.
 #[test]
-#[ignore]
+#[ignore = "a measurement of about 12 minutes; its figures are in docs/results.md"]
 fn second_resolution() {
     for b in [0.15, 0.13, 0.115, 0.1] {
         let r = roll(b, 0.1, 0.5, 0.05, 0.005, "pcisph", 5.0, TANK);
@@ -357,6 +357,8 @@ fn held_righting_arm(
     while sim.time() < 3.0 {
         sim.step().unwrap();
     }
+    let columns = (width / d).round() as usize;
+    let mut top = vec![f64::NEG_INFINITY; columns];
     let mut blocks = Vec::new();
     for second in 4..=9 {
         let (mut force, mut torque, mut exact_force, mut exact_arm) = (0.0, 0.0, 0.0, 0.0);
@@ -364,8 +366,7 @@ fn held_righting_arm(
             sim.step().unwrap();
             // The top particle of each spacing-wide column beside the side walls.
             let x = sim.field(splashdown::Field::Positions);
-            let columns = (width / d).round() as usize;
-            let mut top = vec![f64::NEG_INFINITY; columns];
+            top.fill(f64::NEG_INFINITY);
             for xi in x.chunks(2) {
                 let k = ((xi[0] / d) as usize).min(columns - 1);
                 top[k] = top[k].max(xi[1]);

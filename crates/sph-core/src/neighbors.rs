@@ -185,7 +185,8 @@ fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
 /// (grid sweep) and three quarters (Verlet lists) of the candidates pass, in no order a
 /// branch predictor could learn, so neither a branch per candidate nor a store of every
 /// candidate (a selection advancing the write position) is paid. Against that selection,
-/// a DFSPH step of the 20k dam break takes 6-8% less (docs/results.md).
+/// a step of the 20k dam break takes 12-14% less under DFSPH and 10% less under WCSPH
+/// (alternating one-thread runs, docs/results.md).
 #[inline(always)]
 fn select_within<T: Real, const D: usize>(
     near: &mut [Near<T, D>],
