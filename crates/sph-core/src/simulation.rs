@@ -1,5 +1,5 @@
 //! The simulation loop (Section 7): synchronise boundaries, find neighbours and activate
-//! boundary particles (26), evaluate densities (27), solve for pressures (WCSPH or PCISPH),
+//! boundary particles (26), evaluate densities (27), solve for pressures (WCSPH, PCISPH or DFSPH),
 //! assemble accelerations (29) and boundary reactions (24), choose `Δt` (32), integrate (33).
 
 use crate::boundary::BoundaryParticles;
@@ -17,7 +17,7 @@ use crate::params::{SolverKind, SolverParams};
 use crate::pcisph::{self, PcisphState, Problem};
 use crate::periodic::Periodic;
 use crate::pressure_solve::{Solve, Unknowns};
-use crate::rigid::{RigidBody, RigidCoupling};
+use crate::rigid::RigidCoupling;
 use crate::sampling;
 use crate::stats::StepStats;
 use crate::timestep::step_bounds;
@@ -25,7 +25,9 @@ use crate::wall_pressure::{BoundaryPressure, WallPressure};
 use crate::{real, to_f64, wcsph, Real, Vector};
 use rayon::prelude::*;
 
+mod edit;
 mod guards;
+mod views;
 use guards::{compression, EndOfStep};
 
 /// A running SPH simulation.
@@ -585,234 +587,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             .divergence_solve(&problem, &mut self.fluid.velocities, rigid)
     }
 
-    /// Places the particles of the moving boundary set `set` at world `positions` with
-    /// world `velocities` (in the set's particle order), e.g. from a rigid body's pose:
-    /// `x_b = R x_b⁰ + t`, `v_b = v + ω × (x_b − x_cm)`. Takes effect at the next step; `V_b`
-    /// is recomputed only where sets come within the support of each other.
-    pub fn move_boundary_set(
-        &mut self,
-        set: usize,
-        positions: &[Vector<T, D>],
-        velocities: &[Vector<T, D>],
-    ) -> Result<(), SphError> {
-        let Some(info) = self.boundary.sets.get(set) else {
-            return Err(SphError::param(
-                "boundary set",
-                set,
-                format!("no such set (the scene has {})", self.boundary.sets.len()),
-            ));
-        };
-        if info.is_static {
-            return Err(SphError::param(
-                "boundary set",
-                info.name.clone(),
-                "is static and cannot move",
-            ));
-        }
-        let n = info.range.len();
-        if positions.len() != n || velocities.len() != n {
-            return Err(SphError::param(
-                "boundary set",
-                info.name.clone(),
-                format!(
-                    "needs {n} positions and velocities, got {} and {}",
-                    positions.len(),
-                    velocities.len()
-                ),
-            ));
-        }
-        let finite = |v: &Vector<T, D>| v.iter().all(|c| to_f64(*c).is_finite());
-        if let Some(k) = positions.iter().chain(velocities).position(|v| !finite(v)) {
-            return Err(SphError::param(
-                "boundary set",
-                format!("{}[{}]", info.name, k % n),
-                "position and velocity must be finite",
-            ));
-        }
-        self.boundary.move_set(set, positions, velocities);
-        if !self.moved_sets.contains(&set) {
-            self.moved_sets.push(set);
-        }
-        Ok(())
-    }
-
-    /// Couples `bodies` strongly with the PCISPH or DFSPH pressure solves from the next step
-    /// on (see [`crate::rigid`]): their samples move inside the iteration. An empty list returns to
-    /// the weak coupling. WCSPH steps ignore them (its explicit pressure needs no
-    /// iteration). Each body's set must be a moving one, each at most once, with a finite
-    /// positive mass and finite state.
-    pub fn set_rigid_bodies(&mut self, bodies: Vec<RigidBody>) -> Result<(), SphError> {
-        let mut seen = vec![false; self.boundary.sets.len()];
-        for b in &bodies {
-            let Some(info) = self.boundary.sets.get(b.set) else {
-                return Err(SphError::param("rigid body", b.set, "no such boundary set"));
-            };
-            if info.is_static || std::mem::replace(&mut seen[b.set], true) {
-                return Err(SphError::param(
-                    "rigid body",
-                    info.name.clone(),
-                    "must be a moving boundary set, coupled at most once",
-                ));
-            }
-            let finite = b.inverse_inertia.iter().all(|v| v.is_finite())
-                && b.center_of_mass.iter().all(|v| v.is_finite())
-                && b.linear_velocity.iter().all(|v| v.is_finite())
-                && b.angular_velocity.iter().all(|v| v.is_finite());
-            if !(b.mass.is_finite()
-                && b.mass > 0.0
-                && b.volume.is_finite()
-                && b.volume >= 0.0
-                && finite)
-            {
-                return Err(SphError::param(
-                    "rigid body",
-                    info.name.clone(),
-                    "needs a finite mass > 0, a finite volume >= 0 and a finite state",
-                ));
-            }
-            if let Some(k) = b.contacts.iter().position(|c| !c.is_valid()) {
-                return Err(SphError::param(
-                    "rigid body contact",
-                    format!("{} #{k}", info.name),
-                    "needs a finite point, gap and obstacle velocity and a unit normal",
-                ));
-            }
-        }
-        let ranges: Vec<_> = self.boundary.sets.iter().map(|s| s.range.clone()).collect();
-        self.rigid.set_bodies(bodies, &ranges, self.boundary.len());
-        Ok(())
-    }
-
-    /// The strongly coupled bodies of [`Self::set_rigid_bodies`].
-    pub fn rigid_bodies(&self) -> &[RigidBody] {
-        self.rigid.bodies()
-    }
-
-    /// Replaces the fluid positions (one per particle, in storage order: see
-    /// [`FluidParticles::ids`]; wrapped into periodic domains); neighbours, activation and
-    /// densities are re-evaluated at once, so [`Self::fluid`] reads consistent densities
-    /// before the next step.
-    pub fn set_fluid_positions(&mut self, positions: &[Vector<T, D>]) -> Result<(), SphError> {
-        self.check_fluid_field("fluid positions", positions)?;
-        self.fluid.positions.copy_from_slice(positions);
-        let periodic = *self.nb.periodic();
-        self.fluid
-            .positions
-            .iter_mut()
-            .for_each(|x| periodic.wrap(x));
-        self.nb.invalidate();
-        self.refresh();
-        Ok(())
-    }
-
-    /// Replaces the fluid velocities (one per particle, in storage order).
-    pub fn set_fluid_velocities(&mut self, velocities: &[Vector<T, D>]) -> Result<(), SphError> {
-        self.check_fluid_field("fluid velocities", velocities)?;
-        self.fluid.velocities.copy_from_slice(velocities);
-        Ok(())
-    }
-
-    fn check_fluid_field(
-        &self,
-        name: &'static str,
-        values: &[Vector<T, D>],
-    ) -> Result<(), SphError> {
-        let n = self.fluid.len();
-        if values.len() != n {
-            return Err(SphError::param(
-                name,
-                values.len(),
-                format!("need one value per fluid particle ({n})"),
-            ));
-        }
-        match values
-            .iter()
-            .position(|v| v.iter().any(|c| !to_f64(*c).is_finite()))
-        {
-            Some(i) => Err(SphError::param(
-                name,
-                format!("{:?} at row {i}", values[i].as_slice()),
-                "must be finite",
-            )),
-            None => Ok(()),
-        }
-    }
-
-    /// Keeps only the fluid particles for which `keep(position)` holds (e.g. to carve the
-    /// volume of a body out of a fluid block) and refreshes neighbours and densities.
-    pub fn retain_fluid(&mut self, keep: impl Fn(&Vector<T, D>) -> bool) -> Result<(), SphError> {
-        let kept: Vec<u32> = (0..self.fluid.len() as u32)
-            .filter(|&i| keep(&self.fluid.positions[i as usize]))
-            .collect();
-        if kept.is_empty() {
-            return Err(SphError::EmptyFluid);
-        }
-        self.fluid.reorder(&kept);
-        let n = kept.len();
-        self.p_over_rho2 = vec![T::zero(); n];
-        self.non_pressure = vec![Vector::<T, D>::zeros(); n];
-        self.pcisph = PcisphState::default();
-        self.dfsph.reset();
-        self.refresh();
-        Ok(())
-    }
-
-    /// Step of the last Z-order reordering.
-    pub fn reordered_at(&self) -> u64 {
-        self.reordered_at
-    }
-
-    /// Makes the next step rebuild its neighbour candidate lists.
-    pub fn invalidate_neighbor_lists(&mut self) {
-        self.nb.invalidate();
-    }
-
-    /// Puts a checked [`crate::SimulationState`] in place (see [`Self::restore`]).
-    pub(crate) fn restore_parts(&mut self, s: &crate::SimulationState<T, D>) {
-        let n = s.positions.len();
-        self.time = s.time;
-        self.steps = s.steps;
-        self.reordered_at = s.reordered_at;
-        let f = &mut self.fluid;
-        f.positions.clone_from(&s.positions);
-        f.velocities.clone_from(&s.velocities);
-        f.accelerations.clone_from(&s.accelerations);
-        f.pressures.clone_from(&s.pressures);
-        f.ids.clone_from(&s.ids);
-        f.densities = if s.densities.len() == n {
-            s.densities.clone()
-        } else {
-            vec![T::zero(); n]
-        };
-        self.p_over_rho2 = vec![T::zero(); n];
-        self.non_pressure = vec![Vector::<T, D>::zeros(); n];
-        self.pcisph = PcisphState::default();
-        self.dfsph.reset();
-        self.boundary.positions.clone_from(&s.boundary_positions);
-        self.boundary.velocities.clone_from(&s.boundary_velocities);
-        let moving: Vec<usize> = (0..self.boundary.sets.len())
-            .filter(|&k| !self.boundary.sets[k].is_static)
-            .collect();
-        for &k in &moving {
-            let r = self.boundary.sets[k].range.clone();
-            let (x, v) = (
-                self.boundary.positions[r.clone()].to_vec(),
-                self.boundary.velocities[r].to_vec(),
-            );
-            self.boundary.move_set(k, &x, &v);
-        }
-        if !moving.is_empty() {
-            self.nb.boundary_moved();
-        }
-        self.moved_sets = moving;
-        self.nb.invalidate();
-    }
-
-    /// Index of the boundary set called `name`.
-    pub fn boundary_set(&self, name: &str) -> Option<usize> {
-        self.boundary.sets.iter().position(|s| s.name == name)
-    }
-
     /// The largest boundary particle speed: moving sets' samples (only those sets are
     /// visited) and sliding lids.
     fn boundary_speed(&self) -> T {
@@ -830,100 +604,6 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     .reduce(T::zero, T::max),
             )
         })
-    }
-
-    /// Statistics of the last step.
-    pub fn stats(&self) -> &StepStats {
-        &self.stats
-    }
-
-    /// Simulated time (s).
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
-    /// Fluid particles (in storage order; see [`FluidParticles::ids`]).
-    pub fn fluid(&self) -> &FluidParticles<T, D> {
-        &self.fluid
-    }
-
-    /// Boundary particles, with their volumes, masses and the last reactions (eq. 24).
-    pub fn boundary(&self) -> &BoundaryParticles<T, D> {
-        &self.boundary
-    }
-
-    /// Pressures `p_b` (Pa) the active boundary particles carried in the last step with
-    /// [`BoundaryPressure::Extrapolated`], indexed like [`Self::boundary`]; empty with
-    /// eq. (16), whose walls carry none.
-    pub fn boundary_pressures(&self) -> &[T] {
-        &self.wall_pressure.pressures
-    }
-
-    /// Parameters.
-    pub fn params(&self) -> &SolverParams<T, D> {
-        &self.params
-    }
-
-    /// The kernel.
-    pub fn kernel(&self) -> &CubicSpline<T, D> {
-        &self.kernel
-    }
-
-    /// Neighbour lists of the last refresh.
-    pub fn neighbors(&self) -> &NeighborSearch<T, D> {
-        &self.nb
-    }
-
-    /// The containers of a built scene, in the order of [`Self::walls`] (boundary sets
-    /// `0..n`); empty for simulations assembled with [`Self::from_parts`].
-    pub fn containers(&self) -> &[sampling::BoxContainer<T, D>] {
-        &self.containers
-    }
-
-    /// Container wall boxes (spanned by each container's first boundary layer).
-    pub fn walls(&self) -> &[(Vector<T, D>, Vector<T, D>)] {
-        &self.walls
-    }
-
-    /// The domain a fluid particle may not leave (the escape guard's box): the wall boxes'
-    /// hull grown by two support radii, unbounded above open tops and along periodic axes;
-    /// `None` without containers.
-    pub fn domain(&self) -> Option<&(Vector<T, D>, Vector<T, D>)> {
-        self.domain.as_ref()
-    }
-
-    /// Per-particle fluid-fluid pressure and viscous forces `m a_i` of the current state,
-    /// without boundary or gravity terms: their sum vanishes by the symmetry of (28), (10).
-    pub fn fluid_fluid_forces(&self) -> Vec<Vector<T, D>> {
-        let f = &self.fluid;
-        let eos = wcsph::EquationOfState::new(&self.params);
-        let q: Vec<T> = f
-            .densities
-            .iter()
-            .map(|&r| eos.p_over_rho2(eos.pressure(r), r))
-            .collect();
-        let visc = &self.viscosity;
-        let mut out = vec![Vector::<T, D>::zeros(); f.len()];
-        self.nb.par_map(&mut out, |i, n| {
-            let fluid_only = crate::neighbors::Neighbors {
-                boundary: crate::neighbors::PairSlice {
-                    index: &[],
-                    w: &[],
-                    grad: &[],
-                },
-                ..n
-            };
-            let no_boundary = BoundaryParticles::default();
-            (pressure_acceleration(i, &fluid_only, f.mass, &q, &[], &[], &[])
-                + visc.acceleration(i, &fluid_only, f, &no_boundary))
-                * f.mass
-        });
-        out
     }
 }
 
