@@ -114,7 +114,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     }
 
     /// Replaces the fluid positions (one per particle, in storage order: see
-    /// [`FluidParticles::ids`]; wrapped into periodic domains); neighbours, activation and
+    /// [`crate::FluidParticles::ids`]; wrapped into periodic domains); neighbours, activation and
     /// densities are re-evaluated at once, so [`Self::fluid`] reads consistent densities
     /// before the next step.
     pub fn set_fluid_positions(&mut self, positions: &[Vector<T, D>]) -> Result<(), SphError> {

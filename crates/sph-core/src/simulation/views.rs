@@ -39,7 +39,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
     }
 
     /// Pressures `p_b` (Pa) the active boundary particles carried in the last step with
-    /// [`BoundaryPressure::Extrapolated`], indexed like [`Self::boundary`]; empty with
+    /// [`crate::BoundaryPressure::Extrapolated`], indexed like [`Self::boundary`]; empty with
     /// eq. (16), whose walls carry none.
     pub fn boundary_pressures(&self) -> &[T] {
         &self.wall_pressure.pressures
