@@ -590,34 +590,84 @@ fn capped_pressure_solves_are_counted() {
 fn deep_columns_at_rest() {
     for depth in [0.3, 0.45, 0.65] {
         for solver in ["pcisph", "dfsph"] {
-            let text = format!(
-                "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
-                 solver = \"{solver}\"\ngravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\n\
-                 max = [1.62, {}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.62, {depth}]\n",
-                depth + 0.3
-            );
-            let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
-            let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-            let (mut iterations, mut steps, mut capped, mut vmax) = (0u64, 0u64, 0u64, 0.0f64);
-            while sim.time() < 3.0 {
-                sim.step().unwrap();
-                if sim.time() > 2.0 {
-                    let st = sim.stats();
-                    iterations += st.iterations as u64;
-                    steps += 1;
-                    capped += st.capped as u64;
-                }
-                if sim.time() > 2.5 {
-                    vmax = vmax.max(common::fastest_speed_2d(&sim));
-                }
-            }
+            let c = deep_column(depth, solver, "");
             println!(
-                "{solver}, {:.0} spacings deep: {:.1} iterations per step over 2-3 s, {capped} of \
-                 {steps} steps at the cap, fastest particle over 2.5-3 s {:.4} √(2gH)",
+                "{solver}, {:.0} spacings deep: {:.1} iterations per step over 2-3 s, {} of \
+                 {} steps at the cap, fastest particle over 2.5-3 s {:.4} √(2gH)",
                 depth / 0.01,
-                iterations as f64 / steps as f64,
-                vmax / (2.0 * G * depth).sqrt()
+                c.iterations,
+                c.capped,
+                c.steps,
+                c.fastest
             );
         }
+    }
+}
+
+/// What a column at rest did over its last second ([`deep_column`]).
+struct ColumnAtRest {
+    /// Mean iterations per step over 2-3 s.
+    iterations: f64,
+    /// Steps over 2-3 s, and those at the iteration cap.
+    steps: u64,
+    capped: u64,
+    /// The fastest particle over 2.5-3 s over `√(2 g H)`.
+    fastest: f64,
+}
+
+/// A column `depth` deep, 1.62 m wide, at d = 1 cm (c = 25 m/s, α = 0.05, a 0.2 s gravity
+/// ramp) under `solver`, run 3 s with the scene text `extra` appended.
+fn deep_column(depth: f64, solver: &str, extra: &str) -> ColumnAtRest {
+    let text = format!(
+        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+         solver = \"{solver}\"\ngravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\n\
+         max = [1.62, {}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.62, {depth}]\n{extra}",
+        depth + 0.3
+    );
+    let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    let (mut iterations, mut steps, mut capped, mut vmax) = (0u64, 0u64, 0u64, 0.0f64);
+    while sim.time() < 3.0 {
+        sim.step().unwrap();
+        if sim.time() > 2.0 {
+            let st = sim.stats();
+            iterations += st.iterations as u64;
+            steps += 1;
+            capped += st.capped as u64;
+        }
+        if sim.time() > 2.5 {
+            vmax = vmax.max(common::fastest_speed_2d(&sim));
+        }
+    }
+    ColumnAtRest {
+        iterations: iterations as f64 / steps as f64,
+        steps,
+        capped,
+        fastest: vmax / (2.0 * G * depth).sqrt(),
+    }
+}
+
+/// The remedy docs/known-gaps.md gives for deep columns holds: the 65-spacing column of
+/// [`deep_columns_at_rest`], which stirs under PCISPH's defaults (0.37 `√(2 g H)`, capped
+/// steps) and bursts under DFSPH's (1.6), stays at rest under both with `[time_step] max_dt
+/// = 0.001`. Bounds: no step at the iteration cap over 2-3 s, and the fastest particle over
+/// 2.5-3 s below 0.1 `√(2 g H)`: the shallower columns that settle at the defaults jitter at
+/// 0.02-0.04, the failing ones move at 0.37 and faster, so 0.1 lies a factor of 2.5 or more
+/// from either.
+#[test]
+fn deep_column_holds_with_a_shorter_step() {
+    for solver in ["pcisph", "dfsph"] {
+        let c = deep_column(0.65, solver, "[time_step]\nmax_dt = 0.001\n");
+        println!(
+            "{solver}, 65 spacings deep, max_dt = 1 ms: {:.1} iterations per step, {} of {} \
+             steps capped, fastest particle {:.4} √(2gH)",
+            c.iterations, c.capped, c.steps, c.fastest
+        );
+        assert_eq!(c.capped, 0, "{solver}: steps at the iteration cap");
+        assert!(
+            c.fastest < 0.1,
+            "{solver}: the column stirs ({:.3} √(2gH))",
+            c.fastest
+        );
     }
 }
