@@ -49,13 +49,32 @@ def ours(scene, time, threads, extra):
     }
 
 
+def peer_home():
+    """The harness's work folder (`SPS_HOME`, as in its run.sh), with `models/` linked to the
+    wheel's models: the harness's 2D scenes name their tank `../models/UnitBox.obj`,
+    relative to `SPS_HOME/scenes/`, and without that folder SPlisHSPlasH prints "File not
+    found", builds no wall, and the column falls out of the domain (19,701 fluid particles,
+    4,601 below the floor after 0.3 s)."""
+    home = os.environ.get("SPS_HOME", os.path.join(os.path.expanduser("~"), ".cache", "sps-peer"))
+    os.makedirs(home, exist_ok=True)
+    link = os.path.join(home, "models")
+    if not os.path.lexists(link):
+        os.symlink(os.path.join("venv", "bin", "data", "models"), link)
+    return home
+
+
 def peer(peers, scene, time, threads):
+    env = dict(os.environ, SPS_HOME=peer_home())
     out = subprocess.run(["bash", os.path.join(peers, "run.sh"), scene, "--stop", str(time),
-                          "--threads", str(threads)], capture_output=True, text=True, check=True).stdout
+                          "--threads", str(threads)], capture_output=True, text=True, check=True,
+                         env=env).stdout
     line = next(l for l in out.splitlines() if l.startswith("RESULT"))
     if "failed" in line:
         sys.exit(f"SPlisHSPlasH failed on {scene}: {line}")
     kv = dict(re.findall(r"(\w+)=(\S+)", line))
+    # A run that lost particles simulated another flow (no tank): its time compares nothing.
+    if int(kv.get("escaped", "0")) > 0:
+        sys.exit(f"SPlisHSPlasH's {scene} lost {kv['escaped']} particles out of its tank: {line}")
     wall = float(kv["run_wall_s"])
     return {
         "particles": int(kv["fluid_particles"]), "steps": int(kv["steps"]), "wall": wall,
