@@ -247,6 +247,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         Ok(&self.stats)
     }
 
+    /// One step: neighbours and densities ([`Self::refresh`], eqs. 15, 26), the density
+    /// guards and statistics, `Δt` (32), the accelerations (29) with the pressures of the
+    /// chosen solver, the boundary reactions (24), particle shifting and the continuity
+    /// form's density rates where chosen, then symplectic Euler (33) with the end-of-step
+    /// guards. A step that fails leaves the clock and the step count where they were.
     fn advance(&mut self) -> Result<(), SphError> {
         self.refresh();
         if self.params.pressure_gradient == PressureGradient::Renormalised {
@@ -263,151 +268,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         }
         let rho0 = self.params.rest_density;
         let n = self.fluid.len();
-        let nb = &self.nb;
-        let full = self.full_support;
-        let (max_err, sum_err, n_wall, sum_wall) = self
-            .fluid
-            .densities
-            .par_iter()
-            .enumerate()
-            .map(|(i, &r)| {
-                let signed = to_f64(r / rho0 - T::one());
-                let e = compression(signed);
-                let nbr = nb.of(i);
-                let wall = !nbr.boundary.is_empty() && 2 * nbr.fluid.len() > full;
-                (e, e, wall as usize, if wall { signed } else { 0.0 })
-            })
-            .reduce(
-                || (0.0, 0.0, 0, 0.0),
-                |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3),
-            );
-        if max_err == f64::INFINITY {
-            return Err(self.non_finite_error());
-        }
-        if max_err > to_f64(self.params.density_error_limit) {
-            return Err(self.density_limit_error());
-        }
-        let bounds = step_bounds(
-            &self.params,
-            &self.viscosity,
-            &self.fluid.velocities,
-            self.boundary_speed(),
-            &self.fluid.accelerations,
-        );
-        let dt = bounds.dt;
-        if !(to_f64(dt).is_finite() && dt > T::zero()) {
-            let (cfl, viscous, force) = (
-                to_f64(bounds.cfl),
-                to_f64(bounds.viscous),
-                to_f64(bounds.force),
-            );
-            return Err(SphError::TimeStep {
-                step: self.steps,
-                dt: to_f64(dt),
-                cfl,
-                viscous,
-                force,
-            });
-        }
-
+        let errors = self.density_errors()?;
+        let dt = self.time_step()?;
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
-        let extrapolated = self.params.boundary_pressure == BoundaryPressure::Extrapolated;
-        if extrapolated {
-            self.wall_pressure.prepare(
-                &self.nb,
-                &self.fluid.positions,
-                &self.fluid.densities,
-                &self.boundary.positions,
-                self.boundary.active(),
-                &g,
-            );
-        } else {
-            self.wall_pressure.clear();
-        }
-        if self.params.solver == SolverKind::Wcsph {
-            let eos = wcsph::EquationOfState::new(&self.params);
-            eos.pressures(
-                &self.fluid.densities,
-                &mut self.fluid.pressures,
-                &mut self.p_over_rho2,
-            );
-            if extrapolated {
-                let floor = self.params.pressure_floor();
-                self.wall_pressure.extrapolate(
-                    &self.nb,
-                    self.boundary.active(),
-                    &self.fluid.pressures,
-                    T::one(),
-                    |p| {
-                        let p = p.max(floor);
-                        (p, eos.p_over_rho2(p, eos.density(p)))
-                    },
-                );
-            }
-        }
-        let divergence = self.divergence_free(dt);
-        let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
-        let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
-            if visc.is_off() {
-                g
-            } else {
-                visc.acceleration(i, nbr, fluid, boundary) + g
-            }
-        };
-        let (iterations, solver_err, capped) = match self.params.solver {
-            SolverKind::Wcsph => {
-                let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
-                let (qb, c) = (&self.wall_pressure.p_over_rho2, &self.gradient_correction);
-                self.nb.par_map(&mut self.non_pressure, |i, nbr| {
-                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, c, mb, qb)
-                });
-                std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
-                (1, 0.0, false)
-            }
-            solver => {
-                let (eta, norm, min_iterations, max_iterations, warm_start) =
-                    solver.pressure_iteration();
-                self.nb
-                    .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
-                let problem = Problem {
-                    nb: &self.nb,
-                    velocities: &self.fluid.velocities,
-                    non_pressure: &self.non_pressure,
-                    densities: &self.fluid.densities,
-                    boundary_velocities: &self.boundary.velocities,
-                    boundary_masses: &self.boundary.masses,
-                    correction: &self.gradient_correction,
-                    active_boundary: self.boundary.active(),
-                    boundary_positions: &self.boundary.positions,
-                    gravity: g,
-                    mass: self.fluid.mass,
-                    rest_density: rho0,
-                    target_density: self.pcisph_target,
-                    dt,
-                    eta: real(eta),
-                    norm,
-                    background_pressure: self.params.background_pressure,
-                    pressure_floor: self.params.pressure_floor(),
-                    warm_start: real(warm_start),
-                    min_iterations,
-                    max_iterations,
-                };
-                let out = Unknowns {
-                    pressures: &mut self.fluid.pressures,
-                    p_over_rho2: &mut self.p_over_rho2,
-                    accelerations: &mut self.fluid.accelerations,
-                    wall: extrapolated.then_some(&mut self.wall_pressure),
-                    rigid: (!self.rigid.is_empty()).then_some(&mut self.rigid),
-                };
-                let s = if let SolverKind::Dfsph { .. } = solver {
-                    self.dfsph.density_solve(&problem, out)
-                } else {
-                    self.pcisph.solve(&problem, self.pcisph_prototype, out)
-                };
-                (s.iterations, to_f64(s.density_error), s.capped)
-            }
-        };
+        let (divergence, iterations, solver_err, capped) = self.accelerations(dt, g);
         boundary_reactions(
             &self.nb,
             &self.fluid,
@@ -513,11 +378,11 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             fluid_boundary_pairs: self.nb.fluid_boundary_pairs(),
             active_boundary: self.boundary.active().len(),
             body_pair_evaluations: self.rigid.take_pair_evaluations(),
-            max_density_error: max_err,
-            mean_density_error: sum_err / n as f64,
-            near_wall_particles: n_wall,
-            near_wall_density_error: if n_wall > 0 {
-                sum_wall / n_wall as f64
+            max_density_error: errors.max,
+            mean_density_error: errors.sum / n as f64,
+            near_wall_particles: errors.near_wall,
+            near_wall_density_error: if errors.near_wall > 0 {
+                errors.near_wall_sum / errors.near_wall as f64
             } else {
                 0.0
             },
@@ -529,6 +394,176 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         };
         self.steps += 1;
         Ok(())
+    }
+
+    /// The density errors `ρ_i/ρ0 − 1` of the step's start for its statistics (largest and
+    /// summed compression, and the signed errors of the particles beside a wall), after the
+    /// blow-up guards on them: a non-finite density, or a compression beyond
+    /// `density_error_limit`.
+    fn density_errors(&self) -> Result<DensityErrors, SphError> {
+        let rho0 = self.params.rest_density;
+        let nb = &self.nb;
+        let full = self.full_support;
+        let (max, sum, near_wall, near_wall_sum) = self
+            .fluid
+            .densities
+            .par_iter()
+            .enumerate()
+            .map(|(i, &r)| {
+                let signed = to_f64(r / rho0 - T::one());
+                let e = compression(signed);
+                let nbr = nb.of(i);
+                let wall = !nbr.boundary.is_empty() && 2 * nbr.fluid.len() > full;
+                (e, e, wall as usize, if wall { signed } else { 0.0 })
+            })
+            .reduce(
+                || (0.0, 0.0, 0, 0.0),
+                |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2, a.3 + b.3),
+            );
+        if max == f64::INFINITY {
+            return Err(self.non_finite_error());
+        }
+        if max > to_f64(self.params.density_error_limit) {
+            return Err(self.density_limit_error());
+        }
+        Ok(DensityErrors {
+            max,
+            sum,
+            near_wall,
+            near_wall_sum,
+        })
+    }
+
+    /// `Δt` of eq. (32) ([`step_bounds`]), refused when it is not a positive finite number.
+    fn time_step(&self) -> Result<T, SphError> {
+        let bounds = step_bounds(
+            &self.params,
+            &self.viscosity,
+            &self.fluid.velocities,
+            self.boundary_speed(),
+            &self.fluid.accelerations,
+        );
+        let dt = bounds.dt;
+        if !(to_f64(dt).is_finite() && dt > T::zero()) {
+            let (cfl, viscous, force) = (
+                to_f64(bounds.cfl),
+                to_f64(bounds.viscous),
+                to_f64(bounds.force),
+            );
+            return Err(SphError::TimeStep {
+                step: self.steps,
+                dt: to_f64(dt),
+                cfl,
+                viscous,
+                force,
+            });
+        }
+        Ok(dt)
+    }
+
+    /// The step's accelerations (29) into `fluid.accelerations`, with the pressures of
+    /// WCSPH's equation of state or of the incompressible solvers' iteration (after DFSPH's
+    /// divergence-free solve): the divergence-free solve's outcome, and the pressure
+    /// iteration's count, density error and whether it stopped at its cap.
+    fn accelerations(&mut self, dt: T, g: Vector<T, D>) -> (Solve<T>, u32, f64, bool) {
+        let rho0 = self.params.rest_density;
+        let extrapolated = self.params.boundary_pressure == BoundaryPressure::Extrapolated;
+        if extrapolated {
+            self.wall_pressure.prepare(
+                &self.nb,
+                &self.fluid.positions,
+                &self.fluid.densities,
+                &self.boundary.positions,
+                self.boundary.active(),
+                &g,
+            );
+        } else {
+            self.wall_pressure.clear();
+        }
+        if self.params.solver == SolverKind::Wcsph {
+            let eos = wcsph::EquationOfState::new(&self.params);
+            eos.pressures(
+                &self.fluid.densities,
+                &mut self.fluid.pressures,
+                &mut self.p_over_rho2,
+            );
+            if extrapolated {
+                let floor = self.params.pressure_floor();
+                self.wall_pressure.extrapolate(
+                    &self.nb,
+                    self.boundary.active(),
+                    &self.fluid.pressures,
+                    T::one(),
+                    |p| {
+                        let p = p.max(floor);
+                        (p, eos.p_over_rho2(p, eos.density(p)))
+                    },
+                );
+            }
+        }
+        let divergence = self.divergence_free(dt);
+        let (fluid, boundary, visc) = (&self.fluid, &self.boundary, &self.viscosity);
+        let viscous = |i: usize, nbr: &crate::neighbors::Neighbors<'_, T, D>| {
+            if visc.is_off() {
+                g
+            } else {
+                visc.acceleration(i, nbr, fluid, boundary) + g
+            }
+        };
+        let (iterations, solver_err, capped) = match self.params.solver {
+            SolverKind::Wcsph => {
+                let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
+                let (qb, c) = (&self.wall_pressure.p_over_rho2, &self.gradient_correction);
+                self.nb.par_map(&mut self.non_pressure, |i, nbr| {
+                    viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, c, mb, qb)
+                });
+                std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
+                (1, 0.0, false)
+            }
+            solver => {
+                let (eta, norm, min_iterations, max_iterations, warm_start) =
+                    solver.pressure_iteration();
+                self.nb
+                    .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
+                let problem = Problem {
+                    nb: &self.nb,
+                    velocities: &self.fluid.velocities,
+                    non_pressure: &self.non_pressure,
+                    densities: &self.fluid.densities,
+                    boundary_velocities: &self.boundary.velocities,
+                    boundary_masses: &self.boundary.masses,
+                    correction: &self.gradient_correction,
+                    active_boundary: self.boundary.active(),
+                    boundary_positions: &self.boundary.positions,
+                    gravity: g,
+                    mass: self.fluid.mass,
+                    rest_density: rho0,
+                    target_density: self.pcisph_target,
+                    dt,
+                    eta: real(eta),
+                    norm,
+                    background_pressure: self.params.background_pressure,
+                    pressure_floor: self.params.pressure_floor(),
+                    warm_start: real(warm_start),
+                    min_iterations,
+                    max_iterations,
+                };
+                let out = Unknowns {
+                    pressures: &mut self.fluid.pressures,
+                    p_over_rho2: &mut self.p_over_rho2,
+                    accelerations: &mut self.fluid.accelerations,
+                    wall: extrapolated.then_some(&mut self.wall_pressure),
+                    rigid: (!self.rigid.is_empty()).then_some(&mut self.rigid),
+                };
+                let s = if let SolverKind::Dfsph { .. } = solver {
+                    self.dfsph.density_solve(&problem, out)
+                } else {
+                    self.pcisph.solve(&problem, self.pcisph_prototype, out)
+                };
+                (s.iterations, to_f64(s.density_error), s.capped)
+            }
+        };
+        (divergence, iterations, solver_err, capped)
     }
 
     /// DFSPH's first two steps ([`crate::dfsph`]): the factors for `dt` and the
@@ -605,6 +640,18 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             )
         })
     }
+}
+
+/// The density errors of a step's start ([`Simulation::density_errors`]).
+struct DensityErrors {
+    /// The largest compression `max(ρ_i/ρ0 − 1, 0)`.
+    max: f64,
+    /// The compressions summed over the fluid.
+    sum: f64,
+    /// Particles beside a wall (boundary neighbours and more than half a full support of
+    /// fluid ones), and their signed errors summed.
+    near_wall: usize,
+    near_wall_sum: f64,
 }
 
 /// The direction of particle shifting, `−Σ_j (m/ρ_j) ∇W_ij − Σ_b V_b ∇W_ib`: down the gradient
