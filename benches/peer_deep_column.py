@@ -35,6 +35,8 @@ def main():
         sys.exit(f"no peer work folder at {home}: run `python3 benches/peers.py` once first")
     s = json.load(open(template))
     s["RigidBodies"][0].update({"translation": [0, TANK / 2, 0], "scale": [WIDTH, TANK, 1]})
+    # The template shifts its block by one particle radius off the walls: the block ends one
+    # spacing short of the right wall so that its last column sits a radius from it.
     s["FluidBlocks"][0].update({"start": [-WIDTH / 2, 0.0, -1], "end": [WIDTH / 2 - 0.01, DEPTH, 1]})
     scene = os.path.join(home, "scenes", "deep_column_65_dfsph1pct_akinci.json")
     json.dump(s, open(scene, "w"), indent=1)

@@ -272,7 +272,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let dt = self.time_step()?;
         // Accelerations (29): pressure (28) + (16), viscosity (10) + (18) and gravity.
         let g = self.params.gravity_at(self.time);
-        let (divergence, iterations, solver_err, capped) = self.accelerations(dt, g);
+        let (divergence, pressure) = self.accelerations(dt, g);
         boundary_reactions(
             &self.nb,
             &self.fluid,
@@ -369,9 +369,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             step: self.steps,
             time: self.time,
             dt: to_f64(dt),
-            iterations,
-            solver_density_error: solver_err,
-            capped: capped || divergence.capped,
+            iterations: pressure.iterations,
+            solver_density_error: to_f64(pressure.density_error),
+            capped: pressure.capped || divergence.capped,
             divergence_iterations: divergence.iterations,
             divergence_error: to_f64(divergence.density_error),
             fluid_fluid_pairs: self.nb.fluid_fluid_pairs(),
@@ -463,9 +463,9 @@ impl<T: Real, const D: usize> Simulation<T, D> {
 
     /// The step's accelerations (29) into `fluid.accelerations`, with the pressures of
     /// WCSPH's equation of state or of the incompressible solvers' iteration (after DFSPH's
-    /// divergence-free solve): the divergence-free solve's outcome, and the pressure
-    /// iteration's count, density error and whether it stopped at its cap.
-    fn accelerations(&mut self, dt: T, g: Vector<T, D>) -> (Solve<T>, u32, f64, bool) {
+    /// divergence-free solve): the outcomes of the divergence-free solve and of the
+    /// pressure solve (WCSPH's explicit pressure: one iteration, never capped).
+    fn accelerations(&mut self, dt: T, g: Vector<T, D>) -> (Solve<T>, Solve<T>) {
         let rho0 = self.params.rest_density;
         let extrapolated = self.params.boundary_pressure == BoundaryPressure::Extrapolated;
         if extrapolated {
@@ -510,7 +510,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 visc.acceleration(i, nbr, fluid, boundary) + g
             }
         };
-        let (iterations, solver_err, capped) = match self.params.solver {
+        let pressure = match self.params.solver {
             SolverKind::Wcsph => {
                 let (q, mb, m) = (&self.p_over_rho2, &boundary.masses, fluid.mass);
                 let (qb, c) = (&self.wall_pressure.p_over_rho2, &self.gradient_correction);
@@ -518,7 +518,10 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     viscous(i, &nbr) + pressure_acceleration(i, &nbr, m, q, c, mb, qb)
                 });
                 std::mem::swap(&mut self.non_pressure, &mut self.fluid.accelerations);
-                (1, 0.0, false)
+                Solve {
+                    iterations: 1,
+                    ..Solve::default()
+                }
             }
             solver => {
                 let (eta, norm, min_iterations, max_iterations, warm_start) =
@@ -555,15 +558,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     wall: extrapolated.then_some(&mut self.wall_pressure),
                     rigid: (!self.rigid.is_empty()).then_some(&mut self.rigid),
                 };
-                let s = if let SolverKind::Dfsph { .. } = solver {
+                if let SolverKind::Dfsph { .. } = solver {
                     self.dfsph.density_solve(&problem, out)
                 } else {
                     self.pcisph.solve(&problem, self.pcisph_prototype, out)
-                };
-                (s.iterations, to_f64(s.density_error), s.capped)
+                }
             }
         };
-        (divergence, iterations, solver_err, capped)
+        (divergence, pressure)
     }
 
     /// DFSPH's first two steps ([`crate::dfsph`]): the factors for `dt` and the
