@@ -135,29 +135,39 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     boundary_mass: &[T],
     boundary_p_over_rho2: &[T],
 ) -> Vector<T, D> {
-    let mut a = Vector::<T, D>::zeros();
+    let mut a = [T::zero(); D];
     let pi = weighted_pressure(p_over_rho2, correction, i);
     // Two loops rather than `weighted_pressure` per pair: the uncorrected sum, the default,
     // keeps its one gather per pair.
     if correction.is_empty() {
         for (j, _, g) in n.fluid.iter() {
-            a -= g * (mass * (pi + p_over_rho2[j]));
+            sub_scaled(&mut a, g, mass * (pi + p_over_rho2[j]));
         }
     } else {
         for (j, _, g) in n.fluid.iter() {
-            a -= g * (mass * (pi + correction[j] * p_over_rho2[j]));
+            sub_scaled(&mut a, g, mass * (pi + correction[j] * p_over_rho2[j]));
         }
     }
     if boundary_p_over_rho2.is_empty() {
         for (b, _, g) in n.boundary.iter() {
-            a -= g * (boundary_mass[b] * pi);
+            sub_scaled(&mut a, g, boundary_mass[b] * pi);
         }
     } else {
         for (b, _, g) in n.boundary.iter() {
-            a -= g * (boundary_mass[b] * (pi + boundary_p_over_rho2[b]));
+            sub_scaled(&mut a, g, boundary_mass[b] * (pi + boundary_p_over_rho2[b]));
         }
     }
-    a
+    Vector::from(a)
+}
+
+/// `a −= s g`, component by component. Written on an array rather than with the vector's
+/// operators: in single precision a 2D vector is eight bytes, which the compiler otherwise
+/// loads through an integer register per pair.
+#[inline(always)]
+pub(crate) fn sub_scaled<T: Real, const D: usize>(a: &mut [T; D], g: &Vector<T, D>, s: T) {
+    for (ak, gk) in a.iter_mut().zip(g.iter()) {
+        *ak -= *gk * s;
+    }
 }
 
 /// Viscosity: the artificial viscosity of eqs. (9) and (17), acting between approaching
