@@ -40,6 +40,7 @@ def ours(scene, time, threads, extra):
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     s = json.loads(out.strip().splitlines()[-1])
     return {
+        "precision": s["precision"],
         "particles": s["fluid_particles"], "steps": s["steps"],
         "wall": s["wall_time_s"], "per_sim_s": s["wall_time_per_sim_second"],
         "ns": s["ns_per_particle_step"],
@@ -110,7 +111,7 @@ def main():
             ratio, ref, r = next(x for x in reps if x[0] == median)
             every = ", ".join(f"{x[0]:.2f}" for x in reps)
             for code, row, cell in [("SPlisHSPlasH 2.19 DFSPH 1%", ref, "1.00x"),
-                                    (label, r, f"{ratio:.2f}x ({every})")]:
+                                    (f"{label}, {r['precision']}", r, f"{ratio:.2f}x ({every})")]:
                 print(f"| {case}, first {time} s | {code} | {row['particles']:,} | {row['steps']} | "
                       f"{row['per_sim_s']:.1f} | {row['ns']:.0f} | {row['its']} | {row['mean_err']} | "
                       f"{row['max_err']} | {cell} |", flush=True)
