@@ -160,6 +160,14 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     Vector::from(a)
 }
 
+/// `a += s g`, component by component (see [`sub_scaled`]).
+#[inline(always)]
+pub(crate) fn add_scaled<T: Real, const D: usize>(a: &mut [T; D], g: &Vector<T, D>, s: T) {
+    for (ak, gk) in a.iter_mut().zip(g.iter()) {
+        *ak += *gk * s;
+    }
+}
+
 /// `a −= s g`, component by component. Written on an array rather than with the vector's
 /// operators: in single precision a 2D vector is eight bytes, which the compiler otherwise
 /// loads through an integer register per pair.
@@ -265,23 +273,25 @@ impl<T: Real> Viscosity<T> {
         boundary: &BoundaryParticles<T, D>,
     ) -> Vector<T, D> {
         let (xi, vi, ri) = (fluid.positions[i], fluid.velocities[i], fluid.densities[i]);
-        let mut a = Vector::<T, D>::zeros();
+        // Summed on an array, as in `pressure_acceleration`.
+        let mut a = [T::zero(); D];
         for (j, _, g) in n.fluid.iter() {
             let x_ij = n.separation(&xi, &fluid.positions[j]);
-            a += self.pair(
+            let pair = self.pair(
                 &(vi - fluid.velocities[j]),
                 &x_ij,
                 g,
                 ri,
                 fluid.densities[j],
-            ) * fluid.mass;
+            );
+            add_scaled(&mut a, &pair, fluid.mass);
         }
         for (b, _, g) in n.boundary.iter() {
             let x_ib = n.separation(&xi, &boundary.positions[b]);
-            a += self.boundary_pair(&(vi - boundary.velocities[b]), &x_ib, g, ri)
-                * boundary.masses[b];
+            let pair = self.boundary_pair(&(vi - boundary.velocities[b]), &x_ib, g, ri);
+            add_scaled(&mut a, &pair, boundary.masses[b]);
         }
-        a
+        Vector::from(a)
     }
 
     /// Kinematic viscosity for the viscous step bound (31): the coefficient `αhc` of
