@@ -7,7 +7,8 @@
 //! [`RESTART`] steps (the restart is not timed), so every size and solver is measured over
 //! the same stretch of the collapse, however many iterations criterion asks for (how long
 //! criterion runs depends on the machine's speed). `pcisph_fixed` runs PCISPH with
-//! [`FIXED_ITERATIONS`] iterations every step, whatever the density error. `far_wall_*`
+//! [`FIXED_ITERATIONS`] iterations every step, whatever the density error; `dfsph` runs
+//! DFSPH at its defaults (1% mean density and divergence errors). `far_wall_*`
 //! compares the 10k WCSPH step without and with a static wall of 10k boundary particles
 //! far from the fluid.
 
@@ -104,6 +105,7 @@ fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
         ("wcsph", SolverKind::Wcsph),
         ("pcisph", pcisph),
         ("pcisph_fixed", fixed),
+        ("dfsph", SolverKind::dfsph(0.01)),
     ] {
         let mut group = c.benchmark_group(format!("step_{name}_{D}d_f32"));
         for &n in sizes {
