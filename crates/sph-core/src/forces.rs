@@ -141,40 +141,36 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
     // keeps its one gather per pair.
     if correction.is_empty() {
         for (j, _, g) in n.fluid.iter() {
-            sub_scaled(&mut a, g, mass * (pi + p_over_rho2[j]));
+            add_scaled(&mut a, g, -(mass * (pi + p_over_rho2[j])));
         }
     } else {
         for (j, _, g) in n.fluid.iter() {
-            sub_scaled(&mut a, g, mass * (pi + correction[j] * p_over_rho2[j]));
+            add_scaled(&mut a, g, -(mass * (pi + correction[j] * p_over_rho2[j])));
         }
     }
     if boundary_p_over_rho2.is_empty() {
         for (b, _, g) in n.boundary.iter() {
-            sub_scaled(&mut a, g, boundary_mass[b] * pi);
+            add_scaled(&mut a, g, -(boundary_mass[b] * pi));
         }
     } else {
         for (b, _, g) in n.boundary.iter() {
-            sub_scaled(&mut a, g, boundary_mass[b] * (pi + boundary_p_over_rho2[b]));
+            add_scaled(
+                &mut a,
+                g,
+                -(boundary_mass[b] * (pi + boundary_p_over_rho2[b])),
+            );
         }
     }
     Vector::from(a)
 }
 
-/// `a += s g`, component by component (see [`sub_scaled`]).
+/// `a += s g`, component by component. Written on an array rather than with the vector's
+/// operators: in single precision a 2D vector is eight bytes, which the compiler otherwise
+/// loads through an integer register per pair. (`a − s g` is `a + (−s) g` bit for bit.)
 #[inline(always)]
 pub(crate) fn add_scaled<T: Real, const D: usize>(a: &mut [T; D], g: &Vector<T, D>, s: T) {
     for (ak, gk) in a.iter_mut().zip(g.iter()) {
         *ak += *gk * s;
-    }
-}
-
-/// `a −= s g`, component by component. Written on an array rather than with the vector's
-/// operators: in single precision a 2D vector is eight bytes, which the compiler otherwise
-/// loads through an integer register per pair.
-#[inline(always)]
-pub(crate) fn sub_scaled<T: Real, const D: usize>(a: &mut [T; D], g: &Vector<T, D>, s: T) {
-    for (ak, gk) in a.iter_mut().zip(g.iter()) {
-        *ak -= *gk * s;
     }
 }
 
