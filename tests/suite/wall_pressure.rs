@@ -115,9 +115,9 @@ fn wall_pressure_2d() {
 /// The 3D tank under PCISPH (17 spacings deep): the near-wall overpressure of eq. (16)
 /// (measured +10% of `ρ0 g H`) falls within 3% with extrapolated wall pressures (measured
 /// −0.5%). The wall profile is not held to 2% here: the extrapolated walls over-read by
-/// 4.5% on average (eq. 16: 1.6%), a known gap (docs/results.md): the single layer's
-/// `Σ_b m̂_b ∇W_ib`, calibrated for the density sum (15), does not match the gradient sum
-/// of the missing fluid in 3D.
+/// 4.5% on average (eq. 16: 1.6%), a known gap (docs/modelling.md: in this small tank the
+/// floor samples next to the side walls carry less than `ρ0 g H`, and those read, away
+/// from the corners, more).
 #[test]
 fn wall_pressure_3d() {
     let one_sided = profile("hydrostatic_3d", "pcisph", BoundaryPressure::OneSided);
