@@ -215,26 +215,28 @@ fn select_within<T: Real, const D: usize>(
     m
 }
 
-/// True when the cell whose lowest corner is `lo` (edge `edge`) lies farther than `√r2max`
-/// from `x`: none of its points can be a neighbour. The box is widened by a ten-thousandth
-/// of its edge, so that the rounding of `lo` (computed from the cell's integer
-/// coordinate, in `T`) never culls a point the grid put inside the cell.
+/// Squared distances, per axis, from `x` to the three cells of its own cell's row along
+/// that axis: `out[a][o]` for the cell `o − 1` cells along axis `a`, whose lowest corner is
+/// `lo[a][o]` (edge `edge`). A neighbour cell at offsets `o` lies farther than `√r2max`
+/// from `x` when `Σ_a out[a][o_a] ≥ r2max`: none of its points can be a neighbour. The
+/// boxes are widened by a ten-thousandth of their edge, so that the rounding of `lo`
+/// (computed from the cells' integer coordinates, in `T`) never culls a point the grid put
+/// inside its cell.
 #[inline(always)]
-fn cell_out_of_reach<T: Real, const D: usize>(
+fn axis_distances<T: Real, const D: usize>(
     x: &Vector<T, D>,
-    lo: &Vector<T, D>,
+    lo: &[[T; 3]; D],
     edge: T,
-    r2max: T,
-) -> bool {
+) -> [[T; 3]; D] {
     let margin = edge * crate::real::<T>(1e-4);
-    let mut d2 = T::zero();
-    for a in 0..D {
-        let below = lo[a] - margin - x[a];
-        let above = x[a] - (lo[a] + edge + margin);
-        let e = below.max(above).max(T::zero());
-        d2 += e * e;
-    }
-    d2 >= r2max
+    std::array::from_fn(|a| {
+        std::array::from_fn(|o| {
+            let below = lo[a][o] - margin - x[a];
+            let above = x[a] - (lo[a][o] + edge + margin);
+            let e = below.max(above).max(T::zero());
+            e * e
+        })
+    })
 }
 
 /// Whether the grid sweep skips, particle by particle, the neighbour cells beyond the
@@ -519,13 +521,15 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             // that cell (consecutive after Z-order reordering).
             let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
             // Per neighbour cell, where cells are culled: its candidates' range in `cand_x`
-            // and its lowest corner (`None` for the own cell and the periodic images,
-            // which are always tested).
-            let mut ranges: Vec<(usize, usize, Option<Vector<T, D>>)> = Vec::new();
+            // and its offsets from the current cell, `0..3` per axis for `−1..=1` (`None`
+            // for the own cell and the periodic images, which are always tested).
+            let mut ranges: Vec<(usize, usize, Option<[usize; D]>)> = Vec::new();
             let edge = crate::real::<T>(cell);
             let corner = |coord: &[i64; D]| {
                 Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell))
             };
+            // The lowest corners of the current cell's rows of three cells, per axis.
+            let mut row_corners = [[T::zero(); 3]; D];
             let mut near = Vec::new();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for i in ci * CHUNK..end {
@@ -537,15 +541,25 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     cand_j.clear();
                     ranges.clear();
                     let c = c as usize;
+                    let own = fg.cells[c].coord;
+                    if culls_cells(D) {
+                        for (a, row) in row_corners.iter_mut().enumerate() {
+                            for (o, lo) in row.iter_mut().enumerate() {
+                                *lo = crate::real((own[a] + o as i64 - 1) as f64 * cell);
+                            }
+                        }
+                    }
                     for &nc in fcn[c * s..(c + 1) * s].iter().take_while(|&&n| n != NONE) {
                         let start = cand_j.len();
                         cand_j.extend_from_slice(fg.points_in(nc));
                         if culls_cells(D) {
                             // The particle's own cell is never culled (a point clamped to
                             // the grid's range lies outside its cell's box).
-                            let lo =
-                                (nc as usize != c).then(|| corner(&fg.cells[nc as usize].coord));
-                            ranges.push((start, cand_j.len(), lo));
+                            let theirs = fg.cells[nc as usize].coord;
+                            let offsets = (nc as usize != c).then(|| {
+                                std::array::from_fn(|a| (theirs[a] - own[a] + 1) as usize)
+                            });
+                            ranges.push((start, cand_j.len(), offsets));
                         }
                     }
                     cand_x.extend(cand_j.iter().map(|&j| x[j as usize]));
@@ -566,8 +580,16 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 let m = if culls_cells(D) {
                     make_room(&mut near, cand_j.len());
                     let mut m = 0;
-                    for (a, b, lo) in &ranges {
-                        if lo.is_some_and(|lo| cell_out_of_reach(&xi, &lo, edge, r2max)) {
+                    let reach = axis_distances(&xi, &row_corners, edge);
+                    for (a, b, offsets) in &ranges {
+                        let out_of_reach = |o: &[usize; D]| {
+                            let mut d2 = reach[0][o[0]];
+                            for k in 1..D {
+                                d2 += reach[k][o[k]];
+                            }
+                            d2 >= r2max
+                        };
+                        if offsets.as_ref().is_some_and(out_of_reach) {
                             continue;
                         }
                         let (xs, js) = (&cand_x[*a..*b], &cand_j[*a..*b]);
