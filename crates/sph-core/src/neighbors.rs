@@ -581,30 +581,35 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     make_room(&mut near, cand_j.len());
                     let mut m = 0;
                     let reach = axis_distances(&xi, &row_corners, edge);
+                    let out_of_reach = |o: &[usize; D]| {
+                        let mut d2 = reach[0][o[0]];
+                        for k in 1..D {
+                            d2 += reach[k][o[k]];
+                        }
+                        d2 >= r2max
+                    };
+                    // Tests the candidates `a..b` of `cand_x`.
+                    let mut test = |m: usize, a: usize, b: usize| {
+                        let (xs, js) = (&cand_x[a..b], &cand_j[a..b]);
+                        let separation = |k: usize| xi - xs[k];
+                        select_within(&mut near, m, js.len(), r2max, i as u32, separation, |k| {
+                            js[k]
+                        })
+                    };
+                    // Kept cells that follow each other in `cand_x` are tested as one span
+                    // (the same candidates in the same order, in fewer, fuller blocks).
+                    let mut span = (0, 0);
                     for (a, b, offsets) in &ranges {
-                        let out_of_reach = |o: &[usize; D]| {
-                            let mut d2 = reach[0][o[0]];
-                            for k in 1..D {
-                                d2 += reach[k][o[k]];
-                            }
-                            d2 >= r2max
-                        };
                         if offsets.as_ref().is_some_and(out_of_reach) {
                             continue;
                         }
-                        let (xs, js) = (&cand_x[*a..*b], &cand_j[*a..*b]);
-                        let separation = |k: usize| xi - xs[k];
-                        m = select_within(
-                            &mut near,
-                            m,
-                            js.len(),
-                            r2max,
-                            i as u32,
-                            separation,
-                            |k| js[k],
-                        );
+                        if *a != span.1 {
+                            m = test(m, span.0, span.1);
+                            span.0 = *a;
+                        }
+                        span.1 = *b;
                     }
-                    m
+                    test(m, span.0, span.1)
                 } else {
                     make_room(&mut near, cand_j.len());
                     let separation = |k: usize| xi - cand_x[k];
