@@ -4,7 +4,8 @@
 //! viscosity, boundary reactions).
 //!
 //! In 3D the sweep skips, particle by particle, the neighbour cells whose box lies beyond
-//! the support (a quarter of the 27 cells on average).
+//! the support (a quarter of the 27 cells on average), and tests the candidates of the
+//! kept cells that lie one after another in the gathered list as one span.
 //!
 //! Pairs are stored per chunk of [`CHUNK`] consecutive fluid particles, so each rayon task
 //! fills and later reads its own block without synchronisation or per-pair allocation.
