@@ -526,9 +526,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             // for the own cell and the periodic images, which are always tested).
             let mut ranges: Vec<(usize, usize, Option<[usize; D]>)> = Vec::new();
             let edge = crate::real::<T>(cell);
-            let corner = |coord: &[i64; D]| {
-                Vector::<T, D>::from_fn(|a, _| crate::real(coord[a] as f64 * cell))
-            };
+            // The coordinate of the cells' faces at integer cell coordinate `k`.
+            let face = |k: i64| crate::real::<T>(k as f64 * cell);
+            let corner = |coord: &[i64; D]| Vector::<T, D>::from_fn(|a, _| face(coord[a]));
             // The lowest corners of the current cell's rows of three cells, per axis.
             let mut row_corners = [[T::zero(); 3]; D];
             let mut near = Vec::new();
@@ -546,7 +546,7 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     if culls_cells(D) {
                         for (a, row) in row_corners.iter_mut().enumerate() {
                             for (o, lo) in row.iter_mut().enumerate() {
-                                *lo = crate::real((own[a] + o as i64 - 1) as f64 * cell);
+                                *lo = face(own[a] + o as i64 - 1);
                             }
                         }
                     }
