@@ -35,6 +35,7 @@ pub mod fluid;
 pub mod forces;
 pub mod grid;
 pub mod kernel;
+pub mod lanes;
 pub mod neighbors;
 pub mod params;
 pub mod pcisph;
@@ -67,7 +68,7 @@ pub use wall_pressure::BoundaryPressure;
 
 /// Floating-point type the solver runs in: `f32` or `f64`.
 pub trait Real:
-    nalgebra::RealField + Copy + Default + Send + Sync + std::fmt::Debug + 'static
+    nalgebra::RealField + lanes::Lanes + Copy + Default + Send + Sync + std::fmt::Debug + 'static
 {
     /// Size of the type in bytes (for memory estimates).
     const BYTES: usize;

@@ -5,7 +5,9 @@
 //!
 //! In 3D the sweep skips, particle by particle, the neighbour cells whose box lies beyond
 //! the support (a quarter of the 27 cells on average), and tests the candidates of the
-//! kept cells that lie one after another in the gathered list as one span.
+//! kept cells that lie one after another in the gathered list as one span. The sweep
+//! gathers a cell's candidates by axis, so that their distance tests run several per
+//! instruction ([`crate::lanes`]).
 //!
 //! Pairs are stored per chunk of [`CHUNK`] consecutive fluid particles, so each rayon task
 //! fills and later reads its own block without synchronisation or per-pair allocation.
@@ -13,6 +15,7 @@
 
 use crate::grid::CellGrid;
 use crate::kernel::CubicSpline;
+use crate::lanes;
 use crate::periodic::Periodic;
 use crate::{Real, Vector};
 use rayon::prelude::*;
@@ -212,6 +215,48 @@ fn select_within<T: Real, const D: usize>(
             near[m] = (r, r.norm_squared(), id(k));
             m += 1;
         }
+    }
+    m
+}
+
+/// Appends to `near`, after its first `m` entries, the candidates `a..b` of a gathered cell
+/// neighbourhood (positions by axis in `axes`, indices in `ids`) that lie within `√r2max`
+/// of `xi`, except `skip` (the particle itself), as `(r, |r|², j)` in the candidates' order,
+/// and returns the new length. `near` must have room for `m + b − a` entries and every
+/// `axes[a]` [`lanes::PAD`] entries past `b`.
+///
+/// Up to 64 candidates at a time are tested into a bit mask by [`lanes::Lanes::within_mask`]
+/// (several per instruction), then only the kept ones are visited, their separations
+/// computed again with the same operations (the same values): a third of the candidates
+/// pass in 2D, a sixth in 3D, in no order a branch predictor could learn.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn select_gathered<T: Real, const D: usize>(
+    near: &mut [Near<T, D>],
+    mut m: usize,
+    xi: &Vector<T, D>,
+    axes: &[Vec<T>; D],
+    ids: &[u32],
+    (a, b): (usize, usize),
+    r2max: T,
+    skip: u32,
+) -> usize {
+    let x: [T; D] = std::array::from_fn(|c| xi[c]);
+    let mut start = a;
+    while start < b {
+        let n = (b - start).min(64);
+        let mut mask = T::within_mask(&x, std::array::from_fn(|c| &axes[c][start..]), n, r2max);
+        while mask != 0 {
+            let k = start + mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            if ids[k] == skip {
+                continue;
+            }
+            let r = Vector::<T, D>::from_fn(|c, _| xi[c] - axes[c][k]);
+            near[m] = (r, r.norm_squared(), ids[k]);
+            m += 1;
+        }
+        start += n;
     }
     m
 }
@@ -520,7 +565,9 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             ch.boundary.clear();
             // Candidates of the current cell, gathered once and shared by the particles of
             // that cell (consecutive after Z-order reordering).
-            let (mut cand_x, mut cand_j, mut cand_cell) = (Vec::new(), Vec::new(), u32::MAX);
+            // Their positions are kept by axis (`cand_x[a]`), for the tests in lanes.
+            let mut cand_x: [Vec<T>; D] = std::array::from_fn(|_| Vec::new());
+            let (mut cand_j, mut cand_cell) = (Vec::new(), u32::MAX);
             // Per neighbour cell, where cells are culled: its candidates' range in `cand_x`
             // and its offsets from the current cell, `0..3` per axis for `−1..=1` (`None`
             // for the own cell and the periodic images, which are always tested).
@@ -538,7 +585,7 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                 let c = fg.cell_of[i];
                 if c != cand_cell {
                     cand_cell = c;
-                    cand_x.clear();
+                    cand_x.iter_mut().for_each(Vec::clear);
                     cand_j.clear();
                     ranges.clear();
                     let c = c as usize;
@@ -563,18 +610,32 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                             ranges.push((start, cand_j.len(), offsets));
                         }
                     }
-                    cand_x.extend(cand_j.iter().map(|&j| x[j as usize]));
+                    // One pass over the candidates, writing every axis.
+                    for axis in cand_x.iter_mut() {
+                        axis.resize(cand_j.len(), T::zero());
+                    }
+                    for (k, &j) in cand_j.iter().enumerate() {
+                        let p = &x[j as usize];
+                        for (a, axis) in cand_x.iter_mut().enumerate() {
+                            axis[k] = p[a];
+                        }
+                    }
                     if periodic.is_periodic() {
                         let lo = corner(&fg.cells[c].coord);
                         let hi = lo.add_scalar(radius);
                         let start = cand_j.len();
                         images(fg, x, &lo, &hi, &mut |xj, j| {
-                            cand_x.push(xj);
+                            for (axis, v) in cand_x.iter_mut().zip(xj.iter()) {
+                                axis.push(*v);
+                            }
                             cand_j.push(j);
                         });
                         if culls_cells(D) {
                             ranges.push((start, cand_j.len(), None));
                         }
+                    }
+                    for axis in cand_x.iter_mut() {
+                        axis.extend([T::zero(); lanes::PAD]);
                     }
                 }
                 // About a third of the candidates lie within `radius` (2D).
@@ -591,11 +652,16 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     };
                     // Tests the candidates `a..b` of `cand_x`.
                     let mut test = |m: usize, a: usize, b: usize| {
-                        let (xs, js) = (&cand_x[a..b], &cand_j[a..b]);
-                        let separation = |k: usize| xi - xs[k];
-                        select_within(&mut near, m, js.len(), r2max, i as u32, separation, |k| {
-                            js[k]
-                        })
+                        select_gathered(
+                            &mut near,
+                            m,
+                            &xi,
+                            &cand_x,
+                            &cand_j,
+                            (a, b),
+                            r2max,
+                            i as u32,
+                        )
                     };
                     // Kept cells that follow each other in `cand_x` are tested as one span
                     // (the same candidates in the same order, in fewer, fuller blocks).
@@ -613,16 +679,8 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
                     test(m, span.0, span.1)
                 } else {
                     make_room(&mut near, cand_j.len());
-                    let separation = |k: usize| xi - cand_x[k];
-                    select_within(
-                        &mut near,
-                        0,
-                        cand_j.len(),
-                        r2max,
-                        i as u32,
-                        separation,
-                        |k| cand_j[k],
-                    )
+                    let all = (0, cand_j.len());
+                    select_gathered(&mut near, 0, &xi, &cand_x, &cand_j, all, r2max, i as u32)
                 };
                 match kernel {
                     Some(k) => ch.fluid.push_row(k, &near[..m]),
