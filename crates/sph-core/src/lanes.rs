@@ -33,6 +33,7 @@ macro_rules! lanes_impl {
                 r2max: $t,
             ) -> u64 {
                 const W: usize = $w;
+                debug_assert!(n <= 64 && axes.iter().all(|s| s.len() >= n.div_ceil(PAD) * PAD));
                 let centre: [$v; D] = std::array::from_fn(|a| <$v>::splat(x[a]));
                 let limit = <$v>::splat(r2max);
                 let groups = n.div_ceil(W);
@@ -68,13 +69,7 @@ mod tests {
     /// including those at the boundary of the range, for every count up to 64.
     #[test]
     fn mask_matches_scalar_test() {
-        let mut seed = 5u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::neighbors::tests::uniform(5);
         for n in 0..=64 {
             let pts: Vec<[f64; 3]> = (0..n).map(|_| [rnd(), rnd(), rnd()]).collect();
             let x = [0.5, 0.5, 0.5];

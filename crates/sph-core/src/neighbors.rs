@@ -779,7 +779,7 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn sorted_pairs<const D: usize>(
@@ -797,7 +797,7 @@ mod tests {
     }
 
     /// Uniform numbers in [0, 1) from a linear congruential generator seeded with `seed`.
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
         move || {
             seed = seed
                 .wrapping_mul(6364136223846793005)
