@@ -16,7 +16,7 @@ pub const PAD: usize = 8;
 
 /// Bit `k` of the result is set when `Σ_a (x_a − axes[a][k])² < r2max`, for `k < n`
 /// (`n ≤ 64`); every `axes[a]` must hold at least `n` rounded up to [`PAD`] entries.
-pub trait Lanes: Copy + Sized {
+pub trait Lanes: Copy {
     /// The within-range mask of the first `n` candidates.
     fn within_mask<const D: usize>(x: &[Self; D], axes: [&[Self]; D], n: usize, r2max: Self)
         -> u64;

@@ -178,43 +178,61 @@ fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
     }
 }
 
-/// Appends to `near`, after its first `m` entries, the candidates `k < n` whose separation
-/// `r = separation(k)` has `|r|² < r2max`, except those with `id(k) = skip` (the particle
-/// itself), as `(r, |r|², id(k))` in the candidates' order, and returns the new length.
-/// `near` must have room for `m + n` entries.
+/// Appends to `near`, after its first `m` entries, the candidates `start + k` marked by bit
+/// `k` of `mask`, except one with `id = skip` (the particle itself), as `(r, |r|², id)`
+/// with `r = separation(start + k)`, in the candidates' order, and returns the new length.
 ///
-/// The candidates are tested 64 at a time into a bit mask (tests independent of each
-/// other, with no store between them), then only the kept ones are visited, their
-/// separations computed again (the same operations, so the same values): between a third
-/// (grid sweep) and three quarters (Verlet lists) of the candidates pass, in no order a
-/// branch predictor could learn, so neither a branch per candidate nor a store of every
-/// candidate (a selection advancing the write position) is paid. Against that selection,
-/// a step of the 20k dam break takes 12-14% less under DFSPH and 10% less under WCSPH
-/// (alternating one-thread runs, docs/results.md).
+/// The tests that set the mask are independent of each other, with no store between
+/// them; only the kept candidates are visited here, their separations computed again (the
+/// same operations, so the same values): between a third (grid sweep) and three quarters
+/// (Verlet lists) of the candidates pass, in no order a branch predictor could learn, so
+/// neither a branch per candidate nor a store of every candidate (a selection advancing
+/// the write position) is paid. Against that selection, a step of the 20k dam break takes
+/// 12-14% less under DFSPH and 10% less under WCSPH (alternating one-thread runs,
+/// docs/results.md).
 #[inline(always)]
-fn select_within<T: Real, const D: usize>(
+fn push_marked<T: Real, const D: usize>(
     near: &mut [Near<T, D>],
     mut m: usize,
-    n: usize,
-    r2max: T,
+    mut mask: u64,
+    start: usize,
     skip: u32,
     separation: impl Fn(usize) -> Vector<T, D>,
     id: impl Fn(usize) -> u32,
 ) -> usize {
+    while mask != 0 {
+        let k = start + mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        if id(k) == skip {
+            continue;
+        }
+        let r = separation(k);
+        near[m] = (r, r.norm_squared(), id(k));
+        m += 1;
+    }
+    m
+}
+
+/// Writes to the front of `near` the candidates `k < n` whose separation
+/// `r = separation(k)` has `|r|² < r2max`, as `(r, |r|², id(k))` in the candidates' order,
+/// and returns their number; `near` must have room for `n` entries. The candidates are
+/// tested one by one, 64 at a time, into a bit mask ([`push_marked`]).
+#[inline(always)]
+fn select_within<T: Real, const D: usize>(
+    near: &mut [Near<T, D>],
+    n: usize,
+    r2max: T,
+    separation: impl Fn(usize) -> Vector<T, D>,
+    id: impl Fn(usize) -> u32,
+) -> usize {
+    let mut m = 0;
     for start in (0..n).step_by(64) {
         let end = (start + 64).min(n);
         let mut mask = 0u64;
         for k in start..end {
-            let keep = (separation(k).norm_squared() < r2max) & (id(k) != skip);
-            mask |= (keep as u64) << (k - start);
+            mask |= ((separation(k).norm_squared() < r2max) as u64) << (k - start);
         }
-        while mask != 0 {
-            let k = start + mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let r = separation(k);
-            near[m] = (r, r.norm_squared(), id(k));
-            m += 1;
-        }
+        m = push_marked(near, m, mask, start, NONE, &separation, &id);
     }
     m
 }
@@ -226,9 +244,8 @@ fn select_within<T: Real, const D: usize>(
 /// `axes[a]` [`lanes::PAD`] entries past `b`.
 ///
 /// Up to 64 candidates at a time are tested into a bit mask by [`lanes::Lanes::within_mask`]
-/// (several per instruction), then only the kept ones are visited, their separations
-/// computed again with the same operations (the same values): a third of the candidates
-/// pass in 2D, a sixth in 3D, in no order a branch predictor could learn.
+/// (several per instruction), then the kept ones are visited ([`push_marked`]): a third of
+/// the candidates pass in 2D, a sixth in 3D.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn select_gathered<T: Real, const D: usize>(
@@ -242,20 +259,12 @@ fn select_gathered<T: Real, const D: usize>(
     skip: u32,
 ) -> usize {
     let x: [T; D] = std::array::from_fn(|c| xi[c]);
+    let separation = |k: usize| Vector::<T, D>::from_fn(|c, _| xi[c] - axes[c][k]);
     let mut start = a;
     while start < b {
         let n = (b - start).min(64);
-        let mut mask = T::within_mask(&x, std::array::from_fn(|c| &axes[c][start..]), n, r2max);
-        while mask != 0 {
-            let k = start + mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            if ids[k] == skip {
-                continue;
-            }
-            let r = Vector::<T, D>::from_fn(|c, _| xi[c] - axes[c][k]);
-            near[m] = (r, r.norm_squared(), ids[k]);
-            m += 1;
-        }
+        let mask = T::within_mask(&x, std::array::from_fn(|c| &axes[c][start..]), n, r2max);
+        m = push_marked(near, m, mask, start, skip, separation, |k| ids[k]);
         start += n;
     }
     m
@@ -454,10 +463,10 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             let id = |k: usize| js[k];
             let m = if periodic.is_periodic() {
                 let separation = |k: usize| periodic.image(xi - xs[js[k] as usize]);
-                select_within(near, 0, js.len(), r2max, NONE, separation, id)
+                select_within(near, js.len(), r2max, separation, id)
             } else {
                 let separation = |k: usize| xi - xs[js[k] as usize];
-                select_within(near, 0, js.len(), r2max, NONE, separation, id)
+                select_within(near, js.len(), r2max, separation, id)
             };
             out.push_row(kernel, &near[..m]);
         };
