@@ -51,6 +51,17 @@ impl<T: Real, const D: usize> CubicSpline<T, D> {
         self.support_sq
     }
 
+    /// The constants [`crate::lanes::Lanes::kernel_mask`] evaluates [`Self::w_and_grad`]
+    /// with.
+    pub fn lane_constants(&self) -> crate::lanes::SplineConstants<T> {
+        crate::lanes::SplineConstants {
+            inv_h: self.inv_h,
+            sigma: self.sigma,
+            slope: self.sigma * self.inv_h,
+            min_distance: T::default_epsilon() * self.h,
+        }
+    }
+
     /// `W` at distance `r ≥ 0`.
     #[inline(always)]
     pub fn w_of_distance(&self, r: T) -> T {

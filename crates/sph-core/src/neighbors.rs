@@ -93,6 +93,43 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
         self.close_row();
     }
 
+    /// Appends one row: the listed candidates `js` (positions `xs`) within `√r2max` of
+    /// `xi`, with their kernel values, tested and evaluated several per instruction
+    /// ([`lanes::Lanes::kernel_mask`]: the values [`CubicSpline::w_and_grad`] gives).
+    ///
+    /// The kernel is evaluated for every candidate, kept or not: three quarters of a
+    /// Verlet list's candidates are kept, and evaluating them in lanes costs less than the
+    /// test, a visit of the kept ones and a pass of the kernel over them. (The grid sweep
+    /// keeps a sixth in 3D and a third in 2D, and does not gain from it.)
+    #[inline]
+    fn push_listed_row(
+        &mut self,
+        spline: &lanes::SplineConstants<T>,
+        r2max: T,
+        xi: &Vector<T, D>,
+        (js, xs): (&[u32], &[Vector<T, D>]),
+        kernel: &mut lanes::KernelLanes<T, D>,
+    ) {
+        self.reserve_pairs(js.len());
+        let x: [T; D] = std::array::from_fn(|a| xi[a]);
+        let mut len = self.len;
+        for block in js.chunks(64) {
+            let last = block.len() - 1;
+            let coordinate = |a: usize, k: usize| xs[block[k.min(last)] as usize][a];
+            let mut mask = T::kernel_mask(&x, block.len(), r2max, spline, kernel, coordinate);
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                self.index[len] = block[k];
+                self.w[len] = kernel.w[k];
+                self.grad[len] = Vector::from_fn(|a, _| kernel.grad[a][k]);
+                len += 1;
+            }
+        }
+        self.len = len;
+        self.close_row();
+    }
+
     #[inline]
     fn row(&self, li: usize) -> PairSlice<'_, T, D> {
         let (a, b) = (self.offsets[li] as usize, self.offsets[li + 1] as usize);
@@ -451,45 +488,37 @@ impl<T: Real, const D: usize> NeighborSearch<T, D> {
             self.lists_stale = false;
         }
         let r2max = kernel.support_sq();
+        let spline = kernel.lane_constants();
         let periodic = &self.periodic;
         // Tests the listed candidates `js` (positions `xs`) of a particle at `xi` and
-        // appends its pairs with their kernel values as one row of `out`.
+        // appends its pairs with their kernel values as one row of `out`: in lanes, or
+        // across periodic seams one by one (each separation its nearest image).
         let row = |xi: &Vector<T, D>,
                    js: &[u32],
                    xs: &[Vector<T, D>],
                    near: &mut Vec<Near<T, D>>,
+                   scratch: &mut lanes::KernelLanes<T, D>,
                    out: &mut PairBlock<T, D>| {
+            if !periodic.is_periodic() {
+                out.push_listed_row(&spline, r2max, xi, (js, xs), scratch);
+                return;
+            }
             make_room(near, js.len());
-            let id = |k: usize| js[k];
-            let m = if periodic.is_periodic() {
-                let separation = |k: usize| periodic.image(xi - xs[js[k] as usize]);
-                select_within(near, js.len(), r2max, separation, id)
-            } else {
-                let separation = |k: usize| xi - xs[js[k] as usize];
-                select_within(near, js.len(), r2max, separation, id)
-            };
+            let separation = |k: usize| periodic.image(xi - xs[js[k] as usize]);
+            let m = select_within(near, js.len(), r2max, separation, |k| js[k]);
             out.push_row(kernel, &near[..m]);
         };
         self.chunks.par_iter_mut().enumerate().for_each(|(ci, ch)| {
             ch.fluid.clear();
             ch.boundary.clear();
             let mut near = Vec::new();
+            let mut scratch = lanes::KernelLanes::default();
             let end = ((ci + 1) * CHUNK).min(x.len());
             for (li, i) in (ci * CHUNK..end).enumerate() {
-                row(
-                    &x[i],
-                    ch.fluid_candidates.row(li),
-                    x,
-                    &mut near,
-                    &mut ch.fluid,
-                );
-                row(
-                    &x[i],
-                    ch.boundary_candidates.row(li),
-                    xb,
-                    &mut near,
-                    &mut ch.boundary,
-                );
+                let (fluid, boundary) = (&ch.fluid_candidates, &ch.boundary_candidates);
+                let (near, scratch) = (&mut near, &mut scratch);
+                row(&x[i], fluid.row(li), x, near, scratch, &mut ch.fluid);
+                row(&x[i], boundary.row(li), xb, near, scratch, &mut ch.boundary);
             }
         });
     }
