@@ -222,9 +222,9 @@ fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
 /// The tests that set the mask are independent of each other, with no store between
 /// them; only the kept candidates are visited here, their separations computed again (the
 /// same operations, so the same values): between a third (grid sweep) and three quarters
-/// (Verlet lists across periodic seams) of the candidates pass, in no order a branch predictor could learn, so
-/// neither a branch per candidate nor a store of every candidate (a selection advancing
-/// the write position) is paid. Against that selection, a step of the 20k dam break takes
+/// (Verlet lists across periodic seams) of the candidates pass, in no order a branch
+/// predictor could learn, so neither a branch per candidate nor a store of every candidate
+/// (a selection advancing the write position) is paid. Against that selection, a step of the 20k dam break takes
 /// 12-14% less under DFSPH and 10% less under WCSPH (alternating one-thread runs,
 /// docs/results.md).
 #[inline(always)]
