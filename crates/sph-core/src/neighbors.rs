@@ -112,7 +112,13 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
     ) {
         self.reserve_pairs(js.len());
         let x: [T; D] = std::array::from_fn(|a| xi[a]);
-        let mut len = self.len;
+        let (start, end) = (self.len, self.len + js.len());
+        let (index, w, grad) = (
+            &mut self.index[start..end],
+            &mut self.w[start..end],
+            &mut self.grad[start..end],
+        );
+        let mut m = 0;
         for block in js.chunks(64) {
             let last = block.len() - 1;
             let coordinate = |a: usize, k: usize| xs[block[k.min(last)] as usize][a];
@@ -120,13 +126,13 @@ impl<T: Real, const D: usize> PairBlock<T, D> {
             while mask != 0 {
                 let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                self.index[len] = block[k];
-                self.w[len] = kernel.w[k];
-                self.grad[len] = Vector::from_fn(|a, _| kernel.grad[a][k]);
-                len += 1;
+                index[m] = block[k];
+                w[m] = kernel.w[k];
+                grad[m] = Vector::from_fn(|a, _| kernel.grad[a][k]);
+                m += 1;
             }
         }
-        self.len = len;
+        self.len = start + m;
         self.close_row();
     }
 
