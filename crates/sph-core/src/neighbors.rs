@@ -230,9 +230,9 @@ fn make_room<T: Real, const D: usize>(near: &mut Vec<Near<T, D>>, n: usize) {
 /// same operations, so the same values): between a third (grid sweep) and three quarters
 /// (Verlet lists across periodic seams) of the candidates pass, in no order a branch
 /// predictor could learn, so neither a branch per candidate nor a store of every candidate
-/// (a selection advancing the write position) is paid. Against that selection, a step of the 20k dam break takes
-/// 12-14% less under DFSPH and 10% less under WCSPH (alternating one-thread runs,
-/// docs/results.md).
+/// (a selection advancing the write position) is paid. Against that selection, a step of
+/// the 20k dam break takes 12-14% less under DFSPH and 10% less under WCSPH (alternating
+/// one-thread runs, docs/results.md).
 #[inline(always)]
 fn push_marked<T: Real, const D: usize>(
     near: &mut [Near<T, D>],
