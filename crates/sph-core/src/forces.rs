@@ -229,17 +229,36 @@ impl<T: Real> Viscosity<T> {
         rho_i: T,
         rho_j: T,
     ) -> Vector<T, D> {
+        match (self.two_alpha_h_c > T::zero(), self.laminar > T::zero()) {
+            (true, true) => self.terms::<true, true, D>(v_ij, x_ij, grad, rho_i, rho_j),
+            (true, false) => self.terms::<true, false, D>(v_ij, x_ij, grad, rho_i, rho_j),
+            (false, true) => self.terms::<false, true, D>(v_ij, x_ij, grad, rho_i, rho_j),
+            (false, false) => Vector::zeros(),
+        }
+    }
+
+    /// [`Self::pair`] with its artificial and laminar terms chosen at compile time, so that
+    /// a loop over pairs tests neither per pair.
+    #[inline(always)]
+    fn terms<const ARTIFICIAL: bool, const LAMINAR: bool, const D: usize>(
+        &self,
+        v_ij: &Vector<T, D>,
+        x_ij: &Vector<T, D>,
+        grad: &Vector<T, D>,
+        rho_i: T,
+        rho_j: T,
+    ) -> Vector<T, D> {
         let vx = v_ij.dot(x_ij);
         let r2 = x_ij.norm_squared() + self.eps_h2;
         let mut a = Vector::<T, D>::zeros();
-        if self.two_alpha_h_c > T::zero() {
+        if ARTIFICIAL {
             // `min(v·x, 0)` zeroes the receding pairs arithmetically: written as a
             // conditional, the compiler skips the division with a branch, mispredicted on
             // about every other pair.
             let pi = -self.two_alpha_h_c * vx.min(T::zero()) / ((rho_i + rho_j) * r2);
             a -= grad * pi;
         }
-        if self.laminar > T::zero() {
+        if LAMINAR {
             a += v_ij * (self.laminar * (rho_i + rho_j) * x_ij.dot(grad) / (rho_i * rho_j * r2));
         }
         a
@@ -268,26 +287,59 @@ impl<T: Real> Viscosity<T> {
         fluid: &FluidParticles<T, D>,
         boundary: &BoundaryParticles<T, D>,
     ) -> Vector<T, D> {
+        let periodic = n.periodic.is_periodic();
+        let mut a = match (self.two_alpha_h_c > T::zero(), self.laminar > T::zero()) {
+            (true, false) if !periodic => self.fluid_sum::<true, false, false, D>(i, n, fluid),
+            (true, false) => self.fluid_sum::<true, false, true, D>(i, n, fluid),
+            (true, true) => self.fluid_sum::<true, true, true, D>(i, n, fluid),
+            (false, true) => self.fluid_sum::<false, true, true, D>(i, n, fluid),
+            (false, false) => [T::zero(); D],
+        };
         let (xi, vi, ri) = (fluid.positions[i], fluid.velocities[i], fluid.densities[i]);
-        // Summed on an array, as in `pressure_acceleration`.
-        let mut a = [T::zero(); D];
-        for (j, _, g) in n.fluid.iter() {
-            let x_ij = n.separation(&xi, &fluid.positions[j]);
-            let pair = self.pair(
-                &(vi - fluid.velocities[j]),
-                &x_ij,
-                g,
-                ri,
-                fluid.densities[j],
-            );
-            add_scaled(&mut a, &pair, fluid.mass);
-        }
         for (b, _, g) in n.boundary.iter() {
             let x_ib = n.separation(&xi, &boundary.positions[b]);
             let pair = self.boundary_pair(&(vi - boundary.velocities[b]), &x_ib, g, ri);
             add_scaled(&mut a, &pair, boundary.masses[b]);
         }
         Vector::from(a)
+    }
+
+    /// The fluid partners' part of [`Self::acceleration`], `Σ_j m_j a_ij` in the order of
+    /// the row, with the terms and the periodic images chosen at compile time (the
+    /// artificial viscosity alone without periodic axes, the default, then tests nothing
+    /// per pair; `PERIODIC` also covers domains without periodic axes).
+    #[inline(always)]
+    fn fluid_sum<
+        const ARTIFICIAL: bool,
+        const LAMINAR: bool,
+        const PERIODIC: bool,
+        const D: usize,
+    >(
+        &self,
+        i: usize,
+        n: &Neighbors<'_, T, D>,
+        fluid: &FluidParticles<T, D>,
+    ) -> [T; D] {
+        let (xi, vi, ri) = (fluid.positions[i], fluid.velocities[i], fluid.densities[i]);
+        // One length for the three arrays, so that one bounds check covers a partner.
+        let len = fluid.positions.len();
+        let (x, v, rho) = (
+            &fluid.positions[..len],
+            &fluid.velocities[..len],
+            &fluid.densities[..len],
+        );
+        // Summed on an array, as in `pressure_acceleration`.
+        let mut a = [T::zero(); D];
+        for (j, _, g) in n.fluid.iter() {
+            let x_ij = if PERIODIC {
+                n.separation(&xi, &x[j])
+            } else {
+                xi - x[j]
+            };
+            let pair = self.terms::<ARTIFICIAL, LAMINAR, D>(&(vi - v[j]), &x_ij, g, ri, rho[j]);
+            add_scaled(&mut a, &pair, fluid.mass);
+        }
+        a
     }
 
     /// Kinematic viscosity for the viscous step bound (31): the coefficient `αhc` of

@@ -131,9 +131,17 @@ macro_rules! lanes_impl {
                 let mut mask = 0u64;
                 for g in 0..n.div_ceil(W) {
                     let k = g * W;
-                    let e: [$v; D] = std::array::from_fn(|a| {
-                        centre[a] - <$v>::new(std::array::from_fn(|l| coordinate(a, k + l)))
-                    });
+                    // Loops rather than `array::from_fn`, which the compiler does not
+                    // always inline here (then a call per group of lanes, a sixth of a
+                    // WCSPH step).
+                    let mut e = [<$v>::splat(0.0); D];
+                    for a in 0..D {
+                        let mut c = [0.0; W];
+                        for (l, c) in c.iter_mut().enumerate() {
+                            *c = coordinate(a, k + l);
+                        }
+                        e[a] = centre[a] - <$v>::new(c);
+                    }
                     let mut d2 = e[0] * e[0];
                     for ea in &e[1..] {
                         d2 += *ea * *ea;
