@@ -94,8 +94,8 @@ macro_rules! lanes_impl {
                     let k = g * W;
                     let mut d2 = <$v>::splat(0.0);
                     for a in 0..D {
-                        let chunk = &axes[a][k..k + W];
-                        let lane: [$t; W] = std::array::from_fn(|l| chunk[l]);
+                        let mut lane = [0.0; W];
+                        lane.copy_from_slice(&axes[a][k..k + W]);
                         let e = centre[a] - <$v>::new(lane);
                         d2 = if a == 0 { e * e } else { d2 + e * e };
                     }

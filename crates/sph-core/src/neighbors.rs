@@ -172,10 +172,13 @@ impl<T: Real, const D: usize> PairSlice<'_, T, D> {
     /// Iterates `(j, W_ij, ∇W_ij)`.
     #[inline]
     pub fn iter(&self) -> impl Iterator<Item = (usize, T, &Vector<T, D>)> + '_ {
+        // The arrays sliced to the row's length, so that the compiler sees one length and
+        // the loops over the row test one bound per pair.
+        let n = self.index.len();
         self.index
             .iter()
-            .zip(self.w)
-            .zip(self.grad)
+            .zip(&self.w[..n])
+            .zip(&self.grad[..n])
             .map(|((&j, &w), g)| (j as usize, w, g))
     }
 
