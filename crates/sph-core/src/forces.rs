@@ -376,3 +376,55 @@ pub fn boundary_reactions<T: Real, const D: usize>(
         boundary.forces[b] += (g * pressure - viscous) * (m * boundary.masses[b]);
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SimulationBuilder;
+    type Vector2 = Vector<f64, 2>;
+
+    /// The viscous pass's loops chosen per scene (artificial, laminar, both; periodic or
+    /// not) give, bit for bit, the sum in row order of [`Viscosity::pair`] over the fluid
+    /// partners and [`Viscosity::boundary_pair`] over the walls.
+    #[test]
+    fn viscous_loops_match_the_pair_sum() {
+        for periodic in [false, true] {
+            let mut b = SimulationBuilder::<f64, 2>::new(0.01, 1000.0)
+                .fluid_block(Vector2::new(0.0, 0.0), Vector2::new(0.3, 0.2))
+                .container(Vector2::new(0.0, 0.0), Vector2::new(0.6, 0.4), true);
+            if periodic {
+                b = b.periodic(0, 0.0, 0.6);
+            }
+            let mut sim = b.build().unwrap();
+            // Some steps of the collapse, for velocities in every direction.
+            for _ in 0..40 {
+                sim.step().unwrap();
+            }
+            let (nb, fluid, boundary) = (sim.neighbors(), sim.fluid(), sim.boundary());
+            for (alpha, nu) in [(0.05, 0.0), (0.05, 1e-3), (0.0, 1e-3)] {
+                let mut params = sim.params().clone();
+                (params.viscosity_alpha, params.kinematic_viscosity) = (alpha, nu);
+                let visc = Viscosity::new(&params);
+                for i in (0..fluid.len()).step_by(7) {
+                    let n = nb.of(i);
+                    let (xi, vi, ri) =
+                        (fluid.positions[i], fluid.velocities[i], fluid.densities[i]);
+                    let mut a = [0.0; 2];
+                    for (j, _, g) in n.fluid.iter() {
+                        let x_ij = n.separation(&xi, &fluid.positions[j]);
+                        let v_ij = vi - fluid.velocities[j];
+                        let pair = visc.pair(&v_ij, &x_ij, g, ri, fluid.densities[j]);
+                        add_scaled(&mut a, &pair, fluid.mass);
+                    }
+                    for (k, _, g) in n.boundary.iter() {
+                        let x_ib = n.separation(&xi, &boundary.positions[k]);
+                        let pair = visc.boundary_pair(&(vi - boundary.velocities[k]), &x_ib, g, ri);
+                        add_scaled(&mut a, &pair, boundary.masses[k]);
+                    }
+                    let got = visc.acceleration(i, &n, fluid, boundary);
+                    assert_eq!(got, Vector2::from(a), "{periodic} {alpha} {nu} {i}");
+                }
+            }
+        }
+    }
+}
