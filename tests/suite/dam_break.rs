@@ -159,8 +159,8 @@ fn dam_break_front_dfsph() {
     check("dfsph");
 }
 
-/// DFSPH's longer steps (`[dfsph] cfl = 0.6`, the speed scenes' setting, against the
-/// default 0.4) leave the flow where it was: the front and column-height errors against
+/// DFSPH's longer steps (`[dfsph] cfl = 0.6`, the 2D speed scene's setting, and 0.8, the
+/// 3D one's, against the default 0.4) leave the flow where it was: the front and column-height errors against
 /// Martin & Moyce, with no fitted parameter, move by less than one point each. A point is
 /// 0.4 spacings of front at T = 3 (a/d = 40, Z ≈ 3.2), the same order as reading the front
 /// to half a spacing, and a tenth of the front's 8-11% lead that the study reports; a step
@@ -169,7 +169,7 @@ fn dam_break_front_dfsph() {
 #[test]
 fn dfsph_longer_steps_keep_the_flow() {
     let mut errors = Vec::new();
-    for cfl in [None, Some(0.6)] {
+    for cfl in [None, Some(0.6), Some(0.8)] {
         let mut scene = common::scene("dam_break_2d");
         scene.solver = "dfsph".parse().unwrap();
         scene.dfsph.cfl = cfl;
@@ -190,9 +190,63 @@ fn dfsph_longer_steps_keep_the_flow() {
         errors.push((front, height));
     }
     let (f0, h0) = errors[0];
-    let (f1, h1) = errors[1];
-    assert!((f1 - f0).abs() < 0.01, "front error {f0} -> {f1}");
-    assert!((h1 - h0).abs() < 0.01, "height error {h0} -> {h1}");
+    for &(f1, h1) in &errors[1..] {
+        assert!((f1 - f0).abs() < 0.01, "front error {f0} -> {f1}");
+        assert!((h1 - h0).abs() < 0.01, "height error {h0} -> {h1}");
+    }
+}
+
+/// The 3D speed scene's steps (`[dfsph] cfl = 0.8`) against 0.6 and the default 0.4, on
+/// `scenes/dam_break_3d.toml` at twice its spacing (8,000 particles), over its first
+/// 0.5 s: no particle leaves the fluid, and the front (the 99th percentile of `x` among the
+/// particles within 4 d of the floor, so that one splash particle does not decide it) lies
+/// within half a spacing of the default steps' at 0.25 s and 0.5 s. Half a spacing is how
+/// well a front of particles is read; the flow's own speed (`√(2 g H)` = 4.4 m/s, 0.9 m
+/// in 0.2 s) would carry a front that a step change delayed by one step of 4 ms 0.35 d
+/// further. Measured (steps 141, 114, 106 at 0.4, 0.6, 0.8): 1.330, 1.332, 1.334 m at
+/// 0.25 s and 2.115, 2.112, 2.102 m at 0.5 s, within 0.26 d of each other.
+#[test]
+fn dfsph_longer_steps_keep_the_3d_flow() {
+    let mut fronts = Vec::new();
+    for cfl in [None, Some(0.6), Some(0.8)] {
+        let mut scene = common::scene("dam_break_3d");
+        scene.spacing *= 2.0;
+        scene.dfsph.cfl = cfl;
+        let d = scene.spacing;
+        let mut sim: Simulation<f64, 3> = scene.build().unwrap();
+        let mut left = 0;
+        let mut at = Vec::new();
+        for t in [0.25, 0.5] {
+            common::run_until(&mut sim, t, |s| {
+                left = left.max(s.stats().escaped_particles + s.stats().penetrating_particles);
+            });
+            let mut xs: Vec<f64> = sim
+                .fluid()
+                .positions
+                .iter()
+                .filter(|x| x[2] < 4.0 * d)
+                .map(|x| x[0])
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            at.push(xs[(0.99 * xs.len() as f64) as usize]);
+        }
+        println!(
+            "3D dam break, d = {d} m, dfsph cfl {:.1}: {} steps, front (99th percentile on \
+             the floor) {:.4} m at 0.25 s, {:.4} m at 0.5 s",
+            scene.step_cfl(),
+            sim.steps(),
+            at[0],
+            at[1]
+        );
+        assert_eq!(left, 0, "cfl {cfl:?}: particles left the fluid");
+        fronts.push((d, at));
+    }
+    let (d, base) = &fronts[0];
+    for (_, at) in &fronts[1..] {
+        for (a, b) in at.iter().zip(base) {
+            assert!((a - b).abs() < 0.5 * d, "front {b} -> {a}");
+        }
+    }
 }
 
 /// Single precision follows double precision: the same scene in f32 gives the same front
