@@ -264,6 +264,7 @@ impl Scene {
             p.cfl = r(self.step_cfl());
             p.viscous_cfl = r(self.time_step.viscous);
             p.force_cfl = r(self.time_step.force);
+            p.head_cfl = r(self.time_step.head);
             p.max_dt = r(self.time_step.max_dt);
             p.reorder_interval = self.reorder_interval as u32;
             p.neighbor_skin = self.neighbor_skin.map(r);

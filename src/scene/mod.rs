@@ -245,6 +245,9 @@ pub struct TimeStepConfig {
     pub viscous: f64,
     /// PCISPH force factor, in (0, 1).
     pub force: f64,
+    /// Head factor of the incompressible solvers' bound `Δt ≤ C_H h/√(|g| H)`, `H` the
+    /// fluid's extent along gravity, ≥ 0 (0, the default, leaves it out).
+    pub head: f64,
     /// Upper bound on Δt (s).
     pub max_dt: f64,
 }
@@ -256,6 +259,7 @@ impl Default for TimeStepConfig {
             cfl: p.cfl,
             viscous: p.viscous_cfl,
             force: p.force_cfl,
+            head: p.head_cfl,
             max_dt: p.max_dt,
         }
     }

@@ -618,11 +618,16 @@ struct ColumnAtRest {
 /// A column `depth` deep, 1.62 m wide, at d = 1 cm (c = 25 m/s, α = 0.05, a 0.2 s gravity
 /// ramp) under `solver`, run 3 s with the scene text `extra` appended.
 fn deep_column(depth: f64, solver: &str, extra: &str) -> ColumnAtRest {
+    deep_column_at(0.01, depth, solver, extra)
+}
+
+/// [`deep_column`] at spacing `d` (the tank 30 spacings taller than the column).
+fn deep_column_at(d: f64, depth: f64, solver: &str, extra: &str) -> ColumnAtRest {
     let text = format!(
-        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\n\
+        "dimension = 2\nspacing = {d}\nsound_speed = 25.0\nviscosity = 0.05\n\
          solver = \"{solver}\"\ngravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0]\n\
          max = [1.62, {}]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [1.62, {depth}]\n{extra}",
-        depth + 0.3
+        depth + 30.0 * d
     );
     let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
@@ -647,26 +652,32 @@ fn deep_column(depth: f64, solver: &str, extra: &str) -> ColumnAtRest {
     }
 }
 
-/// The remedy docs/known-gaps.md gives for deep columns holds: the 65-spacing column of
-/// [`deep_columns_at_rest`], which stirs under PCISPH's defaults (0.37 `√(2 g H)`, capped
-/// steps) and bursts under DFSPH's (1.6), stays at rest under both with `[time_step] max_dt
-/// = 0.001`. Bounds: no step at the iteration cap over 2-3 s, and the fastest particle over
-/// 2.5-3 s below 0.1 `√(2 g H)`: the shallower columns that settle at the defaults jitter at
-/// 0.02-0.04, the failing ones move at 0.37 and faster, so 0.1 lies a factor of 2.5 or more
-/// from either.
+/// The head bound holds deep columns at rest, whatever their size: 65 spacings deep, which
+/// stir under PCISPH's defaults (0.37 `√(2 g H)`, capped steps) and burst under DFSPH's (1.6),
+/// at d = 1 cm and 2 cm, with `[time_step] head = 0.25` (`Π = |g| H Δt²/h² ≤ 1/16`; the
+/// steps are then 1.0 and 1.4 ms). Bounds: no step at the iteration cap over 2-3 s, and the
+/// fastest particle over 2.5-3 s below 0.1 `√(2 g H)`: the shallower columns that settle at
+/// the defaults jitter at 0.02-0.04, the failing ones move at 0.37 and faster, so 0.1 lies a
+/// factor of 2.5 or more from either. (Before the bound, `max_dt = 0.001` was the remedy at
+/// d = 1 cm; in seconds, it does not carry over to other spacings.)
 #[test]
-fn deep_column_holds_with_a_shorter_step() {
-    for solver in ["pcisph", "dfsph"] {
-        let c = deep_column(0.65, solver, "[time_step]\nmax_dt = 0.001\n");
+fn deep_columns_hold_under_the_head_bound() {
+    for (d, solver) in [
+        (0.01, "pcisph"),
+        (0.01, "dfsph"),
+        (0.02, "pcisph"),
+        (0.02, "dfsph"),
+    ] {
+        let c = deep_column_at(d, 65.0 * d, solver, "[time_step]\nhead = 0.25\n");
         println!(
-            "{solver}, 65 spacings deep, max_dt = 1 ms: {:.1} iterations per step, {} of {} \
-             steps capped, fastest particle {:.4} √(2gH)",
+            "{solver}, d = {d} m, 65 spacings deep, head = 0.25: {:.1} iterations per step, {} \
+             of {} steps capped, fastest particle {:.4} √(2gH)",
             c.iterations, c.capped, c.steps, c.fastest
         );
-        assert_eq!(c.capped, 0, "{solver}: steps at the iteration cap");
+        assert_eq!(c.capped, 0, "{solver}, d = {d}: steps at the iteration cap");
         assert!(
             c.fastest < 0.1,
-            "{solver}: the column stirs ({:.3} √(2gH))",
+            "{solver}, d = {d}: the column stirs ({:.3} √(2gH))",
             c.fastest
         );
     }

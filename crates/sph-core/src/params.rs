@@ -210,6 +210,10 @@ pub struct SolverParams<T: Real, const D: usize> {
     pub viscous_cfl: T,
     /// Force factor for the PCISPH bound `Δt ≤ C_f √(h/|a|max)` (Ihmsen et al. 2010).
     pub force_cfl: T,
+    /// Head factor `C_H` of the incompressible solvers' bound `Δt ≤ C_H h/√(|g| H)`, `H` the
+    /// fluid's extent along gravity ([`crate::timestep::step_bounds`]); 0 (the default)
+    /// leaves it out.
+    pub head_cfl: T,
     /// Upper bound on `Δt` (s).
     pub max_dt: T,
     /// Steps between Z-order reorderings of the fluid arrays (at the next list rebuild).
@@ -256,6 +260,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             cfl: crate::real(0.4),
             viscous_cfl: crate::real(0.4),
             force_cfl: crate::real(0.25),
+            head_cfl: T::zero(),
             max_dt: crate::real(0.005),
             reorder_interval: 10,
             neighbor_skin: None,
@@ -339,6 +344,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             ("background_pressure", self.background_pressure),
             ("particle_shifting", self.particle_shifting),
             ("density_diffusion", self.density_diffusion),
+            ("time_step.head", self.head_cfl),
         ] {
             let v = to_f64(v);
             if !v.is_finite() || v < 0.0 {

@@ -442,6 +442,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             &self.fluid.velocities,
             self.boundary_speed(),
             &self.fluid.accelerations,
+            &self.fluid.positions,
         );
         let dt = bounds.dt;
         if !(to_f64(dt).is_finite() && dt > T::zero()) {
