@@ -18,7 +18,8 @@ for r in rows:
     by_scene[r["scene"]].append(r)
 markers = {"wcsph-c1": "o", "wcsph-c2": "s", "pcisph-1%": "^", "pcisph-0.1%": "v", "dfsph-1%": "D",
            "dfsph-0.1%": "d", "wcsph-c1-ext": "P", "wcsph-delta": "*", "pcisph-1%-ext": ">",
-           "dfsph-1%-ext": "X", "pcisph-1%-weak": "<", "dfsph-1%-weak": "h"}
+           "dfsph-1%-ext": "X", "pcisph-1%-weak": "<", "dfsph-1%-weak": "h", "pcisph-1%-head": "p",
+           "dfsph-1%-head": "8"}
 colours = {"single": "tab:blue", "single-uncorrected": "tab:orange", "multi": "tab:green"}
 for scene, rs in by_scene.items():
     fig, ax = plt.subplots(figsize=(7, 5))

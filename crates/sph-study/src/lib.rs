@@ -44,7 +44,8 @@ pub struct SolverSetting {
     /// Label in the CSV: `wcsph-c1`, `wcsph-c2` (twice the scene's sound speed),
     /// `pcisph-1%`, `pcisph-0.1%`, `dfsph-1%`, `dfsph-0.1%`; `-ext` for the extrapolated
     /// boundary pressure, `wcsph-delta` for the continuity form with δ-SPH diffusion,
-    /// `-weak` for the explicit body coupling, `-renorm` for the renormalised pressure sums.
+    /// `-weak` for the explicit body coupling, `-renorm` for the renormalised pressure sums,
+    /// `-head` for the head bound on the step (`[time_step] head = 0.25`).
     pub label: &'static str,
     /// The pressure solver.
     pub solver: Solver,
@@ -65,6 +66,8 @@ pub struct SolverSetting {
     /// How PCISPH and DFSPH couple bodies (the `-weak` settings run on scenes with bodies
     /// only, for contrast with the default strong coupling).
     pub coupling: CouplingMode,
+    /// `[time_step] head` (0: the bound left out).
+    pub head_cfl: f64,
 }
 
 const fn setting(label: &'static str, solver: Solver, factor: f64, eta: f64) -> SolverSetting {
@@ -78,6 +81,18 @@ const fn setting(label: &'static str, solver: Solver, factor: f64, eta: f64) -> 
         density_form: DensityForm::Summation,
         every_model: true,
         coupling: CouplingMode::Strong,
+        head_cfl: 0.0,
+    }
+}
+
+/// `base` with the head bound `Δt ≤ 0.25 h/√(|g| H)` (the value that holds deep columns at
+/// rest, docs/known-gaps.md).
+const fn head_bounded(base: SolverSetting, label: &'static str) -> SolverSetting {
+    SolverSetting {
+        label,
+        head_cfl: 0.25,
+        every_model: false,
+        ..base
     }
 }
 
@@ -113,7 +128,7 @@ const PCISPH: SolverSetting = setting("pcisph-1%", Solver::Pcisph, 1.0, 0.01);
 const DFSPH: SolverSetting = setting("dfsph-1%", Solver::Dfsph, 1.0, 0.01);
 
 /// The solver settings every scene runs with.
-pub const SOLVERS: [SolverSetting; 14] = [
+pub const SOLVERS: [SolverSetting; 16] = [
     WCSPH,
     setting("wcsph-c2", Solver::Wcsph, 2.0, 0.01),
     PCISPH,
@@ -133,6 +148,8 @@ pub const SOLVERS: [SolverSetting; 14] = [
     weak(DFSPH, "dfsph-1%-weak"),
     renormalised(WCSPH, "wcsph-c1-renorm"),
     renormalised(PCISPH, "pcisph-1%-renorm"),
+    head_bounded(PCISPH, "pcisph-1%-head"),
+    head_bounded(DFSPH, "dfsph-1%-head"),
 ];
 
 /// Boundary models (scenes without walls run only the first).
@@ -405,6 +422,7 @@ pub fn tasks(mode: Mode, scenes_dir: &Path) -> Result<Vec<Task>, SceneError> {
                 scene.pressure_gradient = setting.pressure_gradient;
                 scene.density_form = setting.density_form;
                 scene.coupling.mode = setting.coupling;
+                scene.time_step.head = setting.head_cfl;
                 scene.precision = precision;
                 scene.run.end_time = Some(if mode == Mode::Quick {
                     case.quick_time
