@@ -160,12 +160,12 @@ fn dam_break_front_dfsph() {
 }
 
 /// DFSPH's longer steps (`[dfsph] cfl = 0.6`, the 2D speed scene's setting, and 0.8, the
-/// 3D one's, against the default 0.4) leave the flow where it was: the front and column-height errors against
-/// Martin & Moyce, with no fitted parameter, move by less than one point each. A point is
-/// 0.4 spacings of front at T = 3 (a/d = 40, Z ≈ 3.2), the same order as reading the front
-/// to half a spacing, and a tenth of the front's 8-11% lead that the study reports; a step
-/// change that moved the flow would show as a lead or lag of several points, as the
-/// divergence-free solve's 2 points do (`dam_break_front_dfsph`).
+/// 3D one's, against the default 0.4) leave the flow where it was: the front and
+/// column-height errors against Martin & Moyce, with no fitted parameter, move by less
+/// than one point each. A point is 0.4 spacings of front at T = 3 (a/d = 40, Z ≈ 3.2), the
+/// same order as reading the front to half a spacing, and a tenth of the front's 8-11% lead
+/// that the study reports; a step change that moved the flow would show as a lead or lag of
+/// several points, as the divergence-free solve's 2 points do (`dam_break_front_dfsph`).
 #[test]
 fn dfsph_longer_steps_keep_the_flow() {
     let mut errors = Vec::new();

@@ -28,7 +28,7 @@ pub struct StepBounds<T: Real> {
 /// `Π = |g| H Δt²/h² ≤ C_H²`. A pressure iteration that starts from no pressure (or a
 /// fraction of the last) must carry a column's weight within the step from the density
 /// error it predicts, and that error grows as `Π`: at rest PCISPH's iterations at
-/// `η = 1%` were `(1.8-2.0)·10² Π` over 30-65 spacings of depth and 0.5-2 cm spacings
+/// `η = 1%` were `(1.8-2.1)·10² Π` over 30-90 spacings of depth and 0.5-2 cm spacings
 /// (docs/known-gaps.md, "Deep columns at rest"), so the bound holds them to a count that
 /// no longer grows with the depth.
 ///
@@ -77,7 +77,7 @@ pub fn step_bounds<T: Real, const D: usize>(
             } else {
                 inf
             };
-            (cfl, force, head_bound(params, positions, inf))
+            (cfl, force, head_bound(params, h, positions, inf))
         }
     };
     let dt = cfl.min(viscous).min(force).min(head).min(params.max_dt);
@@ -94,6 +94,7 @@ pub fn step_bounds<T: Real, const D: usize>(
 /// with the fluid level across it.
 fn head_bound<T: Real, const D: usize>(
     params: &SolverParams<T, D>,
+    h: T,
     positions: &[Vector<T, D>],
     inf: T,
 ) -> T {
@@ -112,7 +113,7 @@ fn head_bound<T: Real, const D: usize>(
         .reduce(|| (inf, -inf), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     let extent = hi - lo;
     if extent > T::zero() {
-        params.head_cfl * params.h() / (g * extent).sqrt()
+        params.head_cfl * h / (g * extent).sqrt()
     } else {
         inf
     }
