@@ -180,3 +180,67 @@ fn continuity_pressure_noise_3d() {
     assert!(p.fluid.interior_mean < 0.015, "{p:?}");
     assert!(p.fluid.near_wall_signed.abs() < 0.03, "{p:?}");
 }
+
+/// One frame's interior pressure as the shipped 2D tank settles, a frame every 0.5 s to 6 s
+/// under each solver's defaults (docs/known-gaps.md, "One frame's pressure noise").
+/// Measured: WCSPH 8.6% of `ρ0 g H` at 0.5 s, 5.0% at 2 s, 1.7% at 6 s; PCISPH 2.0-3.0% to
+/// 3 s, then 1.9%; DFSPH 3.5% at 0.5 s, 1.5% from 4 s on. What PCISPH and DFSPH keep is
+/// frozen in the packing, not noise: it moves by less than 0.2 points of `ρ0 g H` between
+/// 5 and 6 s (measured 0.00-0.03), asserted. Printed at 4 s: the pressure's spread within
+/// rows of one spacing over the middle three fifths of the tank, from the floor up: WCSPH
+/// 4-10% of `ρ0 g H` in rows 3-10, PCISPH 3-7% in rows 3-16, DFSPH 7-11% in rows 2-7 and
+/// 2-4% to row 15; 0.5-1.6% above them under all three.
+#[test]
+#[ignore = "measurement: three 6 s runs of the 2D tank, about a minute"]
+fn one_frame_interior_as_the_tank_settles() {
+    for solver in ["wcsph", "pcisph", "dfsph"] {
+        let mut scene = common::scene("hydrostatic_2d");
+        scene.solver = solver.parse().unwrap();
+        let mut sim = SceneSimulation::new(&scene).unwrap();
+        let tank = Hydrostatic::new(&scene, &sim).unwrap();
+        let (d, scale) = (scene.spacing, tank.scale());
+        let mut readings = Vec::new();
+        let mut next = 0.5;
+        sim.step_while(|s| {
+            if s.time() >= next {
+                let frame = s.field(Field::Pressures);
+                readings.push(tank.fluid_error(s, &frame).interior_mean);
+                if (next - 4.0f64).abs() < 1e-9 {
+                    // Rows of one spacing over the middle three fifths of the tank.
+                    let x = s.field(Field::Positions);
+                    let rows = (tank.surface / d) as usize + 1;
+                    let mut sums = vec![(0.0, 0.0, 0.0); rows];
+                    for (i, c) in x.chunks(2).enumerate() {
+                        let k = (c[1] / d) as usize;
+                        if c[0] > 0.1 && c[0] < 0.4 && k < rows {
+                            sums[k].0 += frame[i];
+                            sums[k].1 += frame[i] * frame[i];
+                            sums[k].2 += 1.0;
+                        }
+                    }
+                    let spread: Vec<String> = sums
+                        .iter()
+                        .filter(|r| r.2 > 0.0)
+                        .map(|&(s1, s2, n)| {
+                            let mean = s1 / n;
+                            format!("{:.3}", (s2 / n - mean * mean).max(0.0).sqrt() / scale)
+                        })
+                        .collect();
+                    println!("{solver}: spread within rows at 4 s, floor upwards: {spread:?}");
+                }
+                next += 0.5;
+            }
+            s.time() < 6.0
+        })
+        .unwrap();
+        let shown: Vec<String> = readings.iter().map(|r| format!("{:.4}", r)).collect();
+        println!("{solver}: one frame's interior every 0.5 s to 6 s, of rho0 g H: {shown:?}");
+        if solver != "wcsph" {
+            let n = readings.len();
+            assert!(
+                (readings[n - 1] - readings[n - 3]).abs() < 0.002,
+                "{solver}: {shown:?}"
+            );
+        }
+    }
+}
