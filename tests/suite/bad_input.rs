@@ -91,6 +91,18 @@ fn invalid_numbers_are_named() {
             "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\neta = 0.0005",
             "cannot be met",
         ),
+        // In the mean norm, below the mean compression of the tank's lattice at the start
+        // (the offset times its filled particles' share): refused as well.
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\neta = 0.0005",
+            "cannot be met in the mean norm",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"mean\"\neta = 0.0005",
+            "pcisph.eta",
+        ),
         (
             "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nwarm_start = 1.5",

@@ -118,7 +118,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             // much (h = d in 2D: 8.6e-4), and the stop test measures compressions against
             // ρ0: in the max norm an η at or below it can never be met, and every step would
             // run to the iteration cap. (The mean norm averages in the surface's unloaded
-            // particles, so its reachable bound depends on the scene; it is not refused.)
+            // particles, so its bound depends on the scene: see `mean_norm_floor`.)
             let offset = to_f64(pcisph_target / params.rest_density) - 1.0;
             if eta <= offset {
                 let key = if matches!(params.solver, SolverKind::Dfsph { .. }) {
@@ -169,12 +169,54 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             stats: StepStats::default(),
         };
         sim.refresh();
+        if let (eta, crate::DensityNorm::Mean, ..) = sim.params.solver.pressure_iteration() {
+            let floor = sim.mean_norm_floor();
+            if eta <= floor {
+                let key = if matches!(sim.params.solver, SolverKind::Dfsph { .. }) {
+                    "dfsph.eta"
+                } else {
+                    "pcisph.eta"
+                };
+                return Err(SphError::param(
+                    key,
+                    eta,
+                    format!(
+                        "cannot be met in the mean norm: the fluid starts at a mean compression \
+                         of {floor:.3e} above the rest density (its filled particles at the \
+                         lattice density, which the solve does not go below); use an eta \
+                         above {floor:.3e}"
+                    ),
+                ));
+            }
+        }
         if sim.params.density_form == DensityForm::Continuity {
             // The continuity form starts from the rest density: a free surface then reads
             // ρ0, not the summation's deficiency, and a lattice carries no offset.
             sim.fluid.densities.fill(sim.params.rest_density);
         }
         Ok(sim)
+    }
+
+    /// The least mean compression the incompressible solvers' stop test can read at the
+    /// start, `(1/N) Σ_i max(min(ρ_i, ρ_t) − ρ0, 0)/ρ0` over the current densities (15): the
+    /// solve drives a density down to the lattice's `ρ_t`, not below (it relieves
+    /// compression; its pressures do not pull a particle apart from its neighbours), and
+    /// a particle below `ρ_t` keeps its own deficit. A tank at rest reads the lattice
+    /// offset (8.6e-4 at `h = d` in 2D) times the fraction of its particles with a filled
+    /// support; a mean-norm `η` at or below this runs every step to the iteration cap.
+    fn mean_norm_floor(&self) -> f64 {
+        let (rho0, target) = (self.params.rest_density, self.pcisph_target);
+        let n = self.fluid.densities.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let sum: f64 = self
+            .fluid
+            .densities
+            .iter()
+            .map(|&rho| to_f64((rho.min(target) - rho0).max(T::zero()) / rho0))
+            .sum();
+        sum / n as f64
     }
 
     /// Reorders (when due), finds neighbours, activates boundary particles (eq. 26) and
