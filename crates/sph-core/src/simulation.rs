@@ -121,18 +121,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             // particles, so its bound depends on the scene: see `mean_norm_floor`.)
             let offset = to_f64(pcisph_target / params.rest_density) - 1.0;
             if eta <= offset {
-                let key = if matches!(params.solver, SolverKind::Dfsph { .. }) {
-                    "dfsph.eta"
-                } else {
-                    "pcisph.eta"
-                };
-                return Err(SphError::param(
-                    key,
-                    eta,
+                return Err(unreachable_eta(
+                    &params.solver,
+                    "max",
+                    offset,
                     format!(
-                        "cannot be met in the max norm: a filled lattice at this spacing and \
-                         smoothing ratio reads {offset:.3e} above the rest density; use an \
-                         eta above {offset:.3e}"
+                        "a filled lattice at this spacing and smoothing ratio reads \
+                         {offset:.3e} above the rest density"
                     ),
                 ));
             }
@@ -172,19 +167,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         if let (eta, crate::DensityNorm::Mean, ..) = sim.params.solver.pressure_iteration() {
             let floor = sim.mean_norm_floor();
             if eta <= floor {
-                let key = if matches!(sim.params.solver, SolverKind::Dfsph { .. }) {
-                    "dfsph.eta"
-                } else {
-                    "pcisph.eta"
-                };
-                return Err(SphError::param(
-                    key,
-                    eta,
+                return Err(unreachable_eta(
+                    &sim.params.solver,
+                    "mean",
+                    floor,
                     format!(
-                        "cannot be met in the mean norm: the fluid starts at a mean compression \
-                         of {floor:.3e} above the rest density (its filled particles at the \
-                         lattice density, which the solve does not go below); use an eta \
-                         above {floor:.3e}"
+                        "the fluid starts at a mean compression of {floor:.3e} above the rest \
+                         density (its filled particles at the lattice density, which the solve \
+                         does not go below)"
                     ),
                 ));
             }
@@ -718,6 +708,21 @@ fn shift<T: Real, const D: usize>(
 }
 
 /// Points of the lattice of spacing `d` within the support of the origin, the origin excluded.
+/// The error for an incompressible solver's `η` at or below `floor`, the least its stop
+/// test can read in `norm` (`why` says what sets it).
+fn unreachable_eta(solver: &SolverKind, norm: &str, floor: f64, why: String) -> SphError {
+    let (key, eta) = match solver {
+        SolverKind::Dfsph { eta, .. } => ("dfsph.eta", *eta),
+        SolverKind::Pcisph { eta, .. } => ("pcisph.eta", *eta),
+        SolverKind::Wcsph => ("solver", f64::INFINITY),
+    };
+    SphError::param(
+        key,
+        eta,
+        format!("cannot be met in the {norm} norm: {why}; use an eta above {floor:.3e}"),
+    )
+}
+
 fn lattice_neighbours<T: Real, const D: usize>(kernel: &CubicSpline<T, D>, d: T) -> usize {
     let n = to_f64(kernel.support() / d).ceil() as i64;
     let r2 = to_f64(kernel.support_sq() / (d * d));
