@@ -648,3 +648,40 @@ fn copied_simulation_steps_as_the_original() {
     copy.set_mode(sph_coupling::CouplingMode::Weak);
     assert_eq!(copy.step().unwrap().fluid.body_pair_evaluations, 0);
 }
+
+/// The stack of [`heavy_boxes_settle_under_dfsph`] with and without the head bound
+/// (`[time_step] head = 0.25`, docs/known-gaps.md, "Deep columns at rest"): the fluid's
+/// fastest particle over each 0.5 s to 5 s. A solve stopped at `η` leaves velocities of
+/// about `η h/Δt`, so the bound's shorter steps (1.5 ms against 3.2 ms) keep the settled
+/// fluid moving. Measured: with the bound 0.045-0.056 `v_ff` from 3 to 5 s (`η h/Δt` =
+/// 0.044 `v_ff`), without it decaying to 0.012 `v_ff` by 5 s. Asserted: without the bound
+/// the last window is below half the bounded run's.
+#[test]
+#[ignore = "measurement: two 5 s runs of the stack, about a minute"]
+fn heavy_stack_under_the_head_bound() {
+    let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
+    let mut last = Vec::new();
+    for head in [0.25, 0.0] {
+        let text = heavy_drop(&[2.0, 5.0], "dfsph");
+        let mut scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
+        scene.time_step.head = head;
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        let (mut window, mut next, mut windows) = (0.0f64, 0.5, Vec::new());
+        while sim.time() < 5.0 {
+            sim.step().unwrap();
+            window = window.max(crate::common::fastest_speed_2d(&sim) / v_ff);
+            if sim.time() >= next {
+                windows.push(format!("{window:.3}"));
+                last.push(window);
+                window = 0.0;
+                next += 0.5;
+            }
+        }
+        println!(
+            "head {head}: fastest fluid particle per 0.5 s, of v_ff: {windows:?}; last dt {:.2e} s",
+            sim.stats().dt
+        );
+    }
+    let half = last.len() / 2;
+    assert!(last[last.len() - 1] < 0.5 * last[half - 1], "{last:?}");
+}
