@@ -657,7 +657,7 @@ fn copied_simulation_steps_as_the_original() {
 /// 0.044 `v_ff`), without it decaying to 0.012 `v_ff` by 5 s. Asserted: without the bound
 /// the last window is below half the bounded run's.
 #[test]
-#[ignore = "measurement: two 5 s runs of the stack, about a minute"]
+#[ignore = "measurement: two 5 s runs of the stack, about 15 seconds"]
 fn heavy_stack_under_the_head_bound() {
     let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
     let mut last = Vec::new();

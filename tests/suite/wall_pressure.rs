@@ -191,7 +191,7 @@ fn continuity_pressure_noise_3d() {
 /// 4-10% of `ρ0 g H` in rows 3-10, PCISPH 3-7% in rows 3-16, DFSPH 7-11% in rows 2-7 and
 /// 2-4% to row 15; 0.5-1.6% above them under all three.
 #[test]
-#[ignore = "measurement: three 6 s runs of the 2D tank, about a minute"]
+#[ignore = "measurement: three 6 s runs of the 2D tank, about 90 seconds"]
 fn one_frame_interior_as_the_tank_settles() {
     for solver in ["wcsph", "pcisph", "dfsph"] {
         let mut scene = common::scene("hydrostatic_2d");
