@@ -123,6 +123,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             if eta <= offset {
                 return Err(unreachable_eta(
                     &params.solver,
+                    eta,
                     "max",
                     offset,
                     format!(
@@ -169,6 +170,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             if eta <= floor {
                 return Err(unreachable_eta(
                     &sim.params.solver,
+                    eta,
                     "mean",
                     floor,
                     format!(
@@ -710,11 +712,11 @@ fn shift<T: Real, const D: usize>(
 /// Points of the lattice of spacing `d` within the support of the origin, the origin excluded.
 /// The error for an incompressible solver's `η` at or below `floor`, the least its stop
 /// test can read in `norm` (`why` says what sets it).
-fn unreachable_eta(solver: &SolverKind, norm: &str, floor: f64, why: String) -> SphError {
-    let (key, eta) = match solver {
-        SolverKind::Dfsph { eta, .. } => ("dfsph.eta", *eta),
-        SolverKind::Pcisph { eta, .. } => ("pcisph.eta", *eta),
-        SolverKind::Wcsph => ("solver", f64::INFINITY),
+fn unreachable_eta(solver: &SolverKind, eta: f64, norm: &str, floor: f64, why: String) -> SphError {
+    let key = if matches!(solver, SolverKind::Dfsph { .. }) {
+        "dfsph.eta"
+    } else {
+        "pcisph.eta"
     };
     SphError::param(
         key,
