@@ -438,18 +438,9 @@ fn light_boxes_rise_and_float_under_dfsph() {
 
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
 /// as given) released at rest inside a 0.3 m column, 2 spacings apart and 0.12 m over the
-/// floor, under `solver` (with strong coupling where it has a pressure solve). DFSPH runs
-/// with PCISPH's settings here, the max norm at η = η_v = 1%: under the mean norm the 5x box
-/// of the stack lands on the 2x one through a film the norm does not see (particles thrown
-/// at 33 m/s, 2 left inside a body; docs/known-gaps.md). (With the former default warm start
-/// of ½ this tank did not come to rest under the mean norm even without a body:
-/// `hydrostatic::dfsph_tank_settles_at_its_defaults`.)
-fn heavy_drop(ratios: &[f64], solver: &str) -> String {
-    let dfsph = if solver == "dfsph" {
-        "[dfsph]\nnorm = \"max\"\neta = 0.01\ndivergence_eta = 0.01\n"
-    } else {
-        ""
-    };
+/// floor, under `solver` (with strong coupling where it has a pressure solve), with the
+/// scene's `[dfsph]` table `dfsph` (empty: DFSPH's defaults).
+fn heavy_drop(ratios: &[f64], solver: &str, dfsph: &str) -> String {
     let mut text = format!(
         "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
          gravity_ramp = 0.2\n{dfsph}[[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.5]\n\
@@ -477,8 +468,8 @@ struct Settled {
     heights: Vec<f64>,
 }
 
-fn settle(ratios: &[f64], end: f64, solver: &str) -> Settled {
-    let text = heavy_drop(ratios, solver);
+fn settle(ratios: &[f64], end: f64, solver: &str, dfsph: &str) -> Settled {
+    let text = heavy_drop(ratios, solver, dfsph);
     let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     // The lowest box's bottom falls 0.12 m: v_ff = √(2 g h).
@@ -538,6 +529,7 @@ fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
             (&[2.0, 5.0], 3.5),
         ],
         "pcisph",
+        "",
     );
 }
 
@@ -546,32 +538,85 @@ fn heavy_boxes_settle_on_the_floor_and_on_each_other() {
 /// WCSPH the waves of its landing still reach 0.052 v_ff over 2-2.5 s, 0.026 v_ff after.
 #[test]
 fn heavy_boxes_settle_under_wcsph() {
-    settle_all(&[(&[5.0][..], 3.0), (&[2.0, 5.0], 3.5)], "wcsph");
+    settle_all(&[(&[5.0][..], 3.0), (&[2.0, 5.0], 3.5)], "wcsph", "");
 }
 
-/// DFSPH's twins of the heavy boxes and the stack (with PCISPH's norm and η, [`heavy_drop`]),
-/// with the same bounds. Its divergence-free solve moves the bodies too, so the contacts
-/// rapier found hold their predicted velocities (`sph_core::rigid`).
+/// DFSPH's twins of the heavy boxes and the stack, with PCISPH's max norm ([`MAX_NORM`]),
+/// and the same bounds. Its divergence-free solve moves the bodies too, so the contacts
+/// rapier found hold their predicted velocities (`sph_core::rigid`). At DFSPH's defaults
+/// the drops land and settle too, but the film under a box resting on the floor keeps
+/// bursting ([`heavy_boxes_at_dfsph_defaults`]).
 #[test]
 fn heavy_boxes_settle_under_dfsph() {
-    settle_all(
-        &[
-            (&[2.0][..], 2.5),
-            (&[5.0], 2.5),
-            (&[10.0], 2.5),
-            (&[2.0, 5.0], 3.5),
-        ],
-        "dfsph",
-    );
+    let cases: [(&[f64], f64); 4] = [
+        (&[2.0][..], 2.5),
+        (&[5.0], 2.5),
+        (&[10.0], 2.5),
+        (&[2.0, 5.0], 3.5),
+    ];
+    settle_all(&cases, "dfsph", MAX_NORM);
+}
+
+/// PCISPH's settings for DFSPH: the max norm at η = η_v = 1%.
+const MAX_NORM: &str = "[dfsph]\nnorm = \"max\"\neta = 0.01\ndivergence_eta = 0.01\n";
+
+/// The drops of [`heavy_boxes_settle_under_dfsph`] at DFSPH's defaults (the mean norm at
+/// η = η_v = 1%, warm start ¼) and, for the 2x box, with the max norm: the fluid's fastest
+/// particle over each 0.5 s to 6 s, of `v_ff`, and the mean iterations in each window.
+/// Measured: every drop lands without a particle entering a body or leaving the tank (the
+/// 5x box landing on the 2x one too); the 5x box and the stack settle (0.012 and 0.017
+/// `v_ff` over the last window), but the fluid film under the single 2x box, one row
+/// between its bottom and the floor, bursts sideways every second or two (0.136 `v_ff`
+/// over 2-2.5 s, 0.067 over 4-4.5 s, 0.026 between), where under the max norm it decays
+/// to 0.005-0.012 `v_ff` from 3.5 s at four times the iterations (23.7 a step against 5.9).
+/// Asserted: no error, penetration or escape, and every run below 0.05 `v_ff` over its
+/// last window.
+#[test]
+#[ignore = "measurement: four 6 s drops, about 10 seconds"]
+fn heavy_boxes_at_dfsph_defaults() {
+    let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
+    let runs: [(&[f64], &str); 4] = [
+        (&[2.0], ""),
+        (&[2.0], MAX_NORM),
+        (&[5.0], ""),
+        (&[2.0, 5.0], ""),
+    ];
+    for (ratios, dfsph) in runs {
+        let text = heavy_drop(ratios, "dfsph", dfsph);
+        let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        let (mut window, mut next, mut windows) = (0.0f64, 0.5, Vec::new());
+        let (mut iterations, mut steps, mut worst) = (0u64, 0u64, (0, 0));
+        while sim.time() < 6.0 {
+            sim.step().unwrap();
+            let st = sim.stats();
+            worst.0 = worst.0.max(st.penetrating_particles);
+            worst.1 = worst.1.max(st.escaped_particles);
+            (iterations, steps) = (iterations + st.iterations as u64, steps + 1);
+            window = window.max(crate::common::fastest_speed_2d(&sim) / v_ff);
+            if sim.time() >= next {
+                windows.push(format!("{window:.3} ({:.1})", iterations as f64 / steps as f64));
+                (iterations, steps) = (0, 0);
+                next += 0.5;
+                if next <= 6.0 {
+                    window = 0.0;
+                }
+            }
+        }
+        let norm = if dfsph.is_empty() { "defaults" } else { "max norm" };
+        println!("{ratios:?} at {norm}: fastest per 0.5 s, of v_ff (iterations): {windows:?}");
+        assert_eq!(worst, (0, 0), "{ratios:?} {norm}: penetrating, escaped");
+        assert!(window < 0.05, "{ratios:?} {norm}: {window} v_ff at the end");
+    }
 }
 
 /// The drops `cases` (box ratios, end time) under `solver`, each asserted as
 /// [`heavy_boxes_settle_on_the_floor_and_on_each_other`] says.
-fn settle_all(cases: &[(&[f64], f64)], solver: &str) {
+fn settle_all(cases: &[(&[f64], f64)], solver: &str, dfsph: &str) {
     let d = 0.01;
     let rest = 0.03 + 1.11 * d;
     for &(ratios, end) in cases {
-        let s = settle(ratios, end, solver);
+        let s = settle(ratios, end, solver, dfsph);
         assert!(s.error.is_none(), "{ratios:?}: {:?}", s.error);
         assert!(
             s.speed_ratio < 0.05,
@@ -662,7 +707,7 @@ fn heavy_stack_under_the_head_bound() {
     let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
     let mut last = Vec::new();
     for head in [0.25, 0.0] {
-        let text = heavy_drop(&[2.0, 5.0], "dfsph");
+        let text = heavy_drop(&[2.0, 5.0], "dfsph", MAX_NORM);
         let mut scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
         scene.time_step.head = head;
         let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
@@ -685,3 +730,4 @@ fn heavy_stack_under_the_head_bound() {
     let half = last.len() / 2;
     assert!(last[last.len() - 1] < 0.5 * last[half - 1], "{last:?}");
 }
+
