@@ -595,7 +595,10 @@ fn heavy_boxes_at_dfsph_defaults() {
             (iterations, steps) = (iterations + st.iterations as u64, steps + 1);
             window = window.max(crate::common::fastest_speed_2d(&sim) / v_ff);
             if sim.time() >= next {
-                windows.push(format!("{window:.3} ({:.1})", iterations as f64 / steps as f64));
+                windows.push(format!(
+                    "{window:.3} ({:.1})",
+                    iterations as f64 / steps as f64
+                ));
                 (iterations, steps) = (0, 0);
                 next += 0.5;
                 if next <= 6.0 {
@@ -603,7 +606,11 @@ fn heavy_boxes_at_dfsph_defaults() {
                 }
             }
         }
-        let norm = if dfsph.is_empty() { "defaults" } else { "max norm" };
+        let norm = if dfsph.is_empty() {
+            "defaults"
+        } else {
+            "max norm"
+        };
         println!("{ratios:?} at {norm}: fastest per 0.5 s, of v_ff (iterations): {windows:?}");
         assert_eq!(worst, (0, 0), "{ratios:?} {norm}: penetrating, escaped");
         assert!(window < 0.05, "{ratios:?} {norm}: {window} v_ff at the end");
@@ -730,4 +737,3 @@ fn heavy_stack_under_the_head_bound() {
     let half = last.len() / 2;
     assert!(last[last.len() - 1] < 0.5 * last[half - 1], "{last:?}");
 }
-
