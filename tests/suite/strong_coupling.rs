@@ -737,3 +737,84 @@ fn heavy_stack_under_the_head_bound() {
     let half = last.len() / 2;
     assert!(last[last.len() - 1] < 0.5 * last[half - 1], "{last:?}");
 }
+
+/// A ball of half the water's density floats with its centre on the waterline, by symmetry
+/// and Archimedes alone (no section to integrate): a 3D check of the strong coupling under
+/// PCISPH at its defaults. Radius 0.1 m = 5 d, centred on the surface of a 0.8 m x 0.8 m
+/// pool 0.3 m deep (d = 2 cm, 19,000 fluid particles, the fluid under it carved out),
+/// 3 s, averaged over the last second against the level the fluid's volume fills,
+/// `Σ m/max(ρ, ρ0)` plus the spherical cap below that level, over the base. Measured: the
+/// centre 0.017 d above it (0.3% of the radius; over 2-4 s +0.018 d). Bound: 3% of the
+/// 5 d draft, 0.15 d, the floating-draft target. The other two readings of the surface are
+/// reported, not asserted: the zero-pressure level (the mean of `z + p/(ρ0 g)` at mid-depth
+/// more than 0.25 m from the ball) puts the centre 0.28 d below it (0.39 d over 2-4 s), the
+/// top particles plus d/2 0.36 d above: twice the 2D discs' spread of readings, with the
+/// filled level the one that reads the ball right here (docs/results.md).
+#[test]
+fn half_density_ball_floats_centred_on_the_waterline_3d() {
+    let (d, radius, side) = (0.02, 0.1, 0.8);
+    let text = format!(
+        "dimension = 3\nspacing = {d}\nsound_speed = 20.0\nviscosity = 0.05\nsolver = \"pcisph\"\n\
+         gravity_ramp = 0.2\n[[container]]\nmin = [0.0, 0.0, 0.0]\nmax = [{side}, {side}, 0.5]\n\
+         [[fluid]]\nmin = [0.0, 0.0, 0.0]\nmax = [{side}, {side}, 0.3]\n\
+         [[body]]\nname = \"ball\"\nshape = \"ball\"\nradius = {radius}\n\
+         position = [0.4, 0.4, 0.3]\ndensity = 500.0\ncarve = true\n"
+    );
+    let scene = splashdown::Scene::from_toml_str(&text, "floating ball").unwrap();
+    let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+    let (rho0, g) = (1000.0, 9.81);
+    let (mut filled, mut zero, mut top, mut n) = (0.0, 0.0, 0.0, 0.0);
+    let mut capped = 0;
+    while sim.time() < 3.0 {
+        sim.step().unwrap();
+        if sim.time() < 1.0 {
+            continue;
+        }
+        capped += sim.stats().capped as u32;
+        if sim.time() < 2.0 || sim.stats().step % 10 != 0 {
+            continue;
+        }
+        let centre = sim.bodies()[0].position[2];
+        let x = sim.field(splashdown::Field::Positions);
+        let (rho, p) = (
+            sim.field(splashdown::Field::Densities),
+            sim.field(splashdown::Field::Pressures),
+        );
+        let volume: f64 = rho.iter().map(|r| rho0 * d * d * d / r.max(rho0)).sum();
+        // The level: fluid volume plus the ball's cap below it, over the base (a fixed
+        // point of a contraction: the cap's area at the level is below the base's).
+        let mut level = 0.3;
+        for _ in 0..50 {
+            let h = (level - (centre - radius)).clamp(0.0, 2.0 * radius);
+            let cap = std::f64::consts::PI * h * h * (3.0 * radius - h) / 3.0;
+            level = (volume + cap) / (side * side);
+        }
+        // Far from the ball: the zero-pressure level over mid-depth, and the top particles.
+        let (mut zp, mut zn) = (0.0, 0.0);
+        let mut tops = std::collections::HashMap::new();
+        for (xi, pi) in x.chunks(3).zip(&p) {
+            if (xi[0] - 0.4).hypot(xi[1] - 0.4) < 0.25 {
+                continue;
+            }
+            if xi[2] > 0.05 && xi[2] < 0.2 {
+                (zp, zn) = (zp + xi[2] + pi / (rho0 * g), zn + 1.0);
+            }
+            let key = ((xi[0] / d) as i64, (xi[1] / d) as i64);
+            let t = tops.entry(key).or_insert(f64::MIN);
+            *t = t.max(xi[2]);
+        }
+        let far = tops.values().sum::<f64>() / tops.len() as f64 + d / 2.0;
+        filled += centre - level;
+        zero += centre - zp / zn;
+        top += centre - far;
+        n += 1.0;
+    }
+    let (filled, zero, top) = (filled / n / d, zero / n / d, top / n / d);
+    println!(
+        "3D ball, ratio 0.5, R = 5 d: centre above the filled level {filled:+.3} d, above the \
+         zero-pressure level {zero:+.3} d, above the top particles + d/2 {top:+.3} d; capped \
+         steps after 1 s {capped}"
+    );
+    assert_eq!(capped, 0, "capped steps after the release");
+    assert!(filled.abs() < 0.15, "centre {filled:+.3} d off the filled level");
+}
