@@ -816,5 +816,8 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
          steps after 1 s {capped}"
     );
     assert_eq!(capped, 0, "capped steps after the release");
-    assert!(filled.abs() < 0.15, "centre {filled:+.3} d off the filled level");
+    assert!(
+        filled.abs() < 0.15,
+        "centre {filled:+.3} d off the filled level"
+    );
 }
