@@ -771,7 +771,7 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
             continue;
         }
         capped += sim.stats().capped as u32;
-        if sim.time() < 2.0 || sim.stats().step % 10 != 0 {
+        if sim.time() < 2.0 || !sim.stats().step.is_multiple_of(10) {
             continue;
         }
         let centre = sim.bodies()[0].position[2];
