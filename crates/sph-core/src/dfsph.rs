@@ -47,9 +47,11 @@
 //!   reactions handed to the rigid solver after the step are those of `P^v + P^ρ`, which
 //!   together moved the fluid. Leaving the bodies out of the divergence-free solve made a
 //!   light box (0.1 ρ0) in the stress suite's tank compress the fluid by 90% and let it
-//!   through a wall; with them in, two heavy boxes stacked on the floor, held there by
-//!   rapier's contact, which the prediction does not know, reach a 38% compression
-//!   (6% without). A known gap (docs/known-gaps.md).
+//!   through a wall. With them in, two heavy boxes stacked on the floor reached a 38%
+//!   compression while the prediction did not know rapier's contacts; with the contacts
+//!   holding the predicted velocities ([`crate::rigid`]), 5.5-7.4%. Under the mean norm the
+//!   film left under a single resting box still bursts now and then (docs/known-gaps.md,
+//!   "DFSPH with bodies").
 
 use crate::neighbors::NeighborSearch;
 use crate::params::DensityNorm;
