@@ -560,6 +560,43 @@ fn heavy_boxes_settle_under_dfsph() {
 /// PCISPH's settings for DFSPH: the max norm at η = η_v = 1%.
 const MAX_NORM: &str = "[dfsph]\nnorm = \"max\"\neta = 0.01\ndivergence_eta = 0.01\n";
 
+/// A run of `scene` to `end`, read per 0.5 s: the fastest fluid particle (m/s) and the mean
+/// iterations a step in each window, the most penetrating and escaped particles of any
+/// step, and the last step.
+struct Windows {
+    fastest: Vec<f64>,
+    iterations: Vec<f64>,
+    worst: (usize, usize),
+    last_dt: f64,
+}
+
+fn fastest_per_half_second(scene: &splashdown::Scene, end: f64) -> Windows {
+    let mut sim = splashdown::SceneSimulation::new(scene).unwrap();
+    let mut out = Windows {
+        fastest: Vec::new(),
+        iterations: Vec::new(),
+        worst: (0, 0),
+        last_dt: 0.0,
+    };
+    let (mut window, mut next, mut iterations, mut steps) = (0.0f64, 0.5, 0u64, 0u64);
+    while sim.time() < end {
+        sim.step().unwrap();
+        let st = sim.stats();
+        out.worst.0 = out.worst.0.max(st.penetrating_particles);
+        out.worst.1 = out.worst.1.max(st.escaped_particles);
+        (iterations, steps) = (iterations + st.iterations as u64, steps + 1);
+        window = window.max(crate::common::fastest_speed_2d(&sim));
+        if sim.time() >= next {
+            out.fastest.push(window);
+            out.iterations.push(iterations as f64 / steps as f64);
+            (window, iterations, steps) = (0.0, 0, 0);
+            next += 0.5;
+        }
+    }
+    out.last_dt = sim.stats().dt;
+    out
+}
+
 /// The drops of [`heavy_boxes_settle_under_dfsph`] at DFSPH's defaults (the mean norm at
 /// η = η_v = 1%, warm start ¼) and, for the 2x box, with the max norm: the fluid's fastest
 /// particle over each 0.5 s to 6 s, of `v_ff`, and the mean iterations in each window.
@@ -584,28 +621,15 @@ fn heavy_boxes_at_dfsph_defaults() {
     for (ratios, dfsph) in runs {
         let text = heavy_drop(ratios, "dfsph", dfsph);
         let scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
-        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-        let (mut window, mut next, mut windows) = (0.0f64, 0.5, Vec::new());
-        let (mut iterations, mut steps, mut worst) = (0u64, 0u64, (0, 0));
-        while sim.time() < 6.0 {
-            sim.step().unwrap();
-            let st = sim.stats();
-            worst.0 = worst.0.max(st.penetrating_particles);
-            worst.1 = worst.1.max(st.escaped_particles);
-            (iterations, steps) = (iterations + st.iterations as u64, steps + 1);
-            window = window.max(crate::common::fastest_speed_2d(&sim) / v_ff);
-            if sim.time() >= next {
-                windows.push(format!(
-                    "{window:.3} ({:.1})",
-                    iterations as f64 / steps as f64
-                ));
-                (iterations, steps) = (0, 0);
-                next += 0.5;
-                if next <= 6.0 {
-                    window = 0.0;
-                }
-            }
-        }
+        let w = fastest_per_half_second(&scene, 6.0);
+        let windows: Vec<String> = w
+            .fastest
+            .iter()
+            .zip(&w.iterations)
+            .map(|(v, it)| format!("{:.3} ({it:.1})", v / v_ff))
+            .collect();
+        let window = w.fastest.last().copied().unwrap_or(f64::NAN) / v_ff;
+        let worst = w.worst;
         let norm = if dfsph.is_empty() {
             "defaults"
         } else {
@@ -717,21 +741,16 @@ fn heavy_stack_under_the_head_bound() {
         let text = heavy_drop(&[2.0, 5.0], "dfsph", MAX_NORM);
         let mut scene = splashdown::Scene::from_toml_str(&text, "heavy boxes").unwrap();
         scene.time_step.head = head;
-        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-        let (mut window, mut next, mut windows) = (0.0f64, 0.5, Vec::new());
-        while sim.time() < 5.0 {
-            sim.step().unwrap();
-            window = window.max(crate::common::fastest_speed_2d(&sim) / v_ff);
-            if sim.time() >= next {
-                windows.push(format!("{window:.3}"));
-                last.push(window);
-                window = 0.0;
-                next += 0.5;
-            }
-        }
+        let w = fastest_per_half_second(&scene, 5.0);
+        let windows: Vec<String> = w
+            .fastest
+            .iter()
+            .map(|v| format!("{:.3}", v / v_ff))
+            .collect();
+        last.extend(w.fastest.iter().map(|v| v / v_ff));
         println!(
             "head {head}: fastest fluid particle per 0.5 s, of v_ff: {windows:?}; last dt {:.2e} s",
-            sim.stats().dt
+            w.last_dt
         );
     }
     let half = last.len() / 2;
