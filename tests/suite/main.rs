@@ -4,7 +4,7 @@
 //! Physics is tested against physics: exact solutions and hydrostatics (`hydrostatic`,
 //! `wall_pressure`, `flat_wall`, `kernel`, `symmetry`), experiments (`dam_break`), Archimedes
 //! and conservation laws (`bodies`, `strong_coupling`, `floating_stability`), the study's
-//! quick mode (`study`), numerical stability (`stability`); bad input and damaged files
+//! quick mode (`study`), energy budgets (`energy`), numerical stability (`stability`); bad input and damaged files
 //! get errors, never panics (`bad_input`, `logs`).
 
 mod common;
@@ -12,6 +12,7 @@ mod common;
 mod bad_input;
 mod bodies;
 mod dam_break;
+mod energy;
 mod flat_wall;
 mod floating_stability;
 mod hydrostatic;

@@ -1,0 +1,177 @@
+//! Energy budgets: in a closed tank under gravity, the mechanical energy of fluid and
+//! bodies can only fall (viscosity, the walls' friction and the pressure solves dissipate;
+//! nothing drives the flow). A solver or a coupling that puts energy in fails here, where
+//! a mean or a final state could still look right.
+
+use splashdown::scene::Shape;
+use splashdown::{Field, Scene, SceneSimulation};
+
+/// Mechanical energy of the fluid and the dynamic bodies of a 2D scene (J per metre of
+/// depth): kinetic plus potential, `Σ m (|v|²/2 − g·x)`, with WCSPH's elastic energy
+/// `Σ m e(ρ)`, `e = c² (ln(ρ/ρ0) + ρ0/ρ − 1)` for `p = c² (ρ − ρ0)` (eq. 3, clamped at zero
+/// below `ρ0`).
+fn mechanical_energy(sim: &SceneSimulation, scene: &Scene) -> [f64; 3] {
+    let g = scene.gravity.clone().unwrap_or(vec![0.0, -9.81]);
+    let m = scene.rest_density * scene.spacing * scene.spacing;
+    let x = sim.field(Field::Positions);
+    let v = sim.field(Field::Velocities);
+    let mut kinetic = 0.0;
+    let mut potential = 0.0;
+    for (xi, vi) in x.chunks(2).zip(v.chunks(2)) {
+        kinetic += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1]);
+        potential -= m * (g[0] * xi[0] + g[1] * xi[1]);
+    }
+    if splashdown::scene::name_of(&scene.solver) == "wcsph" {
+        let (rho0, c2) = (scene.rest_density, scene.sound_speed * scene.sound_speed);
+        for rho in sim.field(Field::Densities) {
+            if rho > rho0 {
+                potential += m * c2 * ((rho / rho0).ln() + rho0 / rho - 1.0);
+            }
+        }
+    }
+    let mut bodies = 0.0;
+    for (body, report) in scene.body.iter().zip(sim.bodies()) {
+        if report.kind != "dynamic" {
+            continue;
+        }
+        let rho = body.density.unwrap_or(scene.rest_density);
+        let (mass, inertia) = match body.shape {
+            Shape::Ball => {
+                let r = body.radius.unwrap();
+                let mass = rho * std::f64::consts::PI * r * r;
+                (mass, 0.5 * mass * r * r)
+            }
+            Shape::Cuboid => {
+                let h = body.half_extents.as_ref().unwrap();
+                let mass = rho * 4.0 * h[0] * h[1];
+                (mass, mass * (h[0] * h[0] + h[1] * h[1]) / 3.0)
+            }
+            _ => panic!("energy of a {:?} body", body.shape),
+        };
+        let (u, w, p) = (
+            &report.linear_velocity,
+            report.angular_velocity[0],
+            &report.position,
+        );
+        bodies += 0.5 * mass * (u[0] * u[0] + u[1] * u[1]) + 0.5 * inertia * w * w
+            - mass * (g[0] * p[0] + g[1] * p[1]);
+    }
+    [kinetic, potential, bodies]
+}
+
+/// `scenes/paper_tank.toml` under `solver` with `[coupling] mode`.
+fn paper_tank(solver: &str, mode: &str) -> Scene {
+    let text = std::fs::read_to_string(crate::common::scene_path("paper_tank")).unwrap();
+    let text = text.replacen(
+        "boundary = \"single\"",
+        &format!("boundary = \"single\"\nsolver = \"{solver}\""),
+        1,
+    ) + &format!("\n[coupling]\nmode = \"{mode}\"\n");
+    Scene::from_toml_str(&text, "paper_tank").unwrap()
+}
+
+/// What a run of `paper_tank` did with its energy over its first `end` seconds.
+struct Budget {
+    /// The largest rise of the mechanical energy over its lowest value before (J/m).
+    rebound: f64,
+    /// The most a pressure solve holding every compression below `η` can store and give
+    /// back: the work `η ∫ p dV` of the hydrostatic column, `η Σ_i m g (H − y_i)` (J/m).
+    bound: f64,
+    /// The highest each body rose above its start, in spacings.
+    rise: Vec<f64>,
+    escaped: usize,
+    penetrating: usize,
+}
+
+fn budget(solver: &str, mode: &str, end: f64) -> Budget {
+    let scene = paper_tank(solver, mode);
+    let mut sim = SceneSimulation::new(&scene).unwrap();
+    let eta = if solver == "dfsph" {
+        scene.dfsph.eta
+    } else {
+        scene.pcisph.eta
+    };
+    let g = 9.81;
+    let m = scene.rest_density * scene.spacing * scene.spacing;
+    let y: Vec<f64> = sim
+        .field(Field::Positions)
+        .chunks(2)
+        .map(|c| c[1])
+        .collect();
+    let top = y.iter().copied().fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
+    let bound = eta * y.iter().map(|y| m * g * (top - y)).sum::<f64>();
+    let start = mechanical_energy(&sim, &scene).iter().sum::<f64>();
+    let y0: Vec<f64> = sim.bodies().iter().map(|b| b.position[1]).collect();
+    let mut out = Budget {
+        rebound: 0.0,
+        bound,
+        rise: vec![0.0; y0.len()],
+        escaped: 0,
+        penetrating: 0,
+    };
+    let (mut low, mut next) = (0.0f64, 0.0);
+    while sim.time() < end {
+        sim.step().unwrap();
+        let e = mechanical_energy(&sim, &scene);
+        let gain = e.iter().sum::<f64>() - start;
+        low = low.min(gain);
+        out.rebound = out.rebound.max(gain - low);
+        for (r, (b, y)) in out.rise.iter_mut().zip(sim.bodies().iter().zip(&y0)) {
+            *r = r.max((b.position[1] - y) / scene.spacing);
+        }
+        let st = sim.stats();
+        out.escaped = out.escaped.max(st.escaped_particles);
+        out.penetrating = out.penetrating.max(st.penetrating_particles);
+        if sim.time() >= next {
+            println!(
+                "{solver} {mode} t {:.2}: fluid kinetic {:.1}, fluid potential {:+.1}, bodies {:+.1}, total {gain:+.1} J/m",
+                sim.time(),
+                e[0],
+                e[1],
+                e[2],
+            );
+            next += 0.1;
+        }
+    }
+    println!(
+        "{solver} {mode}: energy rose by up to {:.2} J/m over its running minimum (bound {:.1}); \
+         bodies rose by up to {:.3?} d",
+        out.rebound, out.bound, out.rise
+    );
+    out
+}
+
+/// The paper's tank over its first 0.5 s (the disc released 0.15 m above the surface, its
+/// impact at 0.17 s, the splash against the walls): nothing drives this closed tank, so
+/// its mechanical energy (fluid and bodies, kinetic and potential) can only fall, and a
+/// rise over its lowest value so far is energy put in by the method. Incompressible
+/// solvers hold compressions up to `η` without an equation of state, and a compressed
+/// column may give the work of its compression back: at most `η ∫ p dV`, 88 J/m here,
+/// under three times the disc's drop energy (32 J/m). Measured (docs/results.md): PCISPH with
+/// strong coupling 9.8 J/m, DFSPH (the scene's max norm) 24.5 J/m; PCISPH with weak
+/// coupling puts 366 J/m in at the disc's impact (asserted, so that the test shows it can
+/// fail); WCSPH, its elastic energy counted, 0.006 J/m
+/// ([`paper_tank_energy_under_wcsph`]).
+#[test]
+fn paper_tank_creates_no_energy() {
+    for solver in ["pcisph", "dfsph"] {
+        let b = budget(solver, "strong", 0.5);
+        assert!(b.rebound < b.bound, "{solver}: {:.1} J/m put in", b.rebound);
+        assert_eq!((b.escaped, b.penetrating), (0, 0), "{solver}");
+    }
+    let weak = budget("pcisph", "weak", 0.5);
+    assert!(
+        weak.rebound > weak.bound,
+        "weak coupling: {:.1} J/m",
+        weak.rebound
+    );
+}
+
+/// The same under WCSPH, with the elastic energy of eq. (3) in the budget: the method
+/// conserves energy up to its dissipation, so the rise is the integrator's round-off.
+#[test]
+#[ignore = "measurement, about 50 s"]
+fn paper_tank_energy_under_wcsph() {
+    let b = budget("wcsph", "weak", 0.5);
+    assert!(b.rebound < 1e-2 * b.bound, "{:.3} J/m put in", b.rebound);
+}
