@@ -97,6 +97,7 @@ fn step_bench<const D: usize>(c: &mut Criterion, sizes: &[usize]) {
     let fixed = SolverKind::Pcisph {
         eta: 0.01,
         norm: DensityNorm::Max,
+        peak_eta: f64::INFINITY,
         min_iterations: FIXED_ITERATIONS,
         max_iterations: FIXED_ITERATIONS,
         warm_start: 0.0,

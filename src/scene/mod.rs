@@ -136,6 +136,9 @@ pub struct PcisphConfig {
     pub eta: f64,
     /// The norm η bounds: `"max"` or `"mean"` (see [`sph_core::DensityNorm`]).
     pub norm: DensityNorm,
+    /// Bound on the largest predicted compression beside η (fraction; absent: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_eta: Option<f64>,
     /// Minimum iterations per step.
     pub min_iterations: u32,
     /// Maximum iterations per step.
@@ -149,6 +152,7 @@ impl Default for PcisphConfig {
         let SolverKind::Pcisph {
             eta,
             norm,
+            peak_eta: _,
             min_iterations,
             max_iterations,
             warm_start,
@@ -159,6 +163,7 @@ impl Default for PcisphConfig {
         PcisphConfig {
             eta,
             norm,
+            peak_eta: None,
             min_iterations,
             max_iterations,
             warm_start,
@@ -177,6 +182,10 @@ pub struct DfsphConfig {
     pub divergence_eta: f64,
     /// The norm both bounds apply to: `"mean"` (default) or `"max"`.
     pub norm: DensityNorm,
+    /// Bound on the largest predicted compression of the constant-density solve beside η
+    /// (fraction; absent: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_eta: Option<f64>,
     /// Minimum iterations of the constant-density solve.
     pub min_iterations: u32,
     /// Maximum iterations of the constant-density solve.
@@ -203,6 +212,7 @@ impl Default for DfsphConfig {
             eta,
             divergence_eta,
             norm,
+            peak_eta: _,
             min_iterations,
             max_iterations,
             divergence_min_iterations,
@@ -216,6 +226,7 @@ impl Default for DfsphConfig {
             eta,
             divergence_eta,
             norm,
+            peak_eta: None,
             min_iterations,
             max_iterations,
             divergence_min_iterations,
@@ -621,6 +632,7 @@ impl Scene {
             Solver::Pcisph => SolverKind::Pcisph {
                 eta: self.pcisph.eta,
                 norm: self.pcisph.norm,
+                peak_eta: self.pcisph.peak_eta.unwrap_or(f64::INFINITY),
                 min_iterations: self.pcisph.min_iterations,
                 max_iterations: self.pcisph.max_iterations,
                 warm_start: self.pcisph.warm_start,
@@ -629,6 +641,7 @@ impl Scene {
                 eta: self.dfsph.eta,
                 divergence_eta: self.dfsph.divergence_eta,
                 norm: self.dfsph.norm,
+                peak_eta: self.dfsph.peak_eta.unwrap_or(f64::INFINITY),
                 min_iterations: self.dfsph.min_iterations,
                 max_iterations: self.dfsph.max_iterations,
                 divergence_min_iterations: self.dfsph.divergence_min_iterations,

@@ -103,6 +103,18 @@ fn invalid_numbers_are_named() {
             "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"mean\"\neta = 0.0005",
             "pcisph.eta",
         ),
+        // A bound on the largest compression: positive, and above the lattice-density
+        // offset, which no particle of a filled support gets below.
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\npeak_eta = -0.02",
+            "dfsph.peak_eta",
+        ),
+        (
+            "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nnorm = \"mean\"\npeak_eta = 0.0005",
+            "pcisph.peak_eta",
+        ),
         (
             "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\nwarm_start = 1.5",

@@ -145,13 +145,13 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
 /// impact at 0.17 s, the splash against the walls): nothing drives this closed tank, so
 /// its mechanical energy (fluid and bodies, kinetic and potential) can only fall, and a
 /// rise over its lowest value so far is energy put in by the method. Incompressible
-/// solvers hold compressions up to `η` without an equation of state, and a compressed
-/// column may give the work of its compression back: at most `η ∫ p dV`, 88 J/m here,
-/// under three times the disc's drop energy (32 J/m). Measured (docs/results.md): PCISPH with
-/// strong coupling 9.8 J/m, DFSPH (the scene's max norm) 24.5 J/m; PCISPH with weak
+/// solvers hold compressions of about `η` (1%, PCISPH's max norm, DFSPH's mean) without an
+/// equation of state, and a compressed column may give the work of its compression back:
+/// about `η ∫ p dV`, 88 J/m here, under three times the disc's drop energy (32 J/m).
+/// Measured (docs/results.md): PCISPH with strong coupling 9.8 J/m, DFSPH with the scene's
+/// bound on the largest compression 16.3 J/m (24.5 under the max norm); PCISPH with weak
 /// coupling puts 366 J/m in at the disc's impact (asserted, so that the test shows it can
-/// fail); WCSPH, its elastic energy counted, 0.006 J/m
-/// ([`paper_tank_energy_under_wcsph`]).
+/// fail); WCSPH, its elastic energy counted, 0.006 J/m ([`paper_tank_energy_under_wcsph`]).
 #[test]
 fn paper_tank_creates_no_energy() {
     for solver in ["pcisph", "dfsph"] {

@@ -178,6 +178,7 @@ impl<T: Real, const D: usize> DfsphState<T, D> {
             dt: pb.dt,
             eta: pb.eta,
             norm: pb.norm,
+            peak_eta: pb.peak_eta,
             background_pressure: T::zero(),
             pressure_floor: pb.pressure_floor,
             min_iterations: pb.min_iterations,

@@ -58,7 +58,7 @@ pub use fluid::FluidParticles;
 pub use forces::PressureGradient;
 pub use kernel::CubicSpline;
 pub use nalgebra::SVector;
-pub use params::{DensityNorm, SolverKind, SolverParams};
+pub use params::{DensityNorm, PressureIteration, SolverKind, SolverParams};
 pub use periodic::Periodic;
 pub use rigid::{RigidBody, RigidContact};
 pub use simulation::Simulation;

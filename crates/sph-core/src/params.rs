@@ -17,6 +17,8 @@ pub enum SolverKind {
         eta: f64,
         /// Which norm of the predicted compressions `max(ρ*_i/ρ0 − 1, 0)` must fall below `η`.
         norm: DensityNorm,
+        /// Bound on the largest predicted compression, beside `η` in `norm` (∞: none).
+        peak_eta: f64,
         /// Iterations always performed.
         min_iterations: u32,
         /// Iterations never exceeded (the step reports when η was not reached).
@@ -35,6 +37,9 @@ pub enum SolverKind {
         divergence_eta: f64,
         /// Norm of both stop tests (the mean in Bender & Koschier).
         norm: DensityNorm,
+        /// Bound on the largest predicted compression of the constant-density solve, beside
+        /// `η` in `norm` (∞: none; see [`DensityNorm`]).
+        peak_eta: f64,
         /// Iterations always performed by the constant-density solve.
         min_iterations: u32,
         /// Iterations never exceeded by the constant-density solve.
@@ -61,8 +66,26 @@ pub enum DensityNorm {
     Max,
     /// `(1/N) Σ_i e_i < η`: the mean compression, the criterion of SPlisHSPlasH's PCISPH
     /// and DFSPH and of IISPH. Cheaper, but single particles may stay compressed by
-    /// several `η` (impacts, corners).
+    /// several `η` (impacts, corners, a fluid row pinched between two solids). A bound on
+    /// the largest compression beside it (`peak_eta`, off by default) holds those.
     Mean,
+}
+
+/// The settings of a constant-density pressure iteration ([`SolverKind::pressure_iteration`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressureIteration {
+    /// Target `η` in `norm`.
+    pub eta: f64,
+    /// The norm `η` bounds.
+    pub norm: DensityNorm,
+    /// Bound on the largest predicted compression (∞: none).
+    pub peak_eta: f64,
+    /// Iterations always performed.
+    pub min_iterations: u32,
+    /// Iterations never exceeded.
+    pub max_iterations: u32,
+    /// Fraction of the previous step's pressures to start from.
+    pub warm_start: f64,
 }
 
 impl SolverKind {
@@ -72,6 +95,7 @@ impl SolverKind {
         SolverKind::Pcisph {
             eta,
             norm: DensityNorm::Max,
+            peak_eta: f64::INFINITY,
             min_iterations: 2,
             max_iterations: 100,
             warm_start: 0.0,
@@ -93,6 +117,7 @@ impl SolverKind {
             eta,
             divergence_eta: eta,
             norm: DensityNorm::Mean,
+            peak_eta: f64::INFINITY,
             min_iterations: 2,
             max_iterations: 100,
             divergence_min_iterations: 1,
@@ -107,14 +132,22 @@ impl SolverKind {
         !matches!(self, SolverKind::Wcsph)
     }
 
-    /// The constant-density iteration's `(η, norm, min_iterations, max_iterations,
-    /// warm_start)`; WCSPH iterates nothing (`η = ∞`, no iterations).
-    pub fn pressure_iteration(&self) -> (f64, DensityNorm, u32, u32, f64) {
+    /// The constant-density iteration's settings; WCSPH iterates nothing (`η = ∞`, no
+    /// iterations).
+    pub fn pressure_iteration(&self) -> PressureIteration {
         match *self {
-            SolverKind::Wcsph => (f64::INFINITY, DensityNorm::Max, 0, 0, 0.0),
+            SolverKind::Wcsph => PressureIteration {
+                eta: f64::INFINITY,
+                norm: DensityNorm::Max,
+                peak_eta: f64::INFINITY,
+                min_iterations: 0,
+                max_iterations: 0,
+                warm_start: 0.0,
+            },
             SolverKind::Pcisph {
                 eta,
                 norm,
+                peak_eta,
                 min_iterations,
                 max_iterations,
                 warm_start,
@@ -122,11 +155,19 @@ impl SolverKind {
             | SolverKind::Dfsph {
                 eta,
                 norm,
+                peak_eta,
                 min_iterations,
                 max_iterations,
                 warm_start,
                 ..
-            } => (eta, norm, min_iterations, max_iterations, warm_start),
+            } => PressureIteration {
+                eta,
+                norm,
+                peak_eta,
+                min_iterations,
+                max_iterations,
+                warm_start,
+            },
         }
     }
 
@@ -378,6 +419,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         }
         if let SolverKind::Pcisph {
             eta,
+            peak_eta,
             min_iterations,
             max_iterations,
             warm_start,
@@ -394,6 +436,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
             if !(eta > 0.0 && eta < 1.0) {
                 return Err(SphError::param("pcisph.eta", eta, "must lie in (0, 1)"));
             }
+            check_peak_eta("pcisph.peak_eta", peak_eta)?;
             if max_iterations == 0 || min_iterations > max_iterations {
                 return Err(SphError::param(
                     "pcisph.max_iterations",
@@ -405,6 +448,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
         if let SolverKind::Dfsph {
             eta,
             divergence_eta,
+            peak_eta,
             min_iterations,
             max_iterations,
             divergence_min_iterations,
@@ -425,6 +469,7 @@ impl<T: Real, const D: usize> SolverParams<T, D> {
                     return Err(SphError::param(key, v, "must lie in (0, 1)"));
                 }
             }
+            check_peak_eta("dfsph.peak_eta", peak_eta)?;
             if max_iterations == 0 || min_iterations > max_iterations {
                 return Err(SphError::param(
                     "dfsph.max_iterations",
@@ -507,5 +552,14 @@ fn positive<T: Real>(name: &'static str, v: T) -> Result<(), SphError> {
         Ok(())
     } else {
         Err(SphError::param(name, v, "must be finite and > 0"))
+    }
+}
+
+/// A bound on the largest compression must be positive (`+∞`: none).
+fn check_peak_eta(key: &'static str, peak_eta: f64) -> Result<(), SphError> {
+    if peak_eta > 0.0 {
+        Ok(())
+    } else {
+        Err(SphError::param(key, peak_eta, "must be > 0"))
     }
 }

@@ -119,6 +119,8 @@ pub struct Problem<'a, T: Real, const D: usize> {
     pub eta: T,
     /// The norm of the compressions that must fall below `η`.
     pub norm: DensityNorm,
+    /// Bound on the largest compression beside `η` in `norm` (∞: none).
+    pub peak_eta: T,
     /// Background pressure `p_b` (Pa).
     pub background_pressure: T,
     /// The least pressure `p` ([`crate::SolverParams::pressure_floor`]): `−p_b`, or
@@ -188,6 +190,7 @@ impl<'a, T: Real, const D: usize> Problem<'a, T, D> {
             dt: self.dt,
             eta: self.eta,
             norm: self.norm,
+            peak_eta: self.peak_eta,
             background_pressure: self.background_pressure,
             pressure_floor: self.pressure_floor,
             min_iterations: self.min_iterations,
@@ -243,6 +246,8 @@ pub struct Iteration<'a, T: Real, const D: usize> {
     pub eta: T,
     /// The norm of the compressions that must fall below `η`.
     pub norm: DensityNorm,
+    /// Bound on the largest compression beside `η` in `norm` (∞: none).
+    pub peak_eta: T,
     /// Background pressure `p_b` (Pa).
     pub background_pressure: T,
     /// The least pressure `p` ([`crate::SolverParams::pressure_floor`]).
@@ -393,19 +398,21 @@ impl<T: Real, const D: usize> Iteration<'_, T, D> {
                 *q = (*q + gain * step).max(least);
                 (e + offset).max(T::zero())
             });
+            let (sum, peak) = compressions
+                .map(|e| (e, e))
+                .reduce(|| (T::zero(), T::zero()), |a, b| (a.0 + b.0, a.1.max(b.1)));
             err = match self.norm {
-                DensityNorm::Max => compressions.reduce(T::zero, T::max),
-                DensityNorm::Mean => {
-                    compressions.reduce(T::zero, |a, b| a + b) / real::<T>(n.max(1) as f64)
-                }
+                DensityNorm::Max => peak,
+                DensityNorm::Mean => sum / real::<T>(n.max(1) as f64),
             } / self.rest_density;
+            let peak_held = peak / self.rest_density < self.peak_eta;
             iterations += 1;
             accelerate(accelerations, q, &mut wall);
             if let Some(r) = rigid.as_deref_mut() {
                 body_residual = move_bodies(r, q, &wall);
             }
             let bodies_settled = body_residual * dt_f < crate::to_f64(self.eta) * spacing;
-            if iterations >= self.min_iterations && err < self.eta && bodies_settled {
+            if iterations >= self.min_iterations && err < self.eta && peak_held && bodies_settled {
                 capped = false;
                 break;
             }

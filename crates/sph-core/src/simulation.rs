@@ -113,24 +113,31 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let pcisph_prototype = pcisph::prototype_sum(&kernel, params.spacing);
         let pcisph_target =
             params.rest_density * pcisph::lattice_density_ratio(&kernel, params.spacing);
-        if let (eta, crate::DensityNorm::Max, ..) = params.solver.pressure_iteration() {
-            // At rest the fluid sits at the lattice density, which reads above ρ0 by this
-            // much (h = d in 2D: 8.6e-4), and the stop test measures compressions against
-            // ρ0: in the max norm an η at or below it can never be met, and every step would
-            // run to the iteration cap. (The mean norm averages in the surface's unloaded
-            // particles, so its bound depends on the scene: see `mean_norm_floor`.)
-            let offset = to_f64(pcisph_target / params.rest_density) - 1.0;
-            if eta <= offset {
-                return Err(unreachable_eta(
-                    &params.solver,
-                    eta,
-                    "max",
-                    offset,
-                    format!(
-                        "a filled lattice at this spacing and smoothing ratio reads \
-                         {offset:.3e} above the rest density"
-                    ),
-                ));
+        // At rest the fluid sits at the lattice density, which reads above ρ0 by this much
+        // (h = d in 2D: 8.6e-4), and the stop test measures compressions against ρ0: in the
+        // max norm an η at or below it can never be met, and every step would run to the
+        // iteration cap; nor can a bound on the largest compression. (The mean norm
+        // averages in the surface's unloaded particles, so its bound depends on the scene:
+        // see `mean_norm_floor`.)
+        let offset = to_f64(pcisph_target / params.rest_density) - 1.0;
+        let it = params.solver.pressure_iteration();
+        let max_norm_eta = (it.norm == crate::DensityNorm::Max).then_some(it.eta);
+        for (key, bound) in [("eta", max_norm_eta), ("peak_eta", Some(it.peak_eta))] {
+            match bound {
+                Some(bound) if bound <= offset => {
+                    return Err(unreachable_eta(
+                        &params.solver,
+                        key,
+                        bound,
+                        "max",
+                        offset,
+                        format!(
+                            "a filled lattice at this spacing and smoothing ratio reads \
+                             {offset:.3e} above the rest density"
+                        ),
+                    ));
+                }
+                _ => {}
             }
         }
         let full_support = lattice_neighbours(&kernel, params.spacing);
@@ -165,11 +172,13 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             stats: StepStats::default(),
         };
         sim.refresh();
-        if let (eta, crate::DensityNorm::Mean, ..) = sim.params.solver.pressure_iteration() {
+        let it = sim.params.solver.pressure_iteration();
+        if let (eta, crate::DensityNorm::Mean) = (it.eta, it.norm) {
             let floor = sim.mean_norm_floor();
             if eta <= floor {
                 return Err(unreachable_eta(
                     &sim.params.solver,
+                    "eta",
                     eta,
                     "mean",
                     floor,
@@ -559,8 +568,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 }
             }
             solver => {
-                let (eta, norm, min_iterations, max_iterations, warm_start) =
-                    solver.pressure_iteration();
+                let crate::PressureIteration {
+                    eta,
+                    norm,
+                    peak_eta,
+                    min_iterations,
+                    max_iterations,
+                    warm_start,
+                } = solver.pressure_iteration();
                 self.nb
                     .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
@@ -580,6 +595,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     dt,
                     eta: real(eta),
                     norm,
+                    peak_eta: real(peak_eta),
                     background_pressure: self.params.background_pressure,
                     pressure_floor: self.params.pressure_floor(),
                     warm_start: real(warm_start),
@@ -642,6 +658,8 @@ impl<T: Real, const D: usize> Simulation<T, D> {
             dt,
             eta: real(divergence_eta),
             norm,
+            // The peak bound is the constant-density solve's.
+            peak_eta: real(f64::INFINITY),
             background_pressure: T::zero(),
             // At a free surface only compressing velocity fields are corrected (`P^v`
             // carries no background pressure); elsewhere the floor is the solver's.
@@ -710,16 +728,24 @@ fn shift<T: Real, const D: usize>(
 }
 
 /// Points of the lattice of spacing `d` within the support of the origin, the origin excluded.
-/// The error for an incompressible solver's `η` at or below `floor`, the least its stop
-/// test can read in `norm` (`why` says what sets it).
-fn unreachable_eta(solver: &SolverKind, eta: f64, norm: &str, floor: f64, why: String) -> SphError {
-    let key = if matches!(solver, SolverKind::Dfsph { .. }) {
-        "dfsph.eta"
-    } else {
-        "pcisph.eta"
+/// The error for an incompressible solver's bound `key` (`eta`, `peak_eta`) at or below
+/// `floor`, the least its stop test can read in `norm` (`why` says what sets it).
+fn unreachable_eta(
+    solver: &SolverKind,
+    key: &str,
+    eta: f64,
+    norm: &str,
+    floor: f64,
+    why: String,
+) -> SphError {
+    let name = match (matches!(solver, SolverKind::Dfsph { .. }), key) {
+        (true, "eta") => "dfsph.eta",
+        (true, _) => "dfsph.peak_eta",
+        (false, "eta") => "pcisph.eta",
+        (false, _) => "pcisph.peak_eta",
     };
     SphError::param(
-        key,
+        name,
         eta,
         format!("cannot be met in the {norm} norm: {why}; use an eta above {floor:.3e}"),
     )
