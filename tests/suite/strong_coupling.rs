@@ -598,7 +598,8 @@ fn fastest_per_half_second(scene: &splashdown::Scene, end: f64) -> Windows {
 }
 
 /// The drops of [`heavy_boxes_settle_under_dfsph`] at DFSPH's defaults (the mean norm at
-/// η = η_v = 1%, warm start ¼) and, for the 2x box, with the max norm: the fluid's fastest
+/// η = η_v = 1%, warm start ¼), with the max norm (the 2x box) and with `peak_eta = 0.02`
+/// beside the mean norm (all three drops): the fluid's fastest
 /// particle over each 0.5 s to 6 s, of `v_ff`, and the mean iterations in each window.
 /// Measured: every drop lands without a particle entering a body or leaving the tank (the
 /// 5x box landing on the 2x one too); the 5x box and the stack settle (0.012 and 0.017
@@ -606,17 +607,25 @@ fn fastest_per_half_second(scene: &splashdown::Scene, end: f64) -> Windows {
 /// between its bottom and the floor, bursts sideways every second or two (0.136 `v_ff`
 /// over 2-2.5 s, 0.067 over 4-4.5 s, 0.026 between), where under the max norm it decays
 /// to 0.005-0.012 `v_ff` from 3.5 s at four times the iterations (23.7 a step against 5.9).
+/// With the mean norm and a bound of 2% on the largest compression (`peak_eta`) the 2x
+/// box's film bursts no more after 2.5 s (0.006-0.022 `v_ff`) at 11.8 iterations a step,
+/// but the landings throw faster particles (the 5x box 5.1 `v_ff` in its first window
+/// against 3.3, the stack 6.5 against 3.3) and the 2x box settles later (0.2 `v_ff` to 2.5 s).
 /// Asserted: no error, penetration or escape, and every run below 0.05 `v_ff` over its
 /// last window.
 #[test]
-#[ignore = "measurement: four 6 s drops, about 10 seconds"]
+#[ignore = "measurement: seven 6 s drops, about 30 seconds"]
 fn heavy_boxes_at_dfsph_defaults() {
     let v_ff = (2.0 * 9.81 * 0.12f64).sqrt();
-    let runs: [(&[f64], &str); 4] = [
+    let peak = "[dfsph]\npeak_eta = 0.02\n";
+    let runs: [(&[f64], &str); 7] = [
         (&[2.0], ""),
         (&[2.0], MAX_NORM),
+        (&[2.0], peak),
         (&[5.0], ""),
+        (&[5.0], peak),
         (&[2.0, 5.0], ""),
+        (&[2.0, 5.0], peak),
     ];
     for (ratios, dfsph) in runs {
         let text = heavy_drop(ratios, "dfsph", dfsph);
@@ -630,10 +639,10 @@ fn heavy_boxes_at_dfsph_defaults() {
             .collect();
         let window = w.fastest.last().copied().unwrap_or(f64::NAN) / v_ff;
         let worst = w.worst;
-        let norm = if dfsph.is_empty() {
-            "defaults"
-        } else {
-            "max norm"
+        let norm = match dfsph {
+            "" => "defaults",
+            MAX_NORM => "max norm",
+            _ => "peak_eta = 0.02",
         };
         println!("{ratios:?} at {norm}: fastest per 0.5 s, of v_ff (iterations): {windows:?}");
         assert_eq!(worst, (0, 0), "{ratios:?} {norm}: penetrating, escaped");
