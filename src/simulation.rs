@@ -31,6 +31,9 @@ pub struct SceneSimulation {
     wall: Duration,
     start: (u64, f64),
     nan_detected: bool,
+    /// The mechanical energy the scene started with (or held when its state or a body's
+    /// motion was last set), where nothing drives it: the energy guard's reference.
+    start_energy: Option<f64>,
 }
 
 impl std::fmt::Debug for SceneSimulation {
@@ -70,6 +73,7 @@ impl SceneSimulation {
             (_, F32, true) => boxed(scene.build_coupled_3d::<f32>()?),
             (_, F64, true) => boxed(scene.build_coupled_3d::<f64>()?),
         };
+        let start_energy = inner.mechanical_energy();
         Ok(SceneSimulation {
             inner,
             scene: scene.clone(),
@@ -78,6 +82,23 @@ impl SceneSimulation {
             wall: Duration::ZERO,
             start: (0, 0.0),
             nan_detected: false,
+            start_energy,
+        })
+    }
+
+    /// The energy guard: in a scene that nothing drives the mechanical energy (fluid and
+    /// bodies, kinetic plus potential above the domain's floor) can only fall, so a rise to
+    /// twice its start is a blown-up solve. The margin is the start itself: a solve that
+    /// releases the compression it holds gives back a few percent of it
+    /// (tests/suite/energy.rs), a blown-up one orders of magnitude (`paper_tank` under
+    /// DFSPH's mean norm alone: 40 MJ/m from 11 kJ/m).
+    fn energy_gain(&self) -> Option<SphError> {
+        let start = self.start_energy.filter(|e| *e > 0.0)?;
+        let energy = self.inner.mechanical_energy()?;
+        (energy > 2.0 * start).then(|| SphError::EnergyGain {
+            step: self.steps().saturating_sub(1),
+            energy,
+            start,
         })
     }
 
@@ -119,6 +140,7 @@ impl SceneSimulation {
         self.start = (self.steps(), self.time());
         self.acc = Accumulator::default();
         self.wall = Duration::ZERO;
+        self.start_energy = self.inner.mechanical_energy();
         Ok(())
     }
 
@@ -208,13 +230,18 @@ impl SceneSimulation {
     /// valid file holding every frame before it, and comes back as [`RunError::BlowUp`].
     pub fn step(&mut self) -> Result<&StepStats, RunError> {
         let started = Instant::now();
-        match self.inner.advance() {
+        let outcome = match self.inner.advance() {
             Ok(s) => {
                 self.acc.add(s);
                 if let Some(r) = &self.recording {
                     r.writer.stats(s);
                 }
+                self.energy_gain().map_or(Ok(()), Err)
             }
+            Err(source) => Err(source),
+        };
+        match outcome {
+            Ok(()) => {}
             Err(source) => {
                 if let Some(r) = self.recording.take() {
                     r.writer.finish()?;
@@ -305,7 +332,10 @@ impl SceneSimulation {
     /// Replaces positions or velocities (rows in id order); refused unless every value is
     /// finite and there is one row per particle. New positions re-evaluate densities.
     pub fn set_field(&mut self, field: Field, values: &[f64]) -> Result<(), SphError> {
-        self.inner.fluid_state_mut().set_field(field, values)
+        self.inner.fluid_state_mut().set_field(field, values)?;
+        // The state set is the energy guard's new start.
+        self.start_energy = self.inner.mechanical_energy();
+        Ok(())
     }
 
     /// The bodies, in scene order.
@@ -324,7 +354,9 @@ impl SceneSimulation {
     ) -> Result<(), SceneError> {
         self.inner
             .set_motion(body, linear, angular)
-            .map_err(|m| self.scene.invalid(format!("body[{body}]"), m))
+            .map_err(|m| self.scene.invalid(format!("body[{body}]"), m))?;
+        self.start_energy = self.inner.mechanical_energy();
+        Ok(())
     }
 
     /// The summary of the steps since the build (or the restored checkpoint): the keys of

@@ -58,6 +58,10 @@ pub trait Stepper: Send {
     fn shapes(&self) -> Vec<BodyShape> {
         Vec::new()
     }
+    /// The mechanical energy of fluid and bodies, kinetic plus potential above the
+    /// domain's floor ([`sph_core::diagnostics::mechanical_energy`]); `None` where something
+    /// drives the scene (a sliding lid, a kinematic body, gravity along an unbounded axis).
+    fn mechanical_energy(&self) -> Option<f64>;
     /// A checkpoint, encoded (the next step rebuilds its lists, as a resumed run will).
     fn checkpoint(&mut self) -> Vec<u8>;
     /// Restores an encoded checkpoint.
@@ -73,6 +77,9 @@ impl<T: Real, const D: usize> Stepper for Simulation<T, D> {
     }
     fn fluid_state_mut(&mut self) -> &mut dyn FluidState {
         self
+    }
+    fn mechanical_energy(&self) -> Option<f64> {
+        sph_core::diagnostics::mechanical_energy(self)
     }
     fn checkpoint(&mut self) -> Vec<u8> {
         let state = Simulation::checkpoint(self);
@@ -124,6 +131,25 @@ impl<T: Real, W: sph_coupling::RigidWorld<D> + Send, const D: usize> Stepper
     }
     fn fluid_state_mut(&mut self) -> &mut dyn FluidState {
         self.fluid_mut()
+    }
+    fn mechanical_energy(&self) -> Option<f64> {
+        let fluid = self.fluid();
+        let mut energy = sph_core::diagnostics::mechanical_energy(fluid)?;
+        let floor = sph_core::diagnostics::potential_floor(fluid)?;
+        let g = fluid.params().gravity.map(to_f64);
+        for b in self.bodies() {
+            match b.kind {
+                sph_coupling::BodyKind::Fixed => continue,
+                sph_coupling::BodyKind::Kinematic => return None,
+                sph_coupling::BodyKind::Dynamic => {}
+            }
+            let s = self.world().state(b.handle);
+            let (mass, spin) = self.world().mass_and_spin(b.handle);
+            energy += 0.5 * mass * s.linear_velocity.norm_squared()
+                + 0.5 * spin.dot(&s.angular_velocity)
+                + mass * (-g.dot(&s.center_of_mass) - floor);
+        }
+        Some(energy)
     }
     fn bodies(&self) -> Vec<BodyReport> {
         let angular = |w: &nalgebra::Vector3<f64>| {

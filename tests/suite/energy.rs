@@ -175,3 +175,30 @@ fn paper_tank_energy_under_wcsph() {
     let b = budget("wcsph", "weak", 0.5);
     assert!(b.rebound < 1e-2 * b.bound, "{:.3} J/m put in", b.rebound);
 }
+
+/// The energy guard ([`splashdown::core::SphError::EnergyGain`]): `paper_tank` under DFSPH's
+/// mean norm alone, without the scene's bound on the largest compression, blows up at
+/// 0.054 s (the fluid rows under the resting boxes pinched unseen by the mean; the fluid's
+/// kinetic energy reached 40 MJ/m, from a start of 11 kJ/m above the floor, without any
+/// other guard tripping: docs/known-gaps.md, "DFSPH with bodies"). The run must stop with
+/// the energy named, within a few steps of the blow-up.
+#[test]
+fn a_solve_that_blows_up_is_stopped_by_the_energy_guard() {
+    let mut scene = paper_tank("dfsph", "strong");
+    scene.dfsph.peak_eta = None;
+    let mut sim = SceneSimulation::new(&scene).unwrap();
+    let err = loop {
+        match sim.step() {
+            Ok(_) => assert!(sim.time() < 0.1, "no error by t = 0.1 s"),
+            Err(e) => break e,
+        }
+    };
+    let text = err.to_string();
+    println!("stopped at t = {:.4} s: {text}", sim.time());
+    assert!(text.contains("mechanical energy"), "{text}");
+    assert!(
+        sim.time() > 0.05,
+        "stopped before the blow-up, at {}",
+        sim.time()
+    );
+}

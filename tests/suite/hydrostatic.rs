@@ -593,12 +593,13 @@ fn deep_columns_at_rest() {
             let c = deep_column(depth, solver, "");
             println!(
                 "{solver}, {:.0} spacings deep: {:.1} iterations per step over 2-3 s, {} of \
-                 {} steps at the cap, fastest particle over 2.5-3 s {:.4} √(2gH)",
+                 {} steps at the cap, fastest particle over 2.5-3 s {:.4} √(2gH), stopped: {:?}",
                 depth / 0.01,
                 c.iterations,
                 c.capped,
                 c.steps,
-                c.fastest
+                c.fastest,
+                c.stopped
             );
         }
     }
@@ -613,6 +614,8 @@ struct ColumnAtRest {
     capped: u64,
     /// The fastest particle over 2.5-3 s over `√(2 g H)`.
     fastest: f64,
+    /// The time and error of a run a blow-up guard stopped.
+    stopped: Option<(f64, String)>,
 }
 
 /// A column `depth` deep, 1.62 m wide, at d = 1 cm (c = 25 m/s, α = 0.05, a 0.2 s gravity
@@ -632,8 +635,12 @@ fn deep_column_at(d: f64, depth: f64, solver: &str, extra: &str) -> ColumnAtRest
     let scene = splashdown::Scene::from_toml_str(&text, "deep column").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
     let (mut iterations, mut steps, mut capped, mut vmax) = (0u64, 0u64, 0u64, 0.0f64);
+    let mut stopped = None;
     while sim.time() < 3.0 {
-        sim.step().unwrap();
+        if let Err(e) = sim.step() {
+            stopped = Some((sim.time(), e.to_string()));
+            break;
+        }
         if sim.time() > 2.0 {
             let st = sim.stats();
             iterations += st.iterations as u64;
@@ -649,6 +656,7 @@ fn deep_column_at(d: f64, depth: f64, solver: &str, extra: &str) -> ColumnAtRest
         steps,
         capped,
         fastest: vmax / (2.0 * G * depth).sqrt(),
+        stopped,
     }
 }
 
@@ -674,6 +682,7 @@ fn deep_columns_hold_under_the_head_bound() {
              of {} steps capped, fastest particle {:.4} √(2gH)",
             c.iterations, c.capped, c.steps, c.fastest
         );
+        assert_eq!(c.stopped, None, "{solver}, d = {d}");
         assert_eq!(c.capped, 0, "{solver}, d = {d}: steps at the iteration cap");
         assert!(
             c.fastest < 0.1,

@@ -68,6 +68,18 @@ pub enum SphError {
         /// Its position.
         position: Vec<f64>,
     },
+    /// The blow-up guard: the mechanical energy of a scene that nothing drives (fluid and
+    /// bodies, kinetic plus potential above the domain's floor) rose to more than twice its
+    /// start; physics lets it only fall, so the method put the energy in.
+    #[error("the mechanical energy reached {energy:.4e} J at step {step}, more than twice the {start:.4e} J the scene started with, though nothing drives it: the solve blew up (see docs/known-gaps.md; for bodies resting on walls give DFSPH peak_eta or norm = \"max\")")]
+    EnergyGain {
+        /// Step index at which it was detected.
+        step: u64,
+        /// The mechanical energy after the step (J, or J/m in 2D).
+        energy: f64,
+        /// The mechanical energy at the start (or since the state was last set).
+        start: f64,
+    },
     /// The step size came out zero, negative or non-finite (a non-finite or huge speed or
     /// acceleration): the run stops instead of integrating with it.
     #[error("step size {dt} at step {step} is not finite and positive (CFL bound {cfl}, viscous bound {viscous}, force bound {force})")]
