@@ -71,7 +71,7 @@ pub enum SphError {
     /// The blow-up guard: the mechanical energy of a scene that nothing drives (fluid and
     /// bodies, kinetic plus potential above the domain's floor) rose to more than twice its
     /// start; physics lets it only fall, so the method put the energy in.
-    #[error("the mechanical energy reached {energy:.4e} J at step {step}, more than twice the {start:.4e} J the scene started with, though nothing drives it: the solve blew up (see docs/known-gaps.md; for bodies resting on walls give DFSPH peak_eta or norm = \"max\")")]
+    #[error("the mechanical energy reached {energy:.4e} J (per metre of depth in 2D) at step {step}, more than twice the {start:.4e} the scene started with, though nothing drives it: the solve blew up (see docs/known-gaps.md; for bodies resting on walls give DFSPH peak_eta or norm = \"max\")")]
     EnergyGain {
         /// Step index at which it was detected.
         step: u64,
