@@ -568,14 +568,7 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                 }
             }
             solver => {
-                let crate::PressureIteration {
-                    eta,
-                    norm,
-                    peak_eta,
-                    min_iterations,
-                    max_iterations,
-                    warm_start,
-                } = solver.pressure_iteration();
+                let it = solver.pressure_iteration();
                 self.nb
                     .par_map(&mut self.non_pressure, |i, nbr| viscous(i, &nbr));
                 let problem = Problem {
@@ -593,14 +586,14 @@ impl<T: Real, const D: usize> Simulation<T, D> {
                     rest_density: rho0,
                     target_density: self.pcisph_target,
                     dt,
-                    eta: real(eta),
-                    norm,
-                    peak_eta: real(peak_eta),
+                    eta: real(it.eta),
+                    norm: it.norm,
+                    peak_eta: real(it.peak_eta),
                     background_pressure: self.params.background_pressure,
                     pressure_floor: self.params.pressure_floor(),
-                    warm_start: real(warm_start),
-                    min_iterations,
-                    max_iterations,
+                    warm_start: real(it.warm_start),
+                    min_iterations: it.min_iterations,
+                    max_iterations: it.max_iterations,
                 };
                 let out = Unknowns {
                     pressures: &mut self.fluid.pressures,
