@@ -110,6 +110,18 @@ def test_a_blow_up_raises_and_keeps_the_log(scenes, tmp_path):
     assert len(log.stats) == sim.steps
 
 
+def test_energy_from_nowhere_raises(scenes):
+    # paper_tank under DFSPH's mean norm alone (its [dfsph] table replaced, the bound on the
+    # largest compression gone) blows up from 0.054 s, the fluid rows under its resting
+    # boxes pinched unseen by the mean, with every particle below the density guard's
+    # limit; the energy guard stops it (tests/suite/energy.rs pins the step).
+    scene = sd.Scene.load(scenes / "paper_tank.toml").set(solver="dfsph", dfsph={"eta": 0.01})
+    sim = sd.Simulation(scene)
+    with pytest.raises(RuntimeError, match=r"mechanical energy reached .* more than twice"):
+        sim.run(time=0.1)
+    assert 0.05 < sim.time < 0.1
+
+
 def test_vtk_export_reads_back_with_meshio(scenes, tmp_path):
     """`export_vtk` on a short 2D run with a body: every frame's `.vtu` read by meshio holds
     the log frame's particles (positions with z = 0, velocity, density, pressure, matched by
