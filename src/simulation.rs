@@ -321,6 +321,13 @@ impl SceneSimulation {
         self.state().field(field)
     }
 
+    /// The mechanical energy of fluid and dynamic bodies, kinetic plus potential above the
+    /// domain's floor (J, or J/m in 2D), which the energy guard follows; `None` where
+    /// something drives the scene ([`crate::stepper::Stepper::mechanical_energy`]).
+    pub fn mechanical_energy(&self) -> Option<f64> {
+        self.inner.mechanical_energy()
+    }
+
     /// Boundary particles' positions and the fluid's reaction forces on them (eq. 24; zero
     /// on inactive particles), flattened in rows of `dimension`, in boundary storage order
     /// (containers first, then bodies; fixed for the run). Summed over a wall they give the

@@ -3,60 +3,24 @@
 //! nothing drives the flow). A solver or a coupling that puts energy in fails here, where
 //! a mean or a final state could still look right.
 
-use splashdown::scene::Shape;
 use splashdown::{Field, Scene, SceneSimulation};
 
-/// Mechanical energy of the fluid and the dynamic bodies of a 2D scene (J per metre of
-/// depth): kinetic plus potential, `Σ m (|v|²/2 − g·x)`, with WCSPH's elastic energy
-/// `Σ m e(ρ)`, `e = c² (ln(ρ/ρ0) + ρ0/ρ − 1)` for `p = c² (ρ − ρ0)` (eq. 3, clamped at zero
-/// below `ρ0`).
-fn mechanical_energy(sim: &SceneSimulation, scene: &Scene) -> [f64; 3] {
-    let g = scene.gravity.clone().unwrap_or(vec![0.0, -9.81]);
-    let m = scene.rest_density * scene.spacing * scene.spacing;
-    let x = sim.field(Field::Positions);
-    let v = sim.field(Field::Velocities);
-    let mut kinetic = 0.0;
-    let mut potential = 0.0;
-    for (xi, vi) in x.chunks(2).zip(v.chunks(2)) {
-        kinetic += 0.5 * m * (vi[0] * vi[0] + vi[1] * vi[1]);
-        potential -= m * (g[0] * xi[0] + g[1] * xi[1]);
-    }
+/// Mechanical energy of the fluid and the dynamic bodies of a scene (J per metre of depth in
+/// 2D): kinetic plus potential above the domain's floor ([`SceneSimulation::mechanical_energy`],
+/// the energy guard's measure), with WCSPH's elastic energy `Σ m e(ρ)`,
+/// `e = c² (ln(ρ/ρ0) + ρ0/ρ − 1)` for `p = c² (ρ − ρ0)` (eq. 3, clamped at zero below `ρ0`).
+fn mechanical_energy(sim: &SceneSimulation, scene: &Scene) -> f64 {
+    let mut energy = sim.mechanical_energy().expect("nothing drives the scene");
     if splashdown::scene::name_of(&scene.solver) == "wcsph" {
+        let m = scene.rest_density * scene.spacing.powi(scene.dimension as i32);
         let (rho0, c2) = (scene.rest_density, scene.sound_speed * scene.sound_speed);
         for rho in sim.field(Field::Densities) {
             if rho > rho0 {
-                potential += m * c2 * ((rho / rho0).ln() + rho0 / rho - 1.0);
+                energy += m * c2 * ((rho / rho0).ln() + rho0 / rho - 1.0);
             }
         }
     }
-    let mut bodies = 0.0;
-    for (body, report) in scene.body.iter().zip(sim.bodies()) {
-        if report.kind != "dynamic" {
-            continue;
-        }
-        let rho = body.density.unwrap_or(scene.rest_density);
-        let (mass, inertia) = match body.shape {
-            Shape::Ball => {
-                let r = body.radius.unwrap();
-                let mass = rho * std::f64::consts::PI * r * r;
-                (mass, 0.5 * mass * r * r)
-            }
-            Shape::Cuboid => {
-                let h = body.half_extents.as_ref().unwrap();
-                let mass = rho * 4.0 * h[0] * h[1];
-                (mass, mass * (h[0] * h[0] + h[1] * h[1]) / 3.0)
-            }
-            _ => panic!("energy of a {:?} body", body.shape),
-        };
-        let (u, w, p) = (
-            &report.linear_velocity,
-            report.angular_velocity[0],
-            &report.position,
-        );
-        bodies += 0.5 * mass * (u[0] * u[0] + u[1] * u[1]) + 0.5 * inertia * w * w
-            - mass * (g[0] * p[0] + g[1] * p[1]);
-    }
-    [kinetic, potential, bodies]
+    energy
 }
 
 /// `scenes/paper_tank.toml` under `solver` with `[coupling] mode`.
@@ -100,7 +64,7 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
         .collect();
     let top = y.iter().copied().fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
     let bound = eta * y.iter().map(|y| m * g * (top - y)).sum::<f64>();
-    let start = mechanical_energy(&sim, &scene).iter().sum::<f64>();
+    let start = mechanical_energy(&sim, &scene);
     let y0: Vec<f64> = sim.bodies().iter().map(|b| b.position[1]).collect();
     let mut out = Budget {
         rebound: 0.0,
@@ -112,8 +76,7 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
     let (mut low, mut next) = (0.0f64, 0.0);
     while sim.time() < end {
         sim.step().unwrap();
-        let e = mechanical_energy(&sim, &scene);
-        let gain = e.iter().sum::<f64>() - start;
+        let gain = mechanical_energy(&sim, &scene) - start;
         low = low.min(gain);
         out.rebound = out.rebound.max(gain - low);
         for (r, (b, y)) in out.rise.iter_mut().zip(sim.bodies().iter().zip(&y0)) {
@@ -124,11 +87,9 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
         out.penetrating = out.penetrating.max(st.penetrating_particles);
         if sim.time() >= next {
             println!(
-                "{solver} {mode} t {:.2}: fluid kinetic {:.1}, fluid potential {:+.1}, bodies {:+.1}, total {gain:+.1} J/m",
+                "{solver} {mode} t {:.2}: fluid kinetic {:.1}, total {gain:+.1} J/m",
                 sim.time(),
-                e[0],
-                e[1],
-                e[2],
+                st.kinetic_energy,
             );
             next += 0.1;
         }

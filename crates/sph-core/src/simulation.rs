@@ -123,21 +123,18 @@ impl<T: Real, const D: usize> Simulation<T, D> {
         let it = params.solver.pressure_iteration();
         let max_norm_eta = (it.norm == crate::DensityNorm::Max).then_some(it.eta);
         for (key, bound) in [("eta", max_norm_eta), ("peak_eta", Some(it.peak_eta))] {
-            match bound {
-                Some(bound) if bound <= offset => {
-                    return Err(unreachable_eta(
-                        &params.solver,
-                        key,
-                        bound,
-                        "max",
-                        offset,
-                        format!(
-                            "a filled lattice at this spacing and smoothing ratio reads \
-                             {offset:.3e} above the rest density"
-                        ),
-                    ));
-                }
-                _ => {}
+            if let Some(bound) = bound.filter(|b| *b <= offset) {
+                return Err(unreachable_eta(
+                    &params.solver,
+                    key,
+                    bound,
+                    "max",
+                    offset,
+                    format!(
+                        "a filled lattice at this spacing and smoothing ratio reads \
+                         {offset:.3e} above the rest density"
+                    ),
+                ));
             }
         }
         let full_support = lattice_neighbours(&kernel, params.spacing);
