@@ -114,6 +114,12 @@ impl Scene {
                 return Err(self.invalid("dfsph.cfl", format!("{cfl} must lie in (0, 1)")));
             }
         }
+        if let Some(head) = self.pcisph.head {
+            // Checked here: the solver would name `time_step.head` for it.
+            if !(head.is_finite() && head >= 0.0) {
+                return Err(self.invalid("pcisph.head", format!("{head} must be finite and >= 0")));
+            }
+        }
         if !(self.reorder_interval >= 1.0 && self.reorder_interval.fract() == 0.0) {
             return Err(self.invalid(
                 "reorder_interval",
@@ -264,7 +270,7 @@ impl Scene {
             p.cfl = r(self.step_cfl());
             p.viscous_cfl = r(self.time_step.viscous);
             p.force_cfl = r(self.time_step.force);
-            p.head_cfl = r(self.time_step.head);
+            p.head_cfl = r(self.step_head());
             p.max_dt = r(self.time_step.max_dt);
             p.reorder_interval = self.reorder_interval as u32;
             p.neighbor_skin = self.neighbor_skin.map(r);

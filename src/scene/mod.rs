@@ -145,6 +145,12 @@ pub struct PcisphConfig {
     pub max_iterations: u32,
     /// Fraction of the previous step's pressures to start from, in [0, 1).
     pub warm_start: f64,
+    /// `C_H` of the head bound `Δt ≤ C_H h/√(|g| H)` when the solver is PCISPH, ≥ 0;
+    /// absent: `[time_step] head`. PCISPH starts each step's pressures from zero, so its
+    /// iteration must rebuild the column's weight within the step, and a scene may ask
+    /// PCISPH for shorter steps without changing those of its DFSPH runs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub head: Option<f64>,
 }
 
 impl Default for PcisphConfig {
@@ -167,6 +173,7 @@ impl Default for PcisphConfig {
             min_iterations,
             max_iterations,
             warm_start,
+            head: None,
         }
     }
 }
@@ -622,6 +629,15 @@ impl Scene {
         match (self.solver, self.dfsph.cfl) {
             (Solver::Dfsph, Some(cfl)) => cfl,
             _ => self.time_step.cfl,
+        }
+    }
+
+    /// `C_H` of the head bound for this scene's solver: `[pcisph] head` under PCISPH where
+    /// given, else `[time_step] head`.
+    pub fn step_head(&self) -> f64 {
+        match (self.solver, self.pcisph.head) {
+            (Solver::Pcisph, Some(head)) => head,
+            _ => self.time_step.head,
         }
     }
 

@@ -127,6 +127,11 @@ fn invalid_numbers_are_named() {
         ),
         (
             "sound_speed = 20.0",
+            "sound_speed = 20.0\nsolver = \"pcisph\"\n[pcisph]\nhead = -0.25",
+            "pcisph.head",
+        ),
+        (
+            "sound_speed = 20.0",
             "sound_speed = 20.0\nsolver = \"dfsph\"\n[dfsph]\ndivergence_eta = 0.0",
             "dfsph.divergence_eta",
         ),

@@ -47,9 +47,10 @@ struct Budget {
     penetrating: usize,
 }
 
-fn budget(solver: &str, mode: &str, end: f64) -> Budget {
-    let scene = paper_tank(solver, mode);
-    let mut sim = SceneSimulation::new(&scene).unwrap();
+fn budget(scene: &Scene, end: f64) -> Budget {
+    let solver = splashdown::scene::name_of(&scene.solver);
+    let mode = splashdown::scene::name_of(&scene.coupling.mode);
+    let mut sim = SceneSimulation::new(scene).unwrap();
     let eta = if solver == "dfsph" {
         scene.dfsph.eta
     } else {
@@ -64,7 +65,7 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
         .collect();
     let top = y.iter().copied().fold(f64::MIN, f64::max) + 0.5 * scene.spacing;
     let bound = eta * y.iter().map(|y| m * g * (top - y)).sum::<f64>();
-    let start = mechanical_energy(&sim, &scene);
+    let start = mechanical_energy(&sim, scene);
     let y0: Vec<f64> = sim.bodies().iter().map(|b| b.position[1]).collect();
     let mut out = Budget {
         rebound: 0.0,
@@ -76,7 +77,7 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
     let (mut low, mut next) = (0.0f64, 0.0);
     while sim.time() < end {
         sim.step().unwrap();
-        let gain = mechanical_energy(&sim, &scene) - start;
+        let gain = mechanical_energy(&sim, scene) - start;
         low = low.min(gain);
         out.rebound = out.rebound.max(gain - low);
         for (r, (b, y)) in out.rise.iter_mut().zip(sim.bodies().iter().zip(&y0)) {
@@ -109,32 +110,46 @@ fn budget(solver: &str, mode: &str, end: f64) -> Budget {
 /// solvers hold compressions of about `η` (1%, PCISPH's max norm, DFSPH's mean) without an
 /// equation of state, and a compressed column may give the work of its compression back:
 /// about `η ∫ p dV`, 88 J/m here, under three times the disc's drop energy (32 J/m).
-/// Asserted: DFSPH with the scene's settings over the whole 1.5 s (measured 20.6 J/m;
-/// docs/results.md), and PCISPH with weak coupling above the bound within 0.5 s (366 J/m at
-/// the disc's impact), so that the test shows it can fail. PCISPH with strong coupling
-/// stays within it for 0.5 s (9.8 J/m) but not over the run ([`paper_tank_energy_under_pcisph`]).
+/// DFSPH with the scene's settings over the whole 1.5 s (measured 20.6 J/m; docs/results.md).
 #[test]
-fn paper_tank_creates_no_energy() {
-    let b = budget("dfsph", "strong", 1.5);
+fn paper_tank_creates_no_energy_under_dfsph() {
+    let b = budget(&paper_tank("dfsph", "strong"), 1.5);
     assert!(b.rebound < b.bound, "dfsph: {:.1} J/m put in", b.rebound);
     assert_eq!((b.escaped, b.penetrating), (0, 0), "dfsph");
-    let weak = budget("pcisph", "weak", 0.5);
-    assert!(
-        weak.rebound > weak.bound,
-        "weak coupling: {:.1} J/m",
-        weak.rebound
-    );
 }
 
-/// PCISPH with strong coupling over the whole 1.5 s: within the bound for its first 0.5 s
-/// (9.8 J/m), it puts 633 J/m in at 0.65-0.7 s, when the pinched fluid row under the second
-/// box bursts (the fluid's kinetic energy jumps from 9 to 486 J/m, the box is thrown 6.6 d
-/// up and falls back by 1.15 s; 33 of the run's 1,362 steps reach the iteration cap).
-/// Measured, not asserted: docs/known-gaps.md, "Light boxes' drafts" (strong coupling).
+/// The same under PCISPH with strong coupling and the scene's `[pcisph] head` (measured
+/// 13.7 J/m over the whole 1.5 s, with no capped step).
+#[test]
+fn paper_tank_creates_no_energy_under_pcisph() {
+    let b = budget(&paper_tank("pcisph", "strong"), 1.5);
+    assert!(b.rebound < b.bound, "pcisph: {:.1} J/m put in", b.rebound);
+    assert_eq!((b.escaped, b.penetrating), (0, 0), "pcisph");
+}
+
+/// The metric can fail: PCISPH with the weak coupling at the default steps (the scene's
+/// head bound taken out) puts 366 J/m in at the disc's impact, 11 times the drop's energy.
+#[test]
+fn the_budget_fails_the_weak_coupling_at_the_default_steps() {
+    let mut scene = paper_tank("pcisph", "weak");
+    scene.pcisph.head = None;
+    let b = budget(&scene, 0.5);
+    assert!(b.rebound > b.bound, "weak coupling: {:.1} J/m", b.rebound);
+}
+
+/// PCISPH with strong coupling at the default steps (the scene's head bound taken out):
+/// within the bound for its first 0.5 s (9.8 J/m), it puts 633 J/m in at 0.65-0.7 s. The
+/// boxes rest on their pinched fluid rows, whose compression crosses `η` every other step;
+/// those steps reach the iteration cap (33 of the run's 1,362) and push the box up, the
+/// others let it fall, and the chatter grows until the row under the second box bursts
+/// (the fluid's kinetic energy jumps from 9 to 486 J/m, the box is thrown 6.6 d up).
+/// Measured, not asserted: docs/results.md, "`paper_tank` under the incompressible solvers".
 #[test]
 #[ignore = "measurement, about 40 s"]
-fn paper_tank_energy_under_pcisph() {
-    let b = budget("pcisph", "strong", 1.5);
+fn paper_tank_energy_under_pcisph_at_the_default_steps() {
+    let mut scene = paper_tank("pcisph", "strong");
+    scene.pcisph.head = None;
+    let b = budget(&scene, 1.5);
     assert_eq!((b.escaped, b.penetrating), (0, 0));
 }
 
@@ -143,7 +158,7 @@ fn paper_tank_energy_under_pcisph() {
 #[test]
 #[ignore = "measurement, about 50 s"]
 fn paper_tank_energy_under_wcsph() {
-    let b = budget("wcsph", "weak", 0.5);
+    let b = budget(&paper_tank("wcsph", "weak"), 0.5);
     assert!(b.rebound < 1e-2 * b.bound, "{:.3} J/m put in", b.rebound);
 }
 
