@@ -66,8 +66,8 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
     );
     let scene = scene.clone();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-    let section = sph_study::Section::of(&scene.body[0]).unwrap();
-    let body_mass = scene.rest_density * ratio * section.area();
+    let section = sph_study::Section::of(&scene.body[0], scene.dimension).unwrap();
+    let body_mass = scene.rest_density * ratio * section.volume();
     let (mut sums, mut samples, mut capped) = ([0.0; 3], 0.0f64, 0);
     let mut loaded_sum = 0.0;
     let solver = solver.as_str();
@@ -112,7 +112,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         capped_after_release: capped,
         nan,
     };
-    let own_draft = section.draft_holding(ratio * section.area()) / scene.spacing;
+    let own_draft = section.draft_holding(ratio * section.volume()) / scene.spacing;
     let off = |e: f64| format!("{:+.3} d ({:+.2}%)", e * out.loaded_draft_in_d, 100.0 * e);
     println!(
         "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
@@ -773,11 +773,11 @@ fn heavy_stack_under_the_head_bound() {
 /// 3 s, averaged over the last second against the level the fluid's volume fills,
 /// `Σ m/max(ρ, ρ0)` plus the spherical cap below that level, over the base. Measured: the
 /// centre 0.017 d above it (0.3% of the radius; over 2-4 s +0.018 d). Bound: 3% of the
-/// 5 d draft, 0.15 d, the floating-draft target. The other two readings of the surface are
-/// reported, not asserted: the zero-pressure level (the mean of `z + p/(ρ0 g)` at mid-depth
-/// more than 0.25 m from the ball) puts the centre 0.28 d below it (0.39 d over 2-4 s), the
-/// top particles plus d/2 0.36 d above: twice the 2D discs' spread of readings, with the
-/// filled level the one that reads the ball right here (docs/results.md).
+/// 5 d draft, 0.15 d, the floating-draft target. The other two readings of the surface
+/// (`sph_study::free_surface`, as in 2D) are reported, not asserted: the zero-pressure level
+/// puts the centre 0.098 d above it (over a mid-depth window instead, 0.28 d below: the
+/// reading moves with its window), the top particles plus d/2 0.31 d above; the filled level
+/// is the one that reads the ball right here (docs/results.md).
 #[test]
 fn half_density_ball_floats_centred_on_the_waterline_3d() {
     let (d, radius, side) = (0.02, 0.1, 0.8);
@@ -790,7 +790,6 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
     );
     let scene = splashdown::Scene::from_toml_str(&text, "floating ball").unwrap();
     let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
-    let (rho0, g) = (1000.0, 9.81);
     let (mut filled, mut zero, mut top, mut n) = (0.0, 0.0, 0.0, 0.0);
     let mut capped = 0;
     while sim.time() < 3.0 {
@@ -802,39 +801,11 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
         if sim.time() < 2.0 || !sim.stats().step.is_multiple_of(10) {
             continue;
         }
-        let centre = sim.bodies()[0].position[2];
-        let x = sim.field(splashdown::Field::Positions);
-        let (rho, p) = (
-            sim.field(splashdown::Field::Densities),
-            sim.field(splashdown::Field::Pressures),
-        );
-        let volume: f64 = rho.iter().map(|r| rho0 * d * d * d / r.max(rho0)).sum();
-        // The level: fluid volume plus the ball's cap below it, over the base (a fixed
-        // point of a contraction: the cap's area at the level is below the base's).
-        let mut level = 0.3;
-        for _ in 0..50 {
-            let h = (level - (centre - radius)).clamp(0.0, 2.0 * radius);
-            let cap = std::f64::consts::PI * h * h * (3.0 * radius - h) / 3.0;
-            level = (volume + cap) / (side * side);
-        }
-        // Far from the ball: the zero-pressure level over mid-depth, and the top particles.
-        let (mut zp, mut zn) = (0.0, 0.0);
-        let mut tops = std::collections::HashMap::new();
-        for (xi, pi) in x.chunks(3).zip(&p) {
-            if (xi[0] - 0.4).hypot(xi[1] - 0.4) < 0.25 {
-                continue;
-            }
-            if xi[2] > 0.05 && xi[2] < 0.2 {
-                (zp, zn) = (zp + xi[2] + pi / (rho0 * g), zn + 1.0);
-            }
-            let key = ((xi[0] / d) as i64, (xi[1] / d) as i64);
-            let t = tops.entry(key).or_insert(f64::MIN);
-            *t = t.max(xi[2]);
-        }
-        let far = tops.values().sum::<f64>() / tops.len() as f64 + d / 2.0;
-        filled += centre - level;
-        zero += centre - zp / zn;
-        top += centre - far;
+        // The centre above each level is the radius less the draft read from it.
+        let drafts = sph_study::drafts(&sim, &scene);
+        filled += radius - drafts[0];
+        zero += radius - drafts[1];
+        top += radius - drafts[2];
         n += 1.0;
     }
     let (filled, zero, top) = (filled / n / d, zero / n / d, top / n / d);

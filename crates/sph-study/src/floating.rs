@@ -1,7 +1,7 @@
-//! Floating bodies (2D): the body's cross-section, Archimedes' draft of it, three readings
+//! Floating bodies (2D and 3D): the body's hull, Archimedes' draft of it, three readings
 //! of the free surface beside it, and the draft read from them.
 
-use crate::metrics::{field, mean, tail_times};
+use crate::metrics::{mean, tail_times};
 use crate::Probe;
 use splashdown::scene::{Body, Shape};
 use splashdown::{Field, Scene, SceneSimulation};
@@ -16,43 +16,50 @@ pub(crate) fn draft_times(scene: &Scene) -> Vec<f64> {
     tail_times(scene, 0.5)
 }
 
-/// The cross-section of an upright floating body in the plane of a 2D scene: what
-/// Archimedes' balance and the readings of the surface beside it need of it.
+/// The hull of an upright floating body, as Archimedes' balance and the readings of the
+/// surface beside it need it: its section in the plane of a 2D scene (measures per metre of
+/// depth), or the body itself in 3D (the last axis up).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Section {
-    /// An upright rectangle (a `cuboid`) of half extents `half_width` x `half_height`.
+    /// 2D: an upright rectangle (a `cuboid`) of half extents `half_width` x `half_height`.
     Rectangle {
         /// Half its width (m).
         half_width: f64,
         /// Half its height (m).
         half_height: f64,
     },
-    /// A disc (a `ball`) of `radius` (m).
+    /// 2D: a disc (a `ball`) of `radius` (m).
     Disc {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// 3D: an upright box (a `cuboid`) of half extents `x`, `y` and `z` (up).
+    Cuboid {
+        /// Half extents (m).
+        half_extents: [f64; 3],
+    },
+    /// 3D: a sphere (a `ball`) of `radius` (m).
+    Ball {
         /// Radius (m).
         radius: f64,
     },
 }
 
 impl Section {
-    /// The section of a scene's body: a cuboid (read upright, its rotation ignored) or a
-    /// ball; `None` for other shapes.
-    pub fn of(body: &Body) -> Option<Self> {
-        match body.shape {
-            Shape::Cuboid => body.half_extents.as_ref().map(|h| Self::Rectangle {
+    /// The hull of a scene's body in a scene of `dimension` 2 or 3: a cuboid (read upright,
+    /// its rotation ignored) or a ball; `None` for other shapes or dimensions.
+    pub fn of(body: &Body, dimension: usize) -> Option<Self> {
+        match (body.shape, dimension) {
+            (Shape::Cuboid, 2) => body.half_extents.as_ref().map(|h| Self::Rectangle {
                 half_width: h[0],
                 half_height: h[1],
             }),
-            Shape::Ball => body.radius.map(|radius| Self::Disc { radius }),
+            (Shape::Cuboid, 3) => body.half_extents.as_ref().map(|h| Self::Cuboid {
+                half_extents: [h[0], h[1], h[2]],
+            }),
+            (Shape::Ball, 2) => body.radius.map(|radius| Self::Disc { radius }),
+            (Shape::Ball, 3) => body.radius.map(|radius| Self::Ball { radius }),
             _ => None,
-        }
-    }
-
-    /// Half the width (m).
-    pub fn half_width(&self) -> f64 {
-        match *self {
-            Self::Rectangle { half_width, .. } => half_width,
-            Self::Disc { radius } => radius,
         }
     }
 
@@ -60,50 +67,75 @@ impl Section {
     pub fn half_height(&self) -> f64 {
         match *self {
             Self::Rectangle { half_height, .. } => half_height,
-            Self::Disc { radius } => radius,
+            Self::Cuboid { half_extents } => half_extents[2],
+            Self::Disc { radius } | Self::Ball { radius } => radius,
         }
     }
 
-    /// The area (m²).
-    pub fn area(&self) -> f64 {
-        self.area_below(2.0 * self.half_height())
+    /// The volume (m³; in 2D the section's area, m² per metre of depth).
+    pub fn volume(&self) -> f64 {
+        self.volume_below(2.0 * self.half_height())
     }
 
-    /// The area of the section below the level `depth` above its lowest point (m²): for a
-    /// disc the circular segment `R² acos(1 − t/R) − (R − t) √(2 R t − t²)`.
-    pub fn area_below(&self, depth: f64) -> f64 {
+    /// The volume below the level `depth` above the lowest point (m³; m² in 2D): for a disc
+    /// the circular segment `R² acos(1 − t/R) − (R − t) √(2 R t − t²)`, for a sphere the cap
+    /// `π t² (3R − t)/3`.
+    pub fn volume_below(&self, depth: f64) -> f64 {
         let t = depth.clamp(0.0, 2.0 * self.half_height());
         match *self {
             Self::Rectangle { half_width, .. } => 2.0 * half_width * t,
+            Self::Cuboid { half_extents: h } => 4.0 * h[0] * h[1] * t,
             Self::Disc { radius: r } => {
                 r * r * (1.0 - t / r).clamp(-1.0, 1.0).acos()
                     - (r - t) * (2.0 * r * t - t * t).max(0.0).sqrt()
             }
+            Self::Ball { radius: r } => std::f64::consts::PI * t * t * (3.0 * r - t) / 3.0,
         }
     }
 
-    /// The upper surface at horizontal offset `dx` from the centre, above the centre (m);
-    /// `None` beyond the section's width.
-    fn top_at(&self, dx: f64) -> Option<f64> {
+    /// The upper surface above the centre at the horizontal offset `dx` from it (one
+    /// component in 2D, two in 3D) (m); `None` outside the hull's footprint.
+    fn top_at(&self, dx: &[f64]) -> Option<f64> {
         match *self {
             Self::Rectangle {
                 half_width,
                 half_height,
-            } => (dx.abs() < half_width).then_some(half_height),
-            Self::Disc { radius } => {
-                (dx.abs() < radius).then(|| (radius * radius - dx * dx).sqrt())
+            } => (dx[0].abs() < half_width).then_some(half_height),
+            Self::Cuboid { half_extents: h } => {
+                (dx[0].abs() < h[0] && dx[1].abs() < h[1]).then_some(h[2])
+            }
+            Self::Disc { radius } | Self::Ball { radius } => {
+                let r2 = dx.iter().map(|x| x * x).sum::<f64>();
+                (r2 < radius * radius).then(|| (radius * radius - r2).sqrt())
             }
         }
     }
 
-    /// The draft whose submerged area is `area` (m), for `area` in `[0, area()]`: the
-    /// inverse of [`Self::area_below`] (by bisection for the disc, to round-off).
-    pub fn draft_holding(&self, area: f64) -> f64 {
+    /// True if the horizontal offset `dx` from the centre lies farther than `margin`
+    /// outside the hull's footprint (beyond either half extent of a box, beyond the radius
+    /// plus `margin` of a round hull).
+    fn clear_of(&self, dx: &[f64], margin: f64) -> bool {
         match *self {
-            Self::Rectangle { half_width, .. } => area / (2.0 * half_width),
-            Self::Disc { .. } => {
-                bisect(0.0, 2.0 * self.half_height(), |t| self.area_below(t) - area)
+            Self::Rectangle { half_width, .. } => dx[0].abs() > half_width + margin,
+            Self::Cuboid { half_extents: h } => {
+                dx[0].abs() > h[0] + margin || dx[1].abs() > h[1] + margin
             }
+            Self::Disc { radius } | Self::Ball { radius } => {
+                dx.iter().map(|x| x * x).sum::<f64>().sqrt() > radius + margin
+            }
+        }
+    }
+
+    /// The draft whose submerged volume is `volume` (m), for `volume` in `[0, volume()]`:
+    /// the inverse of [`Self::volume_below`] (by bisection for round hulls, to round-off).
+    pub fn draft_holding(&self, volume: f64) -> f64 {
+        match *self {
+            Self::Rectangle { .. } | Self::Cuboid { .. } => {
+                volume / (self.volume() / (2.0 * self.half_height()))
+            }
+            Self::Disc { .. } | Self::Ball { .. } => bisect(0.0, 2.0 * self.half_height(), |t| {
+                self.volume_below(t) - volume
+            }),
         }
     }
 }
@@ -125,14 +157,15 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// Three readings of the free surface of a tank with a floating body.
+/// Three readings of the free surface of a tank with a floating body (heights along the
+/// last axis: `y` in 2D, `z` in 3D).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FreeSurface {
     /// The level the fluid's volume fills beside the body: with the volume `V = Σ m/ρ_i`
-    /// in a tank of width `W` with its floor at `y0`, the level `L` with
-    /// `W (L − y0) − A(L − y_b) = V`, `A(t)` the body's section below `t` above its bottom
-    /// `y_b` ([`Section::area_below`]; for a rectangle of width `w`,
-    /// `L = y0 + (V − w (y_b − y0))/(W − w)`). It is where a tank holding that
+    /// in a tank of base `B` (its width in 2D) with its floor at `y0`, the level `L` with
+    /// `B (L − y0) − V_b(L − y_b) = V`, `V_b(t)` the body's volume below `t` above its
+    /// bottom `y_b` ([`Section::volume_below`]; for a rectangle of width `w`,
+    /// `L = y0 + (V − w (y_b − y0))/(B − w)`). It is where a tank holding that
     /// volume shows its surface. Each particle counts its mass over its density (eq. 15),
     /// not below `ρ0`: a weakly compressible column is compressed by its own weight (by
     /// `g H/(2 c²)` on average, 0.24% in `floating_box_2d`), which lowers its surface by
@@ -140,82 +173,94 @@ pub struct FreeSurface {
     /// missing neighbours, not expansion (the pressure is clamped there too).
     pub filled: f64,
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
-    /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top row and
-    /// farther than two supports from the walls and the body (the continuum's `p = 0`).
-    /// It lies 0.13-0.17 d above `filled` (time-averaged, `floating_box_2d`). The reading
-    /// takes the pressure's gradient as `ρ0 g`; the settled pressure is about 2% steeper at
-    /// `h = d` (`hydrostatic::settled_pool_carries_gravity_with_its_discrete_gradient`), which
+    /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top of their
+    /// column and farther than two supports from the walls, the floor and the body (the
+    /// continuum's `p = 0`). It lies 0.13-0.17 d above `filled` (time-averaged,
+    /// `floating_box_2d`). The reading takes the pressure's gradient as `ρ0 g`; the settled
+    /// pressure is about 2% steeper at `h = d`
+    /// (`hydrostatic::settled_pool_carries_gravity_with_its_discrete_gradient`), which
     /// puts this level above the `p = 0` isobar by 2% of the samples' mean depth. Fitting
     /// the slope instead ([`zero_pressure_fit`]) does not pin the isobar better: the
     /// extrapolation over the column's depth moves it by 1-2% of a shallow draft with the
     /// window (docs/results.md).
     pub zero_pressure: f64,
     /// The undisturbed level far from the body: the top particle plus `d/2`, averaged over
-    /// columns one spacing wide farther than four spacings from the body. The top rows,
-    /// their pressure clamped at zero with half a support empty, pack closer than `d`:
-    /// this lies 0.23-0.30 d below `filled`.
+    /// columns one spacing wide (square in 3D) farther than four spacings from the body. The
+    /// top rows, their pressure clamped at zero with half a support empty, pack closer than
+    /// `d`: this lies 0.23-0.30 d below `filled`.
     pub top: f64,
 }
 
 /// The free surface of the scene's first container beside its first body, a cuboid or a
-/// ball (2D); `None` without them.
+/// ball, in 2D or 3D; `None` without them.
 pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface> {
+    let dim = scene.dimension;
     let (body, spec, c) = (
         sim.bodies().into_iter().next()?,
         scene.body.first()?,
         scene.container.first()?,
     );
-    let section = Section::of(spec)?;
-    let half_width = section.half_width();
+    let section = Section::of(spec, dim)?;
+    let up = dim - 1;
     let d = scene.spacing;
     let reach = 2.0 * scene.smoothing_ratio * d;
-    let positions = field(sim, Field::Positions);
-    let width = c.max[0] - c.min[0];
-    let bottom = body.position[1] - section.half_height();
+    let positions = sim.field(Field::Positions);
+    let base: f64 = (0..up).map(|a| c.max[a] - c.min[a]).product();
+    let bottom = body.position[up] - section.half_height();
+    let particle = d.powi(dim as i32) * scene.rest_density;
     let volume: f64 = sim
         .field(Field::Densities)
         .iter()
-        .map(|rho| d * d * scene.rest_density / rho.max(scene.rest_density))
+        .map(|rho| particle / rho.max(scene.rest_density))
         .sum();
-    let filled = match section {
-        Section::Rectangle { .. } => {
-            c.min[1]
-                + (volume - 2.0 * half_width * (bottom - c.min[1])) / (width - 2.0 * half_width)
-        }
-        // `W (L − y0) − A(L − y_b)` grows with `L` (the tank is wider than the body);
-        // below `y0` it is negative, at `y0 + (V + A)/W` at least `V`.
-        Section::Disc { .. } => bisect(
-            c.min[1],
-            c.min[1] + (volume + section.area()) / width,
-            |level| width * (level - c.min[1]) - section.area_below(level - bottom) - volume,
-        ),
-    };
-    let columns = (width / d).round().max(1.0) as usize;
-    let column = |x: f64| (((x - c.min[0]) / d) as usize).min(columns - 1);
-    let clear = |x: f64, margin: f64| (x - body.position[0]).abs() > half_width + margin;
-    let mut top = vec![f64::MIN; columns];
-    for p in &positions {
-        top[column(p[0])] = top[column(p[0])].max(p[1]);
-    }
-    let tops: Vec<f64> = top
-        .iter()
-        .enumerate()
-        .filter(|&(k, &y)| clear(c.min[0] + (k as f64 + 0.5) * d, 4.0 * d) && y > f64::MIN)
-        .map(|(_, y)| y + 0.5 * d)
+    // `B (L − y0) − V_b(L − y_b)` grows with `L` (the tank's base is larger than the body's
+    // footprint); below `y0` it is negative, at `y0 + (V + V_b)/B` at least `V`.
+    let filled = bisect(
+        c.min[up],
+        c.min[up] + (volume + section.volume()) / base,
+        |level| base * (level - c.min[up]) - section.volume_below(level - bottom) - volume,
+    );
+    // Columns one spacing wide over the base, indexed row-major.
+    let counts: Vec<usize> = (0..up)
+        .map(|a| ((c.max[a] - c.min[a]) / d).round().max(1.0) as usize)
         .collect();
-    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[1]);
-    let deep = |p: &[f64; 2]| {
-        clear(p[0], reach)
-            && p[0] > c.min[0] + reach
-            && p[0] < c.max[0] - reach
-            && p[1] > c.min[1] + reach
-            && p[1] < top[column(p[0])] - reach
+    let column = |p: &[f64]| {
+        (0..up).fold(0, |k, a| {
+            let i = (((p[a] - c.min[a]) / d).max(0.0) as usize).min(counts[a] - 1);
+            k * counts[a] + i
+        })
+    };
+    let offset = |p: &[f64]| -> Vec<f64> { (0..up).map(|a| p[a] - body.position[a]).collect() };
+    let mut top = vec![f64::MIN; counts.iter().product()];
+    for p in positions.chunks(dim) {
+        let k = column(p);
+        top[k] = top[k].max(p[up]);
+    }
+    // The centre of column `k`, horizontal axes only.
+    let centre = |mut k: usize| {
+        let mut x = vec![0.0; up];
+        for a in (0..up).rev() {
+            x[a] = c.min[a] + ((k % counts[a]) as f64 + 0.5) * d;
+            k /= counts[a];
+        }
+        x
+    };
+    let tops: Vec<f64> = (0..top.len())
+        .filter(|&k| top[k] > f64::MIN && section.clear_of(&offset(&centre(k)), 4.0 * d))
+        .map(|k| top[k] + 0.5 * d)
+        .collect();
+    let g = scene.gravity.as_ref().map_or(9.81, |g| -g[up]);
+    let deep = |p: &[f64]| {
+        section.clear_of(&offset(p), reach)
+            && (0..up).all(|a| p[a] > c.min[a] + reach && p[a] < c.max[a] - reach)
+            && p[up] > c.min[up] + reach
+            && p[up] < top[column(p)] - reach
     };
     let heads: Vec<f64> = positions
-        .iter()
+        .chunks(dim)
         .zip(sim.field(Field::Pressures).iter())
         .filter(|(p, _)| deep(p))
-        .map(|(p, pressure)| p[1] + pressure / (scene.rest_density * g))
+        .map(|(p, pressure)| p[up] + pressure / (scene.rest_density * g))
         .collect();
     (!heads.is_empty() && !tops.is_empty()).then(|| FreeSurface {
         filled,
@@ -265,11 +310,14 @@ pub fn drafts(sim: &SceneSimulation, scene: &Scene) -> Vec<f64> {
 pub fn drafts_from(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) -> Vec<f64> {
     let (Some(body), Some(section)) = (
         sim.bodies().into_iter().next(),
-        scene.body.first().and_then(Section::of),
+        scene
+            .body
+            .first()
+            .and_then(|b| Section::of(b, scene.dimension)),
     ) else {
         return vec![f64::NAN; 3];
     };
-    let bottom = body.position[1] - section.half_height();
+    let bottom = body.position[scene.dimension - 1] - section.half_height();
     vec![
         surface.filled - bottom,
         surface.zero_pressure - bottom,
@@ -277,40 +325,47 @@ pub fn drafts_from(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) 
     ]
 }
 
-/// The fluid resting on the scene's first body (kg per metre of depth): particles within
-/// its width, above its upper surface and above the filled level of `surface`
+/// The fluid resting on the scene's first body (kg; per metre of depth in 2D): particles
+/// within its footprint, above its upper surface and above the filled level of `surface`
 /// ([`FreeSurface::filled`]). A surfaced flat-topped box carries the particles that rose
 /// with it, whose weight Archimedes' balance must include; a disc sheds them.
 pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) -> f64 {
+    let dim = scene.dimension;
     let (Some(body), Some(section)) = (
         sim.bodies().into_iter().next(),
-        scene.body.first().and_then(Section::of),
+        scene.body.first().and_then(|b| Section::of(b, dim)),
     ) else {
         return 0.0;
     };
-    let (xc, yc) = (body.position[0], body.position[1]);
-    let resting = field(sim, Field::Positions)
-        .iter()
+    let up = dim - 1;
+    let resting = sim
+        .field(Field::Positions)
+        .chunks(dim)
         .filter(|p| {
-            p[1] > surface.filled && section.top_at(p[0] - xc).is_some_and(|top| p[1] > yc + top)
+            let dx: Vec<f64> = (0..up).map(|a| p[a] - body.position[a]).collect();
+            p[up] > surface.filled
+                && section
+                    .top_at(&dx)
+                    .is_some_and(|top| p[up] > body.position[up] + top)
         })
         .count();
-    resting as f64 * scene.rest_density * scene.spacing * scene.spacing
+    resting as f64 * scene.rest_density * scene.spacing.powi(dim as i32)
 }
 
 /// Archimedes' draft of the scene's first body, a cuboid or a ball: the draft whose
-/// submerged section holds the body's mass of fluid, `A(T) = (ρ_b/ρ0) A`
-/// ([`Section::draft_holding`]; a rectangle's height × `ρ_b/ρ0`).
+/// submerged volume holds the body's mass of fluid, `V(T) = (ρ_b/ρ0) V`
+/// ([`Section::draft_holding`]; a box's height × `ρ_b/ρ0`).
 pub fn archimedes_draft(scene: &Scene) -> Result<f64, String> {
     let spec = scene.body.first().ok_or("the scene has no body")?;
-    let section = Section::of(spec).ok_or("the body is neither a cuboid nor a ball")?;
+    let section =
+        Section::of(spec, scene.dimension).ok_or("the body is neither a cuboid nor a ball")?;
     let ratio = spec.density.ok_or("the body has no density")? / scene.rest_density;
     if !(0.0..1.0).contains(&ratio) {
         return Err(format!(
             "the body's density is {ratio} of the fluid's: it does not float"
         ));
     }
-    Ok(section.draft_holding(ratio * section.area()))
+    Ok(section.draft_holding(ratio * section.volume()))
 }
 
 /// `|mean draft / draft_Archimedes − 1|` ([`archimedes_draft`]), the draft read from the
@@ -350,8 +405,8 @@ mod tests {
     fn sections_hold_their_areas() {
         let disc = Section::Disc { radius: 0.3 };
         let r = 0.3f64;
-        assert!((disc.area() - std::f64::consts::PI * r * r).abs() < 1e-15);
-        assert!((disc.area_below(r) - 0.5 * disc.area()).abs() < 1e-15);
+        assert!((disc.volume() - std::f64::consts::PI * r * r).abs() < 1e-15);
+        assert!((disc.volume_below(r) - 0.5 * disc.volume()).abs() < 1e-15);
         // Midpoint rule over 100,000 slices of the width 2 √(R² − (y − R)²); the width grows
         // as √y from the bottom, so the rule converges as n^(-3/2): about 3e-8 here.
         let t = 0.07;
@@ -362,16 +417,44 @@ mod tests {
                 2.0 * (r * r - (y - r) * (y - r)).sqrt() * t / n as f64
             })
             .sum();
-        assert!((disc.area_below(t) - quad).abs() < 1e-6 * quad);
+        assert!((disc.volume_below(t) - quad).abs() < 1e-6 * quad);
         for area in [1e-4, 0.05, 0.2] {
-            assert!((disc.area_below(disc.draft_holding(area)) - area).abs() < 1e-12);
+            assert!((disc.volume_below(disc.draft_holding(area)) - area).abs() < 1e-12);
         }
         let rect = Section::Rectangle {
             half_width: 0.08,
             half_height: 0.04,
         };
-        assert_eq!(rect.area_below(0.01), 0.16 * 0.01);
-        assert_eq!(rect.area_below(1.0), rect.area());
+        assert_eq!(rect.volume_below(0.01), 0.16 * 0.01);
+        assert_eq!(rect.volume_below(1.0), rect.volume());
         assert!((rect.draft_holding(0.0016) - 0.01).abs() < 1e-15);
+    }
+
+    /// The sphere's cap against its limits and the integral of its slices' areas
+    /// `π (2 R z − z²)`, `π (R t² − t³/3)`; the box's against its closed form; the drafts
+    /// that invert them.
+    #[test]
+    fn hulls_in_3d_hold_their_volumes() {
+        let r = 0.2f64;
+        let ball = Section::Ball { radius: r };
+        let pi = std::f64::consts::PI;
+        assert!((ball.volume() - 4.0 / 3.0 * pi * r.powi(3)).abs() < 1e-15);
+        assert!((ball.volume_below(r) - 0.5 * ball.volume()).abs() < 1e-15);
+        let t = 0.07;
+        assert!((ball.volume_below(t) - pi * (r * t * t - t.powi(3) / 3.0)).abs() < 1e-15);
+        for v in [1e-5, 0.01, 0.03] {
+            assert!((ball.volume_below(ball.draft_holding(v)) - v).abs() < 1e-12);
+        }
+        let cuboid = Section::Cuboid {
+            half_extents: [0.1, 0.2, 0.05],
+        };
+        assert!((cuboid.volume() - 0.2 * 0.4 * 0.1).abs() < 1e-15);
+        assert!((cuboid.volume_below(0.01) - 0.2 * 0.4 * 0.01).abs() < 1e-15);
+        assert!((cuboid.draft_holding(0.0008) - 0.01).abs() < 1e-15);
+        // Footprints: a box's corner region is outside, a round hull's by its radius.
+        assert!(cuboid.clear_of(&[0.0, 0.25], 0.01) && !cuboid.clear_of(&[0.05, 0.15], 0.01));
+        assert!(ball.clear_of(&[0.15, 0.15], 0.0) && !ball.clear_of(&[0.1, 0.1], 0.0));
+        assert_eq!(cuboid.top_at(&[0.05, -0.1]), Some(0.05));
+        assert!((ball.top_at(&[0.12, 0.0]).unwrap() - 0.16).abs() < 1e-15);
     }
 }
