@@ -17,7 +17,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STUDY = os.path.join(ROOT, "benches", "results", "study.csv")
 RESULTS = os.path.join(ROOT, "docs", "results.md")
 SCENES = {"Hydrostatic": "hydrostatic_2d", "Poiseuille": "poiseuille_2d", "Couette": "couette_2d",
-          "Taylor-Green": "taylor_green_2d", "Dam break": "dam_break_2d", "Floating box": "floating_box_2d"}
+          "Taylor-Green": "taylor_green_2d", "Dam break": "dam_break_2d", "Floating box": "floating_box_2d",
+          "Paper's tank": "paper_tank"}
 
 
 def cells(rows, scene, solver, boundary, precision):

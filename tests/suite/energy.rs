@@ -5,22 +5,10 @@
 
 use splashdown::{Field, Scene, SceneSimulation};
 
-/// Mechanical energy of the fluid and the dynamic bodies of a scene (J per metre of depth in
-/// 2D): kinetic plus potential above the domain's floor ([`SceneSimulation::mechanical_energy`],
-/// the energy guard's measure), with WCSPH's elastic energy `Σ m e(ρ)`,
-/// `e = c² (ln(ρ/ρ0) + ρ0/ρ − 1)` for `p = c² (ρ − ρ0)` (eq. 3, clamped at zero below `ρ0`).
+/// The mechanical energy of fluid and bodies, with WCSPH's elastic energy
+/// ([`sph_study::energy::mechanical_energy`]).
 fn mechanical_energy(sim: &SceneSimulation, scene: &Scene) -> f64 {
-    let mut energy = sim.mechanical_energy().expect("nothing drives the scene");
-    if splashdown::scene::name_of(&scene.solver) == "wcsph" {
-        let m = scene.rest_density * scene.spacing.powi(scene.dimension as i32);
-        let (rho0, c2) = (scene.rest_density, scene.sound_speed * scene.sound_speed);
-        for rho in sim.field(Field::Densities) {
-            if rho > rho0 {
-                energy += m * c2 * ((rho / rho0).ln() + rho0 / rho - 1.0);
-            }
-        }
-    }
-    energy
+    sph_study::energy::mechanical_energy(sim, scene).expect("nothing drives the scene")
 }
 
 /// `scenes/paper_tank.toml` under `solver` with `[coupling] mode`.
@@ -103,6 +91,22 @@ fn budget(scene: &Scene, end: f64) -> Budget {
     out
 }
 
+/// `paper_tank` under `solver` with strong coupling, and its twin with the boxes at the
+/// exact rest gap of the study's placement ([`sph_study::energy::rest_boxes_on_the_floor`]:
+/// y = 0.061118 m against the scene's rounded 0.0611, 0.0018 d higher). A run whose pinched
+/// fluid rows burst or not on such a difference is chaotic, so a budget counts as met only
+/// if both twins meet it.
+fn twins(solver: &str) -> [Scene; 2] {
+    let scene = paper_tank(solver, "strong");
+    let mut twin = scene.clone();
+    sph_study::energy::rest_boxes_on_the_floor(&mut twin);
+    assert!(
+        twin.body[0].position[1] > scene.body[0].position[1],
+        "the twin differs"
+    );
+    [scene, twin]
+}
+
 /// The paper's tank (the disc released 0.15 m above the surface, its impact at 0.17 s, the
 /// splash against the walls, the boxes resting on the floor): nothing drives this closed
 /// tank, so its mechanical energy (fluid and bodies, kinetic and potential) can only fall,
@@ -110,21 +114,34 @@ fn budget(scene: &Scene, end: f64) -> Budget {
 /// solvers hold compressions of about `η` (1%, PCISPH's max norm, DFSPH's mean) without an
 /// equation of state, and a compressed column may give the work of its compression back:
 /// about `η ∫ p dV`, 88 J/m here, under three times the disc's drop energy (32 J/m).
-/// DFSPH with the scene's settings over the whole 1.5 s (measured 20.6 J/m; docs/results.md).
+/// DFSPH with the scene's settings over the whole 1.5 s, both twins (measured 8.5 and
+/// 19.1 J/m with `peak_eta = 0.01`; with 0.02, 20.6 J/m and 203 J/m; docs/results.md).
 #[test]
 fn paper_tank_creates_no_energy_under_dfsph() {
-    let b = budget(&paper_tank("dfsph", "strong"), 1.5);
-    assert!(b.rebound < b.bound, "dfsph: {:.1} J/m put in", b.rebound);
-    assert_eq!((b.escaped, b.penetrating), (0, 0), "dfsph");
+    for (k, scene) in twins("dfsph").iter().enumerate() {
+        let b = budget(scene, 1.5);
+        assert!(
+            b.rebound < b.bound,
+            "dfsph twin {k}: {:.1} J/m put in",
+            b.rebound
+        );
+        assert_eq!((b.escaped, b.penetrating), (0, 0), "dfsph twin {k}");
+    }
 }
 
 /// The same under PCISPH with strong coupling and the scene's `[pcisph] head` (measured
-/// 13.7 J/m over the whole 1.5 s, with no capped step).
+/// 13.7 and 13.5 J/m over the whole 1.5 s, with no capped step).
 #[test]
 fn paper_tank_creates_no_energy_under_pcisph() {
-    let b = budget(&paper_tank("pcisph", "strong"), 1.5);
-    assert!(b.rebound < b.bound, "pcisph: {:.1} J/m put in", b.rebound);
-    assert_eq!((b.escaped, b.penetrating), (0, 0), "pcisph");
+    for (k, scene) in twins("pcisph").iter().enumerate() {
+        let b = budget(scene, 1.5);
+        assert!(
+            b.rebound < b.bound,
+            "pcisph twin {k}: {:.1} J/m put in",
+            b.rebound
+        );
+        assert_eq!((b.escaped, b.penetrating), (0, 0), "pcisph twin {k}");
+    }
 }
 
 /// The metric can fail: PCISPH with the weak coupling at the default steps (the scene's

@@ -251,9 +251,10 @@ fn quick_study() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let rows = study::run(Mode::Quick, &dir, |_| ()).unwrap();
     // hydrostatic 2 + Poiseuille 2 + Couette 1 + dam break 1 resolutions with walls, the
-    // floating box 1 with walls and a body, Taylor-Green 1 without either.
+    // floating box and the paper's tank 1 each with walls and bodies, Taylor-Green 1
+    // without either.
     let expected = 6 * study::configurations(true, false).len()
-        + study::configurations(true, true).len()
+        + 2 * study::configurations(true, true).len()
         + study::configurations(false, false).len();
     assert_eq!(rows.len(), expected);
     for r in &rows {

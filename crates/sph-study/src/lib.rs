@@ -7,10 +7,12 @@
 //! no other run of the same scene beats in both wall time and error, and
 //! [`convergence_orders`] fits the observed order `p` of `error ∝ d^p` per configuration.
 
+pub mod energy;
 pub mod floating;
 pub mod hydrostatic;
 pub mod metrics;
 
+use energy::*;
 use floating::*;
 pub use floating::{
     archimedes_draft, draft, drafts, drafts_from, free_surface, water_on_body, zero_pressure_fit,
@@ -222,6 +224,8 @@ struct Case {
     score: Score,
     /// The second metric, from the same.
     secondary: Score,
+    /// What the case changes in its scene at each spacing, after the study's settings.
+    prepare: fn(&mut Scene),
 }
 
 /// The values a case records at each probe time.
@@ -242,7 +246,9 @@ fn no_secondary(_: &SceneSimulation, _: &Scene, _: &[Probe]) -> Result<f64, Stri
     Ok(f64::NAN)
 }
 
-const CASES: [Case; 6] = [
+fn as_shipped(_: &mut Scene) {}
+
+const CASES: [Case; 7] = [
     Case {
         scene: "hydrostatic_2d",
         quick: &[10, 20],
@@ -257,6 +263,7 @@ const CASES: [Case; 6] = [
         probe: wall_pressures,
         score: wall_pressure_error,
         secondary: interior_pressure_error,
+        prepare: as_shipped,
     },
     Case {
         scene: "poiseuille_2d",
@@ -272,6 +279,7 @@ const CASES: [Case; 6] = [
         probe: no_probe,
         score: channel_error,
         secondary: no_secondary,
+        prepare: as_shipped,
     },
     Case {
         scene: "couette_2d",
@@ -287,6 +295,7 @@ const CASES: [Case; 6] = [
         probe: no_probe,
         score: channel_error,
         secondary: no_secondary,
+        prepare: as_shipped,
     },
     Case {
         scene: "taylor_green_2d",
@@ -302,6 +311,7 @@ const CASES: [Case; 6] = [
         probe: no_probe,
         score: taylor_green_velocity_error,
         secondary: taylor_green_error,
+        prepare: as_shipped,
     },
     Case {
         scene: "dam_break_2d",
@@ -317,6 +327,7 @@ const CASES: [Case; 6] = [
         probe: dam_break_front,
         score: dam_break_error,
         secondary: dam_break_height_error,
+        prepare: as_shipped,
     },
     Case {
         scene: "floating_box_2d",
@@ -332,6 +343,25 @@ const CASES: [Case; 6] = [
         probe: drafts,
         score: draft_error,
         secondary: zero_pressure_draft_error,
+        prepare: as_shipped,
+    },
+    // The paper's benchmark (Section 8), scored by its energy budget: nothing drives the
+    // closed tank, so energy the method puts in is an error (tests/suite/energy.rs).
+    Case {
+        scene: "paper_tank",
+        quick: &[50],
+        full: &[80, 133, 200],
+        reference_length: 2.0,
+        quick_time: 0.05,
+        full_time: 1.5,
+        walls: true,
+        metric: "energy put in (largest rise of the mechanical energy over its running minimum) / mechanical energy at the start",
+        secondary_metric: "the resting boxes' largest rise / box height",
+        probe_times: energy_times,
+        probe: energy_probe,
+        score: energy_gain,
+        secondary: box_rise,
+        prepare: rest_boxes_on_the_floor,
     },
 ];
 
@@ -422,13 +452,16 @@ pub fn tasks(mode: Mode, scenes_dir: &Path) -> Result<Vec<Task>, SceneError> {
                 scene.pressure_gradient = setting.pressure_gradient;
                 scene.density_form = setting.density_form;
                 scene.coupling.mode = setting.coupling;
+                // The study's settings own the step: a scene's PCISPH head bound is theirs.
                 scene.time_step.head = setting.head_cfl;
+                scene.pcisph.head = None;
                 scene.precision = precision;
                 scene.run.end_time = Some(if mode == Mode::Quick {
                     case.quick_time
                 } else {
                     case.full_time
                 });
+                (case.prepare)(&mut scene);
                 tasks.push(Task {
                     case: case.scene.into(),
                     resolution: n,
