@@ -2,6 +2,7 @@
 shapes and dtypes; setters and bodies behave; stepping honours Ctrl-C."""
 
 import sys
+import signal
 import threading
 import _thread
 
@@ -171,11 +172,18 @@ def test_kinematic_motion_is_prescribed_from_python():
 
 def test_ctrl_c_stops_a_long_run_between_steps(scenes):
     sim = sd.Simulation(scenes / "hydrostatic_2d.toml")
+    # A process started in the background by a shell without job control inherits SIGINT
+    # ignored, and Python then installs no handler: interrupt_main would do nothing and the
+    # run below would never end. Python's own handler is installed for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.run(steps=10**9)
-    timer.cancel()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.run(steps=10**9)
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     steps = sim.steps
     assert 0 < steps < 10**9
     sim.step()  # the state between steps is intact
