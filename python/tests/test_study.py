@@ -29,7 +29,7 @@ def one_per_case(scenes):
 def test_the_study_on_a_dask_cluster_equals_the_local_run(scenes, tmp_path):
     distributed = pytest.importorskip("distributed")
     todo = one_per_case(scenes)
-    assert len(todo) == 6
+    assert len(todo) == 7
     local = study.run(only=todo, workers=1, csv=tmp_path / "local.csv")
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
