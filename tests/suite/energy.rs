@@ -62,12 +62,12 @@ fn budget(scene: &Scene, end: f64) -> Budget {
         escaped: 0,
         penetrating: 0,
     };
-    let (mut low, mut next) = (0.0f64, 0.0);
+    // The energy gained since the start after each step, from 0 (the start itself).
+    let (mut gains, mut next) = (vec![0.0], 0.0);
     while sim.time() < end {
         sim.step().unwrap();
         let gain = mechanical_energy(&sim, scene) - start;
-        low = low.min(gain);
-        out.rebound = out.rebound.max(gain - low);
+        gains.push(gain);
         for (r, (b, y)) in out.rise.iter_mut().zip(sim.bodies().iter().zip(&y0)) {
             *r = r.max((b.position[1] - y) / scene.spacing);
         }
@@ -83,6 +83,7 @@ fn budget(scene: &Scene, end: f64) -> Budget {
             next += 0.1;
         }
     }
+    out.rebound = sph_study::energy::largest_rise(gains);
     println!(
         "{solver} {mode}: energy rose by up to {:.2} J/m over its running minimum (bound {:.1}); \
          bodies rose by up to {:.3?} d",

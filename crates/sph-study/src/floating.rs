@@ -230,7 +230,15 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
             k * counts[a] + i
         })
     };
-    let offset = |p: &[f64]| -> Vec<f64> { (0..up).map(|a| p[a] - body.position[a]).collect() };
+    // The horizontal offset from the body's centre (`up` components used), without an
+    // allocation per particle.
+    let offset = |p: &[f64]| {
+        let mut dx = [0.0; 2];
+        for a in 0..up {
+            dx[a] = p[a] - body.position[a];
+        }
+        dx
+    };
     let mut top = vec![f64::MIN; counts.iter().product()];
     for p in positions.chunks(dim) {
         let k = column(p);
@@ -238,7 +246,7 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
     }
     // The centre of column `k`, horizontal axes only.
     let centre = |mut k: usize| {
-        let mut x = vec![0.0; up];
+        let mut x = [0.0; 2];
         for a in (0..up).rev() {
             x[a] = c.min[a] + ((k % counts[a]) as f64 + 0.5) * d;
             k /= counts[a];
@@ -246,12 +254,12 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
         x
     };
     let tops: Vec<f64> = (0..top.len())
-        .filter(|&k| top[k] > f64::MIN && section.clear_of(&offset(&centre(k)), 4.0 * d))
+        .filter(|&k| top[k] > f64::MIN && section.clear_of(&offset(&centre(k))[..up], 4.0 * d))
         .map(|k| top[k] + 0.5 * d)
         .collect();
     let g = scene.gravity.as_ref().map_or(9.81, |g| -g[up]);
     let deep = |p: &[f64]| {
-        section.clear_of(&offset(p), reach)
+        section.clear_of(&offset(p)[..up], reach)
             && (0..up).all(|a| p[a] > c.min[a] + reach && p[a] < c.max[a] - reach)
             && p[up] > c.min[up] + reach
             && p[up] < top[column(p)] - reach
@@ -342,10 +350,14 @@ pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface
         .field(Field::Positions)
         .chunks(dim)
         .filter(|p| {
-            let dx: Vec<f64> = (0..up).map(|a| p[a] - body.position[a]).collect();
+            let mut dx = [0.0; 2];
+            for a in 0..up {
+                dx[a] = p[a] - body.position[a];
+            }
+            let dx = &dx[..up];
             p[up] > surface.filled
                 && section
-                    .top_at(&dx)
+                    .top_at(dx)
                     .is_some_and(|top| p[up] > body.position[up] + top)
         })
         .count();
