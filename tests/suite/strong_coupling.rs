@@ -35,6 +35,9 @@ struct Outcome {
     /// spacings: the offsets in spacings are the errors times this, not times the box's
     /// own draft (the water on top adds about half a spacing to it).
     loaded_draft_in_d: f64,
+    /// The standard deviation of the draft over the window, from the filled level, in
+    /// spacings: the heave left in it.
+    heave_in_d: f64,
     capped_after_release: u64,
     nan: bool,
 }
@@ -69,7 +72,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
     let section = sph_study::Section::of(&scene.body[0], scene.dimension).unwrap();
     let body_mass = scene.rest_density * ratio * section.volume();
     let (mut sums, mut samples, mut capped) = ([0.0; 3], 0.0f64, 0);
-    let mut loaded_sum = 0.0;
+    let (mut loaded_sum, mut filled_sum, mut filled_sq) = (0.0, 0.0, 0.0);
     let solver = solver.as_str();
     let cap = iteration_cap(&scene);
     let mut error = None;
@@ -99,6 +102,8 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
                 *sum += draft / loaded;
             }
             loaded_sum += loaded;
+            filled_sq += (drafts[0] / scene.spacing).powi(2);
+            filled_sum += drafts[0] / scene.spacing;
             samples += 1.0;
         }
     }
@@ -109,6 +114,9 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         zero_pressure_error: sums[1] / samples - 1.0,
         top_error: sums[2] / samples - 1.0,
         loaded_draft_in_d: loaded_sum / samples / scene.spacing,
+        heave_in_d: (filled_sq / samples - (filled_sum / samples).powi(2))
+            .max(0.0)
+            .sqrt(),
         capped_after_release: capped,
         nan,
     };
@@ -118,7 +126,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
          (the body's own {own_draft:.2} d, the water on it {:.2} d); draft off by {} from the \
          filled level, {} from the zero-pressure level, {} from the far level; capped steps \
-         after 1 s {}",
+         after 1 s {}, heave {:.3} d",
         sim.time(),
         out.error,
         out.loaded_draft_in_d,
@@ -126,22 +134,26 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         off(out.draft_error),
         off(out.zero_pressure_error),
         off(out.top_error),
-        out.capped_after_release
+        out.capped_after_release,
+        out.heave_in_d
     );
     out
 }
 
-/// Density ratios 0.05-0.5 under strong coupling: no error, no NaN, no step at the
-/// iteration cap after the rise, and the mean draft over the last second within half a
-/// spacing of Archimedes' draft with the water resting on the box counted. Half a spacing
-/// is the resolution of the reading, not a fit: the SPH free surface's three level
-/// readings (volume-filled, zero-pressure, top particles) span 0.45 d in the floating-box
-/// scene. Measured offsets (docs/results.md), from the filled level: +0.24, +0.23, +0.21 and
-/// +0.12 d at ratios 0.05, 0.1, 0.2 and 0.5 (from the zero-pressure level +0.09 to +0.12 d
-/// and +0.04 d), so the relative errors of the shallow drafts (Archimedes' 0.89 d at ratio
-/// 0.05, half of it the water on top) are far above the 3% of a resolved draft. Under weak coupling the
-/// ratio 0.1 box blows up within 25 steps (the added-mass instability): asserted, so that
-/// this test shows what the strong coupling changes.
+/// Density ratios 0.05-0.5 under PCISPH with strong coupling: no error, no NaN, no step at
+/// the iteration cap after the rise, and the mean draft over the settled window
+/// ([`SETTLED_RUN`]), read from the level the fluid's volume fills, against Archimedes'
+/// draft with the water resting on the box counted. At ratios 0.1-0.5 within 3% (the
+/// target of strong coupling; the twins' spread at ratio 0.1 is 0.048 d, 4% of its 1.2 d
+/// draft, and the mean offset of its twins +0.005 d, so 3% is met beyond the spread there);
+/// at 0.05, whose 0.7 d draft makes 3% a fiftieth of a spacing, within 0.1 d (twice that
+/// spread). Measured (docs/results.md): −5.3%, +1.2%, +0.2%, +0.4% at ratios 0.05, 0.1,
+/// 0.2, 0.5 (−0.040, +0.015, +0.005, +0.016 d), the heave's standard deviation over the
+/// window 0.04-0.07 d; from the zero-pressure level +0.05 to +0.12 d. Counted in the pool
+/// as well as on the box, the water on the box's top raised the filled level by its
+/// volume over the tank's free width, and the drafts read +0.12 to +0.24 d. Under weak coupling the ratio 0.1 box blows up within 40 steps
+/// (the added-mass instability): asserted, so that this test shows what the strong
+/// coupling changes.
 #[test]
 fn light_boxes_rise_and_float() {
     let weak = release(0.1, "weak", "pcisph", 0.5);
@@ -150,35 +162,58 @@ fn light_boxes_rise_and_float() {
         "the weak coupling no longer fails at ratio 0.1"
     );
     for ratio in [0.05, 0.1, 0.2, 0.5] {
-        floats(ratio, "pcisph");
+        let bound = if ratio < 0.1 {
+            DraftBound::Spacings(0.1)
+        } else {
+            DraftBound::Relative(0.03)
+        };
+        floats(ratio, "pcisph", bound);
     }
 }
 
 /// WCSPH's twins of the light boxes. WCSPH couples explicitly (the bodies move between
 /// its steps), but its steps are short (bounded by the sound speed: a mean Δt of 1.6e-4 s
 /// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
-/// body's response lags the fluid by a twentieth of a PCISPH step: the same bounds as
-/// PCISPH's must hold, with no iteration to cap. Measured from the filled level: +0.27 d
-/// (ratio 0.1) and +0.03 d (0.5) against Archimedes with the water on top, PCISPH's +0.23 d
-/// and +0.12 d.
+/// body's response lags the fluid by a twentieth of a PCISPH step. The draft within 0.2 d
+/// (about twice the twins' spread at ratio 0.1, docs/results.md): measured from the filled
+/// level +0.010 d (ratio 0.1, +0.8%) and −0.043 d (0.5, −1.0%).
 #[test]
 fn light_boxes_rise_and_float_under_wcsph() {
     for ratio in [0.1, 0.5] {
-        floats(ratio, "wcsph");
+        floats(ratio, "wcsph", DraftBound::Spacings(0.2));
     }
 }
 
+/// How close a floating box's draft must come to Archimedes'.
+#[derive(Clone, Copy, Debug)]
+enum DraftBound {
+    /// A fraction of Archimedes' draft.
+    Relative(f64),
+    /// Spacings.
+    Spacings(f64),
+}
+
 /// A box of density `ratio ρ0` under `solver` with strong coupling rises and floats: no
-/// error, no NaN, no capped step after the rise, the draft within half a spacing.
-fn floats(ratio: f64, solver: &str) {
-    let o = release(ratio, "strong", solver, 3.0);
+/// error, no NaN, no capped step after the rise, the draft from the filled level within
+/// `bound`.
+fn floats(ratio: f64, solver: &str, bound: DraftBound) {
+    let o = release_scene(
+        &light_box_scene(ratio, "strong", solver),
+        SETTLED_RUN.0,
+        SETTLED_RUN.1,
+    );
     assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
     assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
     // The offset in spacings, of Archimedes' draft with the water on top.
     let off_in_d = o.draft_error * o.loaded_draft_in_d;
+    let within = match bound {
+        DraftBound::Relative(r) => o.draft_error.abs() < r,
+        DraftBound::Spacings(s) => off_in_d.abs() < s,
+    };
     assert!(
-        off_in_d.abs() < 0.5,
-        "ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes)",
+        within,
+        "{solver} ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes), \
+         bound {bound:?}",
         o.draft_error
     );
 }
@@ -199,7 +234,7 @@ fn light_box_draft_at_two_resolutions() {
             for spacing in [0.01, 0.005] {
                 let mut scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
                 scene.boundary_pressure = model;
-                let o = release_scene(&scene, 3.0, 1.0);
+                let o = release_scene(&scene, SETTLED_RUN.0, SETTLED_RUN.1);
                 assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
                 println!(
                     "{} ratio {ratio}, d = {spacing} m: Archimedes' draft {:.2} d, off by \
@@ -231,8 +266,8 @@ fn light_box_draft_at_two_resolutions() {
 fn light_box_twins_agree_across_solvers() {
     for ratio in [0.1, 0.5] {
         let make = |solver: &str| light_box_scene(ratio, "strong", solver);
-        let [p, w] =
-            ["pcisph", "wcsph"].map(|solver| mean_and_spread(&twins(&make, solver, 3.0, 1.0), 0));
+        let [p, w] = ["pcisph", "wcsph"]
+            .map(|solver| mean_and_spread(&twins(&make, solver, SETTLED_RUN.0, SETTLED_RUN.1), 0));
         assert!(
             (p.0 - w.0).abs() <= p.1.max(w.1),
             "ratio {ratio}: PCISPH {:+.3} d and WCSPH {:+.3} d differ beyond their twins' spread {:.3} d",
@@ -311,10 +346,12 @@ fn light_ball_scene(ratio: f64, solver: &str) -> splashdown::Scene {
     splashdown::Scene::from_toml_str(&text, "light ball").unwrap()
 }
 
-/// The run of the discs and the tall boxes: 7 s, drafts averaged over the last 2. The disc
+/// The run of the light bodies: 7 s, drafts averaged over the last 2. A disc
 /// heaves with a period of about 0.6 s after it surfaces (0.4 s after the release) and the
 /// heave decays slowly (kinetic energy 1.5 J/m at 1 s, 0.005 J/m at 5 s, ratio 0.1 under
-/// PCISPH), so the window opens once it has settled.
+/// PCISPH), so the window opens once it has settled; the boxes, which surface with water on
+/// their tops, heave at 0.5-0.7 s too, and the 0.6 m tank's first sloshing mode has a
+/// period of 0.9 s, so the window spans two of them at least.
 const SETTLED_RUN: (f64, f64) = (7.0, 2.0);
 
 /// Discs of density ratio 0.05-0.5 under PCISPH's strong coupling rise, surface and float:
@@ -427,12 +464,13 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
 }
 
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
-/// and a moderate one (0.5) rise and float without error, NaN or capped steps, with the
-/// same half-spacing bound on the draft.
+/// and a moderate one (0.5) rise and float without error, NaN or capped steps, with
+/// WCSPH's bound on the draft (0.2 d): measured −0.005 d (−0.5%) and +0.026 d (+0.6%) from
+/// the filled level at the default warm start of a quarter.
 #[test]
 fn light_boxes_rise_and_float_under_dfsph() {
     for ratio in [0.1, 0.5] {
-        floats(ratio, "dfsph");
+        floats(ratio, "dfsph", DraftBound::Spacings(0.2));
     }
 }
 

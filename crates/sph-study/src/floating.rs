@@ -126,6 +126,57 @@ impl Section {
         }
     }
 
+    /// The height above the centre of the hull's highest point on the vertical line at the
+    /// horizontal offset `dx` from its centre (one component in 2D, two in 3D), the hull
+    /// turned by `rotation` (the body's: `[angle]` in 2D, a scaled rotation axis in 3D); `None`
+    /// if the line misses it. For a box, the line's segment inside it is the slab
+    /// intersection in the box's own frame.
+    fn top_on_vertical(&self, dx: &[f64], rotation: &[f64]) -> Option<f64> {
+        let (half, up): (&[f64], usize) = match self {
+            Self::Rectangle {
+                half_width,
+                half_height,
+            } => (&[*half_width, *half_height][..], 1),
+            Self::Cuboid { half_extents } => (&half_extents[..], 2),
+            Self::Disc { .. } | Self::Ball { .. } => return self.top_at(dx),
+        };
+        // The line is `o + t e_up`; in the box's frame `Rᵀ o + t Rᵀ e_up`.
+        let mut o = [0.0; 3];
+        o[..up].copy_from_slice(&dx[..up]);
+        let mut e = [0.0; 3];
+        e[up] = 1.0;
+        let (o, e) = (to_body_frame(rotation, o), to_body_frame(rotation, e));
+        let (mut lo, mut hi) = (f64::MIN, f64::MAX);
+        for k in 0..=up {
+            if e[k].abs() < 1e-12 {
+                if o[k].abs() > half[k] {
+                    return None;
+                }
+                continue;
+            }
+            let (a, b) = ((-half[k] - o[k]) / e[k], (half[k] - o[k]) / e[k]);
+            lo = lo.max(a.min(b));
+            hi = hi.min(a.max(b));
+        }
+        (lo <= hi).then_some(hi)
+    }
+
+    /// True if a fluid particle at `p` rests on the hull centred at `centre` and turned by
+    /// `rotation` ([`Self::top_on_vertical`]), with the fluid's level at `level`: above the
+    /// hull's highest point on its vertical and above the level (the last coordinate is the
+    /// height).
+    fn carries(&self, centre: &[f64], rotation: &[f64], p: &[f64], level: f64) -> bool {
+        let up = p.len() - 1;
+        let mut dx = [0.0; 2];
+        for a in 0..up {
+            dx[a] = p[a] - centre[a];
+        }
+        p[up] > level
+            && self
+                .top_on_vertical(&dx[..up], rotation)
+                .is_some_and(|top| p[up] > centre[up] + top)
+    }
+
     /// The draft whose submerged volume is `volume` (m), for `volume` in `[0, volume()]`:
     /// the inverse of [`Self::volume_below`] (by bisection for round hulls, to round-off).
     pub fn draft_holding(&self, volume: f64) -> f64 {
@@ -157,6 +208,34 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// `Rᵀ v` for the rotation `rotation` (`[angle]` about the third axis in 2D, the vector's
+/// first two components used; a scaled rotation axis in 3D, by Rodrigues' formula).
+fn to_body_frame(rotation: &[f64], v: [f64; 3]) -> [f64; 3] {
+    match *rotation {
+        [angle] => {
+            let (s, c) = angle.sin_cos();
+            [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
+        }
+        [x, y, z] => {
+            let angle = (x * x + y * y + z * z).sqrt();
+            if angle == 0.0 {
+                return v;
+            }
+            // The inverse rotation: about the axis `k` by `−angle`.
+            let k = [x / angle, y / angle, z / angle];
+            let (s, c) = (-angle).sin_cos();
+            let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+            let cross = [
+                k[1] * v[2] - k[2] * v[1],
+                k[2] * v[0] - k[0] * v[2],
+                k[0] * v[1] - k[1] * v[0],
+            ];
+            std::array::from_fn(|a| v[a] * c + cross[a] * s + k[a] * kv * (1.0 - c))
+        }
+        _ => v,
+    }
+}
+
 /// Three readings of the free surface of a tank with a floating body (heights along the
 /// last axis: `y` in 2D, `z` in 3D).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,7 +249,10 @@ pub struct FreeSurface {
     /// not below `ρ0`: a weakly compressible column is compressed by its own weight (by
     /// `g H/(2 c²)` on average, 0.24% in `floating_box_2d`), which lowers its surface by
     /// `g H²/(2 c²)` whatever the resolution, while a deficit at the free surface is
-    /// missing neighbours, not expansion (the pressure is clamped there too).
+    /// missing neighbours, not expansion (the pressure is clamped there too). The fluid
+    /// resting on the body ([`water_on_body`]) is left out of `V`: it loads the body, and
+    /// counted in the pool too it raised this level by its volume over `B − w` (0.15 d
+    /// with the half spacing of water a surfaced 16 d box carries in a 60 d tank).
     pub filled: f64,
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top of their
@@ -208,18 +290,30 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
     let base: f64 = (0..up).map(|a| c.max[a] - c.min[a]).product();
     let bottom = body.position[up] - section.half_height();
     let particle = d.powi(dim as i32) * scene.rest_density;
-    let volume: f64 = sim
+    let volumes: Vec<f64> = sim
         .field(Field::Densities)
         .iter()
         .map(|rho| particle / rho.max(scene.rest_density))
-        .sum();
+        .collect();
     // `B (L − y0) − V_b(L − y_b)` grows with `L` (the tank's base is larger than the body's
     // footprint); below `y0` it is negative, at `y0 + (V + V_b)/B` at least `V`.
-    let filled = bisect(
-        c.min[up],
-        c.min[up] + (volume + section.volume()) / base,
-        |level| base * (level - c.min[up]) - section.volume_below(level - bottom) - volume,
-    );
+    let fill = |volume: f64| {
+        bisect(
+            c.min[up],
+            c.min[up] + (volume + section.volume()) / base,
+            |level| base * (level - c.min[up]) - section.volume_below(level - bottom) - volume,
+        )
+    };
+    // The fluid resting on the body is not in the pool: the level all of it would fill
+    // first, then the level the rest fills.
+    let everything = fill(volumes.iter().sum());
+    let in_pool: f64 = positions
+        .chunks(dim)
+        .zip(&volumes)
+        .filter(|(p, _)| !section.carries(&body.position, &body.rotation, p, everything))
+        .map(|(_, v)| v)
+        .sum();
+    let filled = fill(in_pool);
     // Columns one spacing wide over the base, indexed row-major.
     let counts: Vec<usize> = (0..up)
         .map(|a| ((c.max[a] - c.min[a]) / d).round().max(1.0) as usize)
@@ -334,7 +428,7 @@ pub fn drafts_from(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) 
 }
 
 /// The fluid resting on the scene's first body (kg; per metre of depth in 2D): particles
-/// within its footprint, above its upper surface and above the filled level of `surface`
+/// above its upper surface (as it is turned) and above the filled level of `surface`
 /// ([`FreeSurface::filled`]). A surfaced flat-topped box carries the particles that rose
 /// with it, whose weight Archimedes' balance must include; a disc sheds them.
 pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface) -> f64 {
@@ -345,21 +439,10 @@ pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface
     ) else {
         return 0.0;
     };
-    let up = dim - 1;
     let resting = sim
         .field(Field::Positions)
         .chunks(dim)
-        .filter(|p| {
-            let mut dx = [0.0; 2];
-            for a in 0..up {
-                dx[a] = p[a] - body.position[a];
-            }
-            let dx = &dx[..up];
-            p[up] > surface.filled
-                && section
-                    .top_at(dx)
-                    .is_some_and(|top| p[up] > body.position[up] + top)
-        })
+        .filter(|p| section.carries(&body.position, &body.rotation, p, surface.filled))
         .count();
     resting as f64 * scene.rest_density * scene.spacing.powi(dim as i32)
 }
@@ -468,5 +551,51 @@ mod tests {
         assert!(ball.clear_of(&[0.15, 0.15], 0.0) && !ball.clear_of(&[0.1, 0.1], 0.0));
         assert_eq!(cuboid.top_at(&[0.05, -0.1]), Some(0.05));
         assert!((ball.top_at(&[0.12, 0.0]).unwrap() - 0.16).abs() < 1e-15);
+    }
+
+    /// The highest point of a turned box on a vertical line, against the geometry of the
+    /// turned corners: a rectangle turned by θ reads `(h/2)/cos θ` over its centre and its
+    /// raised corner's height at that corner's offset; a cuboid turned by θ about `y`
+    /// (`[0, θ, 0]`, which takes `x` towards `−z`) shows in its `x`-`z` section the
+    /// rectangle turned by `−θ`, the mirror image of the first; a line past a hull misses it.
+    #[test]
+    fn turned_boxes_show_their_tops() {
+        let (a, b, theta) = (0.08f64, 0.04f64, 0.1f64);
+        let rect = Section::Rectangle {
+            half_width: a,
+            half_height: b,
+        };
+        let (s, c) = theta.sin_cos();
+        let over_centre = rect.top_on_vertical(&[0.0], &[theta]).unwrap();
+        assert!((over_centre - b / c).abs() < 1e-15);
+        // The corner (−a, +b) turned counter-clockwise is the highest point.
+        let corner = [-a * c - b * s, -a * s + b * c];
+        let top = rect
+            .top_on_vertical(&[corner[0] + 1e-12], &[theta])
+            .unwrap();
+        assert!(
+            (top - corner[1]).abs() < 1e-9,
+            "{top} against {}",
+            corner[1]
+        );
+        assert!(rect
+            .top_on_vertical(&[corner[0] - 1e-6], &[theta])
+            .is_none());
+        assert_eq!(rect.top_on_vertical(&[0.02], &[0.0]), Some(b));
+        let cuboid = Section::Cuboid {
+            half_extents: [a, 0.2, b],
+        };
+        let turned = cuboid
+            .top_on_vertical(&[0.0, 0.1], &[0.0, theta, 0.0])
+            .unwrap();
+        assert!((turned - b / c).abs() < 1e-12);
+        let left = cuboid
+            .top_on_vertical(&[-0.05, 0.0], &[0.0, theta, 0.0])
+            .unwrap();
+        let mirrored = rect.top_on_vertical(&[0.05], &[theta]).unwrap();
+        assert!((left - mirrored).abs() < 1e-12, "{left} against {mirrored}");
+        assert!(cuboid
+            .top_on_vertical(&[0.0, 0.25], &[0.0, theta, 0.0])
+            .is_none());
     }
 }
