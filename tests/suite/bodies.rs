@@ -213,11 +213,16 @@ const HELD: (f64, f64, f64, f64, f64, f64) = (0.01, 1000.0, 9.81, 0.16, 0.08, 0.
 /// starts: the pressures at rest do not depend on α), settled for 3 s. Returns the running
 /// simulation and the box's bottom (m).
 fn held_box(depth: f64, boundary_pressure: &str) -> (splashdown::SceneSimulation, f64) {
-    held_box_at(depth, boundary_pressure, HELD.0)
+    let (sim, _, bottom) = held_box_at(depth, boundary_pressure, HELD.0);
+    (sim, bottom)
 }
 
-/// [`held_box`] at spacing `d` (m), `depth` in those spacings.
-fn held_box_at(depth: f64, boundary_pressure: &str, d: f64) -> (splashdown::SceneSimulation, f64) {
+/// [`held_box`] at spacing `d` (m), `depth` in those spacings, with its scene.
+fn held_box_at(
+    depth: f64,
+    boundary_pressure: &str,
+    d: f64,
+) -> (splashdown::SceneSimulation, splashdown::Scene, f64) {
     let (_, _, g, b, h, level) = HELD;
     let bottom = level - depth * d;
     let text = format!(
@@ -253,7 +258,7 @@ carve = true
     while sim.time() < 3.0 {
         sim.step().unwrap();
     }
-    (sim, bottom)
+    (sim, s, bottom)
 }
 
 /// The water level away from the held box: the zero of the hydrostatic fit `p/(ρ0 g) + y`
@@ -284,23 +289,27 @@ fn far_level(sim: &splashdown::SceneSimulation) -> f64 {
 /// `ρ0 g b z` over 2 s (100 samples; z: the bottom's depth below [`far_level`]), as a depth:
 /// `(ρ0 g b z − F) / (ρ0 g b d)` spacings.
 fn held_box_buoyancy_deficit(depth: f64, boundary_pressure: &str) -> f64 {
-    held_box_buoyancy_deficit_at(depth, boundary_pressure, HELD.0)
+    held_box_buoyancy_deficit_at(depth, boundary_pressure, HELD.0).0
 }
 
-/// [`held_box_buoyancy_deficit`] at spacing `d` (m), `depth` and the result in spacings.
-fn held_box_buoyancy_deficit_at(depth: f64, boundary_pressure: &str, d: f64) -> f64 {
+/// [`held_box_buoyancy_deficit`] at spacing `d` (m), `depth` and the result in spacings,
+/// and beside it the same with z the depth below the level the pool's volume fills
+/// ([`sph_study::FreeSurface::filled`]).
+fn held_box_buoyancy_deficit_at(depth: f64, boundary_pressure: &str, d: f64) -> (f64, f64) {
     let (_, rho0, g, b, ..) = HELD;
-    let (mut sim, bottom) = held_box_at(depth, boundary_pressure, d);
-    let (mut deficit, mut samples) = (0.0, 0.0);
+    let (mut sim, scene, bottom) = held_box_at(depth, boundary_pressure, d);
+    let (mut deficit, mut below_filled, mut samples) = (0.0, 0.0, 0.0);
     while sim.time() < 5.0 {
         for _ in 0..20 {
             sim.step().unwrap();
         }
         let force = sim.bodies()[0].force[1];
-        deficit += (rho0 * g * b * (far_level(&sim) - bottom) - force) / (rho0 * g * b * d);
+        let shortfall = |level: f64| (rho0 * g * b * (level - bottom) - force) / (rho0 * g * b * d);
+        deficit += shortfall(far_level(&sim));
+        below_filled += shortfall(sph_study::free_surface(&sim, &scene).unwrap().filled);
         samples += 1.0;
     }
-    deficit / samples
+    (deficit / samples, below_filled / samples)
 }
 
 /// A held box 8 spacings deep feels Archimedes' buoyancy within 3% (0.24 d of depth: the
@@ -335,10 +344,10 @@ fn held_box_feels_archimedes_buoyancy() {
 fn held_box_buoyancy_at_three_depths() {
     for depth in [2.0, 4.0, 8.0] {
         for wall in ["one-sided", "extrapolated"] {
-            let deficit = held_box_buoyancy_deficit(depth, wall);
+            let (deficit, below_filled) = held_box_buoyancy_deficit_at(depth, wall, HELD.0);
             println!(
                 "held box {depth} d deep, {wall}: buoyancy short by {deficit:+.3} d of depth \
-                 ({:+.1}% of Archimedes)",
+                 ({:+.1}% of Archimedes); against the filled level {below_filled:+.3} d",
                 100.0 * deficit / depth
             );
         }
@@ -355,12 +364,14 @@ fn held_box_buoyancy_at_three_depths() {
 fn held_box_shallow_at_two_resolutions() {
     for d in [0.01, 0.005] {
         for wall in ["one-sided", "extrapolated"] {
-            let deficit = held_box_buoyancy_deficit_at(0.0125 / d, wall, d);
+            let (deficit, below_filled) = held_box_buoyancy_deficit_at(0.0125 / d, wall, d);
             println!(
                 "held box 12.5 mm deep, d = {d} m, {wall}: buoyancy short by {deficit:+.3} d = \
-                 {:+.2} mm of depth ({:+.1}% of Archimedes)",
+                 {:+.2} mm of depth ({:+.1}% of Archimedes); against the filled level \
+                 {below_filled:+.3} d = {:+.2} mm",
                 1000.0 * deficit * d,
-                100.0 * deficit * d / 0.0125
+                100.0 * deficit * d / 0.0125,
+                1000.0 * below_filled * d
             );
         }
     }

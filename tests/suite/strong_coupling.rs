@@ -144,10 +144,11 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
 /// the iteration cap after the rise, and the mean draft over the settled window
 /// ([`SETTLED_RUN`]), read from the level the fluid's volume fills, against Archimedes'
 /// draft with the water resting on the box counted. At ratios 0.1-0.5 within 3% (the
-/// target of strong coupling; the twins' spread at ratio 0.1 is 0.048 d, 4% of its 1.2 d
-/// draft, and the mean offset of its twins +0.005 d, so 3% is met beyond the spread there);
-/// at 0.05, whose 0.7 d draft makes 3% a fiftieth of a spacing, within 0.1 d (twice that
-/// spread). Measured (docs/results.md): −5.3%, +1.2%, +0.2%, +0.4% at ratios 0.05, 0.1,
+/// target of strong coupling). The twins' spread (`light_box_twins_agree_across_solvers`)
+/// is 0.051 d at ratio 0.1, 4.2% of its 1.2 d draft, so there each twin meets 3% (−2.6% to
+/// +1.7%) but the figure is not resolved beyond the spread; at 0.5 it is (mean offset plus
+/// spread 2.1%). At 0.05, whose 0.7 d draft makes 3% a fiftieth of a spacing, within 0.1 d
+/// (twice that spread). Measured (docs/results.md): −5.3%, +1.2%, +0.2%, +0.4% at ratios 0.05, 0.1,
 /// 0.2, 0.5 (−0.040, +0.015, +0.005, +0.016 d), the heave's standard deviation over the
 /// window 0.04-0.07 d; from the zero-pressure level +0.05 to +0.12 d. Counted in the pool
 /// as well as on the box, the water on the box's top raised the filled level by its
@@ -234,19 +235,23 @@ fn light_box_draft_at_two_resolutions() {
             for spacing in [0.01, 0.005] {
                 let mut scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
                 scene.boundary_pressure = model;
-                let o = release_scene(&scene, SETTLED_RUN.0, SETTLED_RUN.1);
+                // The heave's damping is the artificial viscosity's, `ν = α h c/8`: at half
+                // the spacing it takes twice as long to settle.
+                let slower = 0.01 / spacing;
+                let o = release_scene(&scene, slower * SETTLED_RUN.0, slower * SETTLED_RUN.1);
                 assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
                 println!(
                     "{} ratio {ratio}, d = {spacing} m: Archimedes' draft {:.2} d, off by \
                      {:+.3} d ({:+.1}%) from the filled level, {:+.3} d ({:+.1}%) from the \
-                     zero-pressure level, capped steps after 1 s {}",
+                     zero-pressure level, capped steps after 1 s {}, heave {:.3} d",
                     model.name(),
                     o.loaded_draft_in_d,
                     o.draft_error * o.loaded_draft_in_d,
                     100.0 * o.draft_error,
                     o.zero_pressure_error * o.loaded_draft_in_d,
                     100.0 * o.zero_pressure_error,
-                    o.capped_after_release
+                    o.capped_after_release,
+                    o.heave_in_d
                 );
             }
         }
@@ -256,13 +261,13 @@ fn light_box_draft_at_two_resolutions() {
 /// The light boxes' twins: each ratio under PCISPH (strong coupling) and WCSPH, each in f64,
 /// in f32 and with the box started 0.2 d to the side (the carved lattice around it then
 /// differs). Every run floats without error, NaN or capped step, and the two solvers'
-/// mean offsets agree within the larger of their twins' spreads, so that the offset is
-/// shown to be neither solver's. Measured (docs/results.md): spreads 0.05 d
-/// (PCISPH) and 0.03 d (WCSPH) at ratio 0.1, 0.20 and 0.18 d at 0.5; mean offsets differ by
-/// 0.03 and 0.02 d. `cargo test --test suite strong_coupling::light_box_twins -- --ignored
-/// --nocapture` (about 3 minutes on 2 cores).
+/// mean offsets from the filled level agree within the larger of their twins' spreads, so
+/// that the offset is shown to be neither solver's. Measured (docs/results.md): spreads
+/// 0.051 d (PCISPH) and 0.058 d (WCSPH) at ratio 0.1, 0.080 and 0.064 d at 0.5; mean
+/// offsets differ by 0.010 and 0.027 d. `cargo test --test suite
+/// strong_coupling::light_box_twins -- --ignored --nocapture` (about 4 minutes on 2 cores).
 #[test]
-#[ignore = "twelve releases, about 3 minutes; the suite runs the f64 ones"]
+#[ignore = "twelve releases, about 4 minutes; the suite runs the f64 ones"]
 fn light_box_twins_agree_across_solvers() {
     for ratio in [0.1, 0.5] {
         let make = |solver: &str| light_box_scene(ratio, "strong", solver);
@@ -278,37 +283,57 @@ fn light_box_twins_agree_across_solvers() {
     }
 }
 
-/// The offsets (in spacings) of the three twins of `make(solver)` (f64, f32, the body
-/// started 0.2 d to the side) from Archimedes' draft, read from the filled, zero-pressure
-/// and far levels, each run to `end` and averaged over its last `window` seconds; every
-/// twin floats without error, NaN or capped step.
+/// The three twins of `make(solver)` (f64, f32, the body started 0.2 d to the side), each
+/// run to `end` and averaged over its last `window` seconds.
+fn twin_outcomes(
+    make: &dyn Fn(&str) -> splashdown::Scene,
+    solver: &str,
+    end: f64,
+    window: f64,
+) -> Vec<Outcome> {
+    use splashdown::scene::Precision;
+    [
+        (Precision::F64, 0.0),
+        (Precision::F32, 0.0),
+        (Precision::F64, 0.2),
+    ]
+    .into_iter()
+    .map(|(precision, shift)| {
+        let mut scene = make(solver);
+        scene.precision = precision;
+        scene.body[0].position[0] += shift * scene.spacing;
+        release_scene(&scene, end, window)
+    })
+    .collect()
+}
+
+/// The offsets (in spacings) of an outcome's draft from Archimedes', read from the filled,
+/// zero-pressure and far levels.
+fn offsets(o: &Outcome) -> [f64; 3] {
+    let d = o.loaded_draft_in_d;
+    [
+        o.draft_error * d,
+        o.zero_pressure_error * d,
+        o.top_error * d,
+    ]
+}
+
+/// The offsets of the three twins ([`twin_outcomes`]); every twin floats without error,
+/// NaN or capped step.
 fn twins(
     make: &dyn Fn(&str) -> splashdown::Scene,
     solver: &str,
     end: f64,
     window: f64,
 ) -> Vec<[f64; 3]> {
-    use splashdown::scene::Precision;
-    let mut offsets = Vec::new();
-    for (precision, shift) in [
-        (Precision::F64, 0.0),
-        (Precision::F32, 0.0),
-        (Precision::F64, 0.2),
-    ] {
-        let mut scene = make(solver);
-        scene.precision = precision;
-        scene.body[0].position[0] += shift * scene.spacing;
-        let o = release_scene(&scene, end, window);
-        assert!(o.error.is_none() && !o.nan, "{solver}: {:?}", o.error);
-        assert_eq!(o.capped_after_release, 0, "{solver}: capped steps");
-        let d = o.loaded_draft_in_d;
-        offsets.push([
-            o.draft_error * d,
-            o.zero_pressure_error * d,
-            o.top_error * d,
-        ]);
-    }
-    offsets
+    twin_outcomes(make, solver, end, window)
+        .iter()
+        .map(|o| {
+            assert!(o.error.is_none() && !o.nan, "{solver}: {:?}", o.error);
+            assert_eq!(o.capped_after_release, 0, "{solver}: capped steps");
+            offsets(o)
+        })
+        .collect()
 }
 
 /// Mean and spread (max − min) of reading `k` of `twins`, printed.
@@ -429,9 +454,11 @@ fn light_ball_twins_agree_across_solvers() {
 /// 5 d under the surface, under PCISPH with strong coupling and `max_dt = 1 ms` (the
 /// 90-spacing column of the lightest does not hold still at the default steps:
 /// docs/known-gaps.md, "Deep columns"). A box held still 4 d deep lacks 0.03 d of buoyancy
-/// depth (docs/results.md), so at this draft 3% is 0.12 d, four times that. A measurement
-/// for docs/results.md: `cargo test --test suite strong_coupling::tall_light_boxes --
-/// --ignored --nocapture` (about 5 minutes).
+/// depth (docs/results.md), so at this draft 3% is 0.12 d, four times that. Each ratio's
+/// three twins (f64, f32, the box started 0.2 d to the side), their offsets' mean and
+/// spread from each reading of the level. A measurement for docs/results.md: `cargo test
+/// --test suite strong_coupling::tall_light_boxes -- --ignored --nocapture` (about 5
+/// minutes).
 #[test]
 #[ignore = "a measurement of about 5 minutes; its figures are in docs/results.md"]
 fn tall_light_boxes_float_at_a_resolved_draft() {
@@ -458,8 +485,19 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
         println!(
             "ratio {ratio}: box {width:.2} x {height:.2} m in a {tank:.2} x {depth:.2} m column"
         );
-        let o = release_scene(&scene, SETTLED_RUN.0, SETTLED_RUN.1);
-        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        let runs = twin_outcomes(
+            &|_: &str| scene.clone(),
+            "pcisph",
+            SETTLED_RUN.0,
+            SETTLED_RUN.1,
+        );
+        for o in &runs {
+            assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        }
+        let t: Vec<[f64; 3]> = runs.iter().map(offsets).collect();
+        for k in 0..3 {
+            mean_and_spread(&t, k);
+        }
     }
 }
 
