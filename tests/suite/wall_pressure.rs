@@ -24,6 +24,33 @@ fn profile(name: &str, solver: &str, model: BoundaryPressure) -> Profile {
     profile_with(name, solver, model, DensityForm::Summation, 0.0)
 }
 
+/// A larger smoothing length does not take eq. (16)'s near-wall overpressure away: the
+/// shipped 2D tank at `h/d` = 1, 1.2 and 1.3 under each solver (the kernel gradient's moment
+/// of a settled packing is within 0.1-1.3% of 1 from `h = 1.1 d`, docs/results.md, where
+/// it is 0.982 at `h = d`). Measured: near-wall fluid +8.4 / +8.8 / +10.0% of `ρ0 g H`
+/// (PCISPH), +9.1 / +9.4 / +11.7% (DFSPH), +9.5 / +9.7 / +11.1% (WCSPH); one frame's
+/// interior 3.0 / 3.9 / 3.0% (PCISPH), 2.5 / 11.4 / 48.8% (DFSPH, its `[dfsph]` η of 0.1%),
+/// 5.0 / 1.8 / 4.0% (WCSPH); wall profile 0.7-1.6% throughout. The overpressure is
+/// asserted above 5% at every `h/d` (the bound of [`wall_pressure_2d`]). For docs/known-gaps.md:
+/// `cargo test --test suite wall_pressure::larger_smoothing -- --ignored --nocapture`.
+#[test]
+#[ignore = "measurement: nine 2 s runs of the 2D tank, about a minute"]
+fn larger_smoothing_lengths_at_the_walls() {
+    for solver in ["pcisph", "dfsph", "wcsph"] {
+        for ratio in [1.0, 1.2, 1.3] {
+            let mut scene = common::scene("hydrostatic_2d");
+            scene.smoothing_ratio = ratio;
+            let label = format!("hydrostatic_2d at h/d = {ratio}");
+            let p = profile_of(scene, &label, solver, BoundaryPressure::OneSided);
+            assert!(
+                p.fluid.near_wall_signed > 0.05,
+                "{label}, {solver}: the near-wall overpressure is gone ({:+.4})",
+                p.fluid.near_wall_signed
+            );
+        }
+    }
+}
+
 /// Runs the shipped tank `name` to its end time and reads it, averaging over the last
 /// 0.5 s (about eight periods of the column's acoustic mode, `4 H / c`).
 fn profile_with(
@@ -34,10 +61,21 @@ fn profile_with(
     delta: f64,
 ) -> Profile {
     let mut scene = common::scene(name);
-    scene.solver = solver.parse().unwrap();
-    scene.boundary_pressure = model;
     scene.density_form = form;
     scene.density_diffusion = delta;
+    profile_of(scene, name, solver, model)
+}
+
+/// [`profile_with`] for a `scene` read already, `name` its label in the printout.
+fn profile_of(
+    mut scene: splashdown::Scene,
+    name: &str,
+    solver: &str,
+    model: BoundaryPressure,
+) -> Profile {
+    let form = scene.density_form;
+    scene.solver = solver.parse().unwrap();
+    scene.boundary_pressure = model;
     let mut sim = SceneSimulation::new(&scene).unwrap();
     let tank = Hydrostatic::new(&scene, &sim).unwrap();
     let end = scene.run.end_time.unwrap();
