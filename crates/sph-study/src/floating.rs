@@ -598,4 +598,71 @@ mod tests {
             .top_on_vertical(&[0.0, 0.25], &[0.0, theta, 0.0])
             .is_none());
     }
+
+    /// The filled level leaves the water resting on a body out of the pool and counts it on
+    /// the body instead: a 0.6 m x 0.3 m pool (d = 1 cm) under a box held clear of it, with
+    /// two rows of twelve particles placed on the box's top, read before any step: the
+    /// level is the one the pool's own particles fill (about 0.3 m), where counted in the
+    /// pool the 24 particles would raise it by 24 d²/0.6 m = 0.4 d. Turned by 0.1 rad about
+    /// its centre, the box still carries the rows placed over its turned top (the lower
+    /// particles of the rows on its lowered side lie under its upright top face).
+    #[test]
+    fn water_on_a_body_is_not_in_the_pool() {
+        for angle in [0.0f64, 0.1] {
+            // The rows' heights over the turned top face at their columns.
+            let (s, c) = angle.sin_cos();
+            let rows: String = (0..12)
+                .map(|k| {
+                    let x = -0.055 + 0.01 * k as f64;
+                    // The top face `y' = 0.04` at `x' = ...`, in the world frame over `x`.
+                    let top = (0.04 + x * s) / c;
+                    format!(
+                        "[[fluid]]\nmin = [{}, {}]\nmax = [{}, {}]\n",
+                        0.3 + x - 0.005,
+                        0.36 + top,
+                        0.3 + x + 0.005,
+                        0.36 + top + 0.02
+                    )
+                })
+                .collect();
+            let text = format!(
+                "dimension = 2\nspacing = 0.01\nsolver = \"pcisph\"\n\
+                 [[container]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.6]\n\
+                 [[fluid]]\nmin = [0.0, 0.0]\nmax = [0.6, 0.3]\n{rows}\
+                 [[body]]\nname = \"box\"\nkind = \"kinematic\"\nshape = \"cuboid\"\n\
+                 half_extents = [0.08, 0.04]\nposition = [0.3, 0.36]\nrotation = [{angle}]\n"
+            );
+            let scene = Scene::from_toml_str(&text, "puddle.toml").unwrap();
+            let sim = SceneSimulation::new(&scene).unwrap();
+            assert_eq!(sim.fluid_len(), 60 * 30 + 24, "angle {angle}");
+            // The level the pool's own particles fill (their volumes `m/max(ρ, ρ0)` over
+            // the base; the hull is clear of it), and the one all of them would fill.
+            let volume = |rho: f64| 0.1 / rho.max(1000.0);
+            let (x, rho) = (sim.field(Field::Positions), sim.field(Field::Densities));
+            let pool: f64 = x
+                .chunks(2)
+                .zip(&rho)
+                .filter(|(p, _)| p[1] < 0.3)
+                .map(|(_, r)| volume(*r))
+                .sum::<f64>()
+                / 0.6;
+            let all = rho.iter().map(|r| volume(*r)).sum::<f64>() / 0.6;
+            assert!(
+                all - pool > 0.003,
+                "angle {angle}: the rows add {}",
+                all - pool
+            );
+            let surface = free_surface(&sim, &scene).unwrap();
+            assert!(
+                (surface.filled - pool).abs() < 1e-12,
+                "angle {angle}: filled level {} against the pool's {pool}",
+                surface.filled
+            );
+            let water = water_on_body(&sim, &scene, &surface);
+            assert!(
+                (water - 24.0 * 0.1).abs() < 1e-9,
+                "angle {angle}: {water} kg"
+            );
+        }
+    }
 }
