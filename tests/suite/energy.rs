@@ -33,16 +33,18 @@ struct Budget {
     rise: Vec<f64>,
     escaped: usize,
     penetrating: usize,
+    /// Steps whose pressure solve stopped at its iteration cap.
+    capped: usize,
 }
 
 fn budget(scene: &Scene, end: f64) -> Budget {
     let solver = splashdown::scene::name_of(&scene.solver);
     let mode = splashdown::scene::name_of(&scene.coupling.mode);
     let mut sim = SceneSimulation::new(scene).unwrap();
-    let eta = if solver == "dfsph" {
-        scene.dfsph.eta
+    let (eta, cap) = if solver == "dfsph" {
+        (scene.dfsph.eta, scene.dfsph.max_iterations)
     } else {
-        scene.pcisph.eta
+        (scene.pcisph.eta, scene.pcisph.max_iterations)
     };
     let g = 9.81;
     let m = scene.rest_density * scene.spacing * scene.spacing;
@@ -61,6 +63,7 @@ fn budget(scene: &Scene, end: f64) -> Budget {
         rise: vec![0.0; y0.len()],
         escaped: 0,
         penetrating: 0,
+        capped: 0,
     };
     // The energy gained since the start after each step, from 0 (the start itself).
     let (mut gains, mut next) = (vec![0.0], 0.0);
@@ -74,6 +77,7 @@ fn budget(scene: &Scene, end: f64) -> Budget {
         let st = sim.stats();
         out.escaped = out.escaped.max(st.escaped_particles);
         out.penetrating = out.penetrating.max(st.penetrating_particles);
+        out.capped += (solver != "wcsph" && st.iterations >= cap) as usize;
         if sim.time() >= next {
             println!(
                 "{solver} {mode} t {:.2}: fluid kinetic {:.1}, total {gain:+.1} J/m",
@@ -86,8 +90,8 @@ fn budget(scene: &Scene, end: f64) -> Budget {
     out.rebound = sph_study::energy::largest_rise(gains);
     println!(
         "{solver} {mode}: energy rose by up to {:.2} J/m over its running minimum (bound {:.1}); \
-         bodies rose by up to {:.3?} d",
-        out.rebound, out.bound, out.rise
+         bodies rose by up to {:.3?} d; {} capped steps",
+        out.rebound, out.bound, out.rise, out.capped
     );
     out
 }
@@ -116,7 +120,7 @@ fn twins(solver: &str) -> [Scene; 2] {
 /// equation of state, and a compressed column may give the work of its compression back:
 /// about `η ∫ p dV`, 88 J/m here, under three times the disc's drop energy (32 J/m).
 /// Asserted under PCISPH with strong coupling and the scene's `[pcisph] head` over the
-/// whole 1.5 s, both twins (no capped step; docs/results.md).
+/// whole 1.5 s, both twins, with no capped step (docs/results.md).
 #[test]
 fn paper_tank_creates_no_energy_under_pcisph() {
     for (k, scene) in twins("pcisph").iter().enumerate() {
@@ -126,20 +130,48 @@ fn paper_tank_creates_no_energy_under_pcisph() {
             "pcisph twin {k}: {:.1} J/m put in",
             b.rebound
         );
-        assert_eq!((b.escaped, b.penetrating), (0, 0), "pcisph twin {k}");
+        assert_eq!(
+            (b.escaped, b.penetrating, b.capped),
+            (0, 0, 0),
+            "pcisph twin {k}"
+        );
     }
 }
 
-/// DFSPH with the scene's settings over the whole 1.5 s, both twins: 8.5 J/m, and 93.3 J/m
-/// in the twin, just over the bound, so not asserted (with `peak_eta = 0.02` the shipped
-/// scene read 20.6 J/m and a twin 203 J/m; docs/results.md, known-gaps.md "DFSPH with
-/// bodies").
+/// DFSPH with the scene's settings (`peak_eta = 0.01`, `max_iterations = 300`) over the
+/// whole 1.5 s, both twins: within the same bound, with no step at the iteration cap.
+/// Measured: 20.3 and 15.6 J/m, 0 capped steps (docs/results.md).
 #[test]
-#[ignore = "measurement, about 50 s"]
-fn paper_tank_energy_under_dfsph() {
+fn paper_tank_creates_no_energy_under_dfsph() {
     for (k, scene) in twins("dfsph").iter().enumerate() {
         let b = budget(scene, 1.5);
-        assert_eq!((b.escaped, b.penetrating), (0, 0), "dfsph twin {k}");
+        assert!(
+            b.rebound < b.bound,
+            "dfsph twin {k}: {:.1} J/m put in",
+            b.rebound
+        );
+        assert_eq!(
+            (b.escaped, b.penetrating, b.capped),
+            (0, 0, 0),
+            "dfsph twin {k}"
+        );
+    }
+}
+
+/// The same at DFSPH's default cap of 100 iterations: the twin at the exact rest gap has 6
+/// capped steps and puts 93.3 J/m in, over the bound (the shipped scene 8.5 J/m, 7 capped).
+/// A measurement: `cargo test --test suite energy::paper_tank_energy_under_dfsph_at_the_default_cap
+/// -- --ignored --nocapture`.
+#[test]
+#[ignore = "measurement, about 50 s"]
+fn paper_tank_energy_under_dfsph_at_the_default_cap() {
+    for scene in twins("dfsph").iter_mut() {
+        scene.dfsph.max_iterations =
+            splashdown::Scene::from_toml_str("dimension = 2\nspacing = 0.01\n", "defaults")
+                .unwrap()
+                .dfsph
+                .max_iterations;
+        budget(scene, 1.5);
     }
 }
 
