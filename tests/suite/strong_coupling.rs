@@ -175,14 +175,14 @@ fn light_boxes_rise_and_float() {
 /// WCSPH's twins of the light boxes. WCSPH couples explicitly (the bodies move between
 /// its steps), but its steps are short (bounded by the sound speed: a mean Δt of 1.6e-4 s
 /// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
-/// body's response lags the fluid by a twentieth of a PCISPH step. The draft within 0.2 d
-/// (about twice the twins' spread at ratio 0.1, docs/results.md): measured from the filled
-/// level +0.010 d (ratio 0.1, +0.8%) and −0.043 d (0.5, −1.0%).
+/// body's response lags the fluid by a twentieth of a PCISPH step. The light box (ratio
+/// 0.1, the added-mass case) with its draft within 0.2 d (about twice the twins' spread,
+/// docs/results.md): measured from the filled level +0.010 d (+0.8%); ratio 0.5, in the
+/// twins (`light_box_twins_agree_across_solvers`), −0.043 d. Seven seconds of WCSPH's
+/// short steps are a minute of the suite, so the suite runs the one ratio.
 #[test]
 fn light_boxes_rise_and_float_under_wcsph() {
-    for ratio in [0.1, 0.5] {
-        floats(ratio, "wcsph", DraftBound::Spacings(0.2));
-    }
+    floats(0.1, "wcsph", DraftBound::Spacings(0.2));
 }
 
 /// How close a floating box's draft must come to Archimedes'.
