@@ -123,17 +123,23 @@ fn twins(solver: &str) -> [Scene; 2] {
 /// whole 1.5 s, both twins, with no capped step (docs/results.md).
 #[test]
 fn paper_tank_creates_no_energy_under_pcisph() {
-    for (k, scene) in twins("pcisph").iter().enumerate() {
+    both_twins_hold_the_budget("pcisph");
+}
+
+/// Both twins of `paper_tank` under `solver` ([`twins`]) over the whole 1.5 s: the energy
+/// put in below the bound, no escape, no penetration, no step at the iteration cap.
+fn both_twins_hold_the_budget(solver: &str) {
+    for (k, scene) in twins(solver).iter().enumerate() {
         let b = budget(scene, 1.5);
         assert!(
             b.rebound < b.bound,
-            "pcisph twin {k}: {:.1} J/m put in",
+            "{solver} twin {k}: {:.1} J/m put in",
             b.rebound
         );
         assert_eq!(
             (b.escaped, b.penetrating, b.capped),
             (0, 0, 0),
-            "pcisph twin {k}"
+            "{solver} twin {k}"
         );
     }
 }
@@ -143,19 +149,7 @@ fn paper_tank_creates_no_energy_under_pcisph() {
 /// Measured: 20.3 and 15.6 J/m, 0 capped steps (docs/results.md).
 #[test]
 fn paper_tank_creates_no_energy_under_dfsph() {
-    for (k, scene) in twins("dfsph").iter().enumerate() {
-        let b = budget(scene, 1.5);
-        assert!(
-            b.rebound < b.bound,
-            "dfsph twin {k}: {:.1} J/m put in",
-            b.rebound
-        );
-        assert_eq!(
-            (b.escaped, b.penetrating, b.capped),
-            (0, 0, 0),
-            "dfsph twin {k}"
-        );
-    }
+    both_twins_hold_the_budget("dfsph");
 }
 
 /// The same at DFSPH's default cap of 100 iterations: the twin at the exact rest gap has 6
