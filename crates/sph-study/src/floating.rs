@@ -3,6 +3,7 @@
 
 use crate::metrics::{mean, tail_times};
 use crate::Probe;
+use nalgebra::{Rotation3, Vector3};
 use splashdown::scene::{Body, Shape};
 use splashdown::{Field, Scene, SceneSimulation};
 
@@ -128,10 +129,10 @@ impl Section {
 
     /// The height above the centre of the hull's highest point on the vertical line at the
     /// horizontal offset `dx` from its centre (one component in 2D, two in 3D), the hull
-    /// turned by `rotation` (the body's: `[angle]` in 2D, a scaled rotation axis in 3D); `None`
-    /// if the line misses it. For a box, the line's segment inside it is the slab
+    /// turned by the rotation whose inverse is `to_body` ([`to_body_frame`]); `None` if the
+    /// line misses it. For a box, the line's segment inside it is the slab
     /// intersection in the box's own frame.
-    fn top_on_vertical(&self, dx: &[f64], rotation: &[f64]) -> Option<f64> {
+    fn top_on_vertical(&self, dx: &[f64], to_body: &Rotation3<f64>) -> Option<f64> {
         let (half, up): (&[f64], usize) = match self {
             Self::Rectangle {
                 half_width,
@@ -141,11 +142,11 @@ impl Section {
             Self::Disc { .. } | Self::Ball { .. } => return self.top_at(dx),
         };
         // The line is `o + t e_up`; in the box's frame `Rᵀ o + t Rᵀ e_up`.
-        let mut o = [0.0; 3];
-        o[..up].copy_from_slice(&dx[..up]);
-        let mut e = [0.0; 3];
+        let mut o = Vector3::zeros();
+        o.as_mut_slice()[..up].copy_from_slice(&dx[..up]);
+        let mut e = Vector3::zeros();
         e[up] = 1.0;
-        let (o, e) = (to_body_frame(rotation, o), to_body_frame(rotation, e));
+        let (o, e) = (to_body * o, to_body * e);
         let (mut lo, mut hi) = (f64::MIN, f64::MAX);
         for k in 0..=up {
             if e[k].abs() < 1e-12 {
@@ -161,11 +162,11 @@ impl Section {
         (lo <= hi).then_some(hi)
     }
 
-    /// True if a fluid particle at `p` rests on the hull centred at `centre` and turned by
-    /// `rotation` ([`Self::top_on_vertical`]), with the fluid's level at `level`: above the
+    /// True if a fluid particle at `p` rests on the hull centred at `centre` and turned as
+    /// `to_body` undoes ([`Self::top_on_vertical`]), with the fluid's level at `level`: above the
     /// hull's highest point on its vertical and above the level (the last coordinate is the
     /// height).
-    fn carries(&self, centre: &[f64], rotation: &[f64], p: &[f64], level: f64) -> bool {
+    fn carries(&self, centre: &[f64], to_body: &Rotation3<f64>, p: &[f64], level: f64) -> bool {
         let up = p.len() - 1;
         let mut dx = [0.0; 2];
         for a in 0..up {
@@ -173,7 +174,7 @@ impl Section {
         }
         p[up] > level
             && self
-                .top_on_vertical(&dx[..up], rotation)
+                .top_on_vertical(&dx[..up], to_body)
                 .is_some_and(|top| p[up] > centre[up] + top)
     }
 
@@ -208,31 +209,13 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// `Rᵀ v` for the rotation `rotation` (`[angle]` about the third axis in 2D, the vector's
-/// first two components used; a scaled rotation axis in 3D, by Rodrigues' formula).
-fn to_body_frame(rotation: &[f64], v: [f64; 3]) -> [f64; 3] {
+/// `Rᵀ`, the inverse of the body's rotation `rotation` (`[angle]` about the third axis in
+/// 2D; a scaled rotation axis in 3D), which takes world offsets into the body's frame.
+fn to_body_frame(rotation: &[f64]) -> Rotation3<f64> {
     match *rotation {
-        [angle] => {
-            let (s, c) = angle.sin_cos();
-            [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
-        }
-        [x, y, z] => {
-            let angle = (x * x + y * y + z * z).sqrt();
-            if angle == 0.0 {
-                return v;
-            }
-            // The inverse rotation: about the axis `k` by `−angle`.
-            let k = [x / angle, y / angle, z / angle];
-            let (s, c) = (-angle).sin_cos();
-            let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-            let cross = [
-                k[1] * v[2] - k[2] * v[1],
-                k[2] * v[0] - k[0] * v[2],
-                k[0] * v[1] - k[1] * v[0],
-            ];
-            std::array::from_fn(|a| v[a] * c + cross[a] * s + k[a] * kv * (1.0 - c))
-        }
-        _ => v,
+        [angle] => Rotation3::from_axis_angle(&Vector3::z_axis(), -angle),
+        [x, y, z] => Rotation3::from_scaled_axis(Vector3::new(x, y, z)).inverse(),
+        _ => Rotation3::identity(),
     }
 }
 
@@ -307,10 +290,11 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
     // The fluid resting on the body is not in the pool: the level all of it would fill
     // first, then the level the rest fills.
     let everything = fill(volumes.iter().sum());
+    let to_body = to_body_frame(&body.rotation);
     let in_pool: f64 = positions
         .chunks(dim)
         .zip(&volumes)
-        .filter(|(p, _)| !section.carries(&body.position, &body.rotation, p, everything))
+        .filter(|(p, _)| !section.carries(&body.position, &to_body, p, everything))
         .map(|(_, v)| v)
         .sum();
     let filled = fill(in_pool);
@@ -439,10 +423,11 @@ pub fn water_on_body(sim: &SceneSimulation, scene: &Scene, surface: &FreeSurface
     ) else {
         return 0.0;
     };
+    let to_body = to_body_frame(&body.rotation);
     let resting = sim
         .field(Field::Positions)
         .chunks(dim)
-        .filter(|p| section.carries(&body.position, &body.rotation, p, surface.filled))
+        .filter(|p| section.carries(&body.position, &to_body, p, surface.filled))
         .count();
     resting as f64 * scene.rest_density * scene.spacing.powi(dim as i32)
 }
@@ -566,12 +551,14 @@ mod tests {
             half_height: b,
         };
         let (s, c) = theta.sin_cos();
-        let over_centre = rect.top_on_vertical(&[0.0], &[theta]).unwrap();
+        let over_centre = rect
+            .top_on_vertical(&[0.0], &to_body_frame(&[theta]))
+            .unwrap();
         assert!((over_centre - b / c).abs() < 1e-15);
         // The corner (−a, +b) turned counter-clockwise is the highest point.
         let corner = [-a * c - b * s, -a * s + b * c];
         let top = rect
-            .top_on_vertical(&[corner[0] + 1e-12], &[theta])
+            .top_on_vertical(&[corner[0] + 1e-12], &to_body_frame(&[theta]))
             .unwrap();
         assert!(
             (top - corner[1]).abs() < 1e-9,
@@ -579,23 +566,28 @@ mod tests {
             corner[1]
         );
         assert!(rect
-            .top_on_vertical(&[corner[0] - 1e-6], &[theta])
+            .top_on_vertical(&[corner[0] - 1e-6], &to_body_frame(&[theta]))
             .is_none());
-        assert_eq!(rect.top_on_vertical(&[0.02], &[0.0]), Some(b));
+        assert_eq!(
+            rect.top_on_vertical(&[0.02], &to_body_frame(&[0.0])),
+            Some(b)
+        );
         let cuboid = Section::Cuboid {
             half_extents: [a, 0.2, b],
         };
         let turned = cuboid
-            .top_on_vertical(&[0.0, 0.1], &[0.0, theta, 0.0])
+            .top_on_vertical(&[0.0, 0.1], &to_body_frame(&[0.0, theta, 0.0]))
             .unwrap();
         assert!((turned - b / c).abs() < 1e-12);
         let left = cuboid
-            .top_on_vertical(&[-0.05, 0.0], &[0.0, theta, 0.0])
+            .top_on_vertical(&[-0.05, 0.0], &to_body_frame(&[0.0, theta, 0.0]))
             .unwrap();
-        let mirrored = rect.top_on_vertical(&[0.05], &[theta]).unwrap();
+        let mirrored = rect
+            .top_on_vertical(&[0.05], &to_body_frame(&[theta]))
+            .unwrap();
         assert!((left - mirrored).abs() < 1e-12, "{left} against {mirrored}");
         assert!(cuboid
-            .top_on_vertical(&[0.0, 0.25], &[0.0, theta, 0.0])
+            .top_on_vertical(&[0.0, 0.25], &to_body_frame(&[0.0, theta, 0.0]))
             .is_none());
     }
 
