@@ -143,18 +143,16 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
 /// Density ratios 0.05-0.5 under PCISPH with strong coupling: no error, no NaN, no step at
 /// the iteration cap after the rise, and the mean draft over the settled window
 /// ([`SETTLED_RUN`]), read from the level the fluid's volume fills, against Archimedes'
-/// draft with the water resting on the box counted. At ratios 0.1-0.5 within 3% (the
-/// target of strong coupling). The twins' spread (`light_box_twins_agree_across_solvers`)
-/// is 0.051 d at ratio 0.1, 4.2% of its 1.2 d draft, so there each twin meets 3% (−2.6% to
-/// +1.7%) but the figure is not resolved beyond the spread; at 0.5 it is (mean offset plus
-/// spread 2.1%). At 0.05, whose 0.7 d draft makes 3% a fiftieth of a spacing, within 0.1 d
-/// (twice that spread). Measured (docs/results.md): −5.3%, +1.2%, +0.2%, +0.4% at ratios 0.05, 0.1,
-/// 0.2, 0.5 (−0.040, +0.015, +0.005, +0.016 d), the heave's standard deviation over the
-/// window 0.04-0.07 d; from the zero-pressure level +0.05 to +0.12 d. Counted in the pool
-/// as well as on the box, the water on the box's top raised the filled level by its
-/// volume over the tank's free width, and the drafts read +0.12 to +0.24 d. Under weak coupling the ratio 0.1 box blows up within 40 steps
-/// (the added-mass instability): asserted, so that this test shows what the strong
-/// coupling changes.
+/// draft with the water resting on the box counted, within 0.2 d. At d = 1 cm every ratio
+/// floats about 0.1 d high (−0.10 d at 0.1 and 0.5, −0.16 d at 0.05, docs/results.md;
+/// WCSPH and DFSPH alike): a discretisation error, which falls to −0.05 d and −0.006 d at
+/// d = 5 mm ([`light_box_converges_to_its_archimedes_draft`]); the bound is that offset
+/// and twice the twins' spread at ratio 0.1 (0.051 d, `light_box_twins_agree_across_solvers`),
+/// the bound of WCSPH's and DFSPH's twins too. The 3% of the target is 0.037 d of the
+/// 1.24 d draft at ratio 0.1, below that spread: at this resolution it is met at ratio 0.5
+/// only, and at d = 5 mm at 0.1 too. Under weak coupling
+/// the ratio 0.1 box blows up within 40 steps (the added-mass instability): asserted, so
+/// that this test shows what the strong coupling changes.
 #[test]
 fn light_boxes_rise_and_float() {
     let weak = release(0.1, "weak", "pcisph", 0.5);
@@ -163,13 +161,41 @@ fn light_boxes_rise_and_float() {
         "the weak coupling no longer fails at ratio 0.1"
     );
     for ratio in [0.05, 0.1, 0.2, 0.5] {
-        let bound = if ratio < 0.1 {
-            DraftBound::Spacings(0.1)
-        } else {
-            DraftBound::Relative(0.03)
-        };
-        floats(ratio, "pcisph", bound);
+        floats(ratio, "pcisph", 0.2);
     }
+}
+
+/// The light box of ratio 0.1 (its 1.2 d draft at d = 1 cm the shallowest of the asserted
+/// ones) at d = 1 cm and 5 mm: at the finer spacing its draft is within 3% of Archimedes'
+/// (the target of strong coupling), and its offset in metres is less than half the coarser
+/// one's, so that the offset converges at first order in the spacing at least. Measured
+/// (docs/results.md): −1.03 mm (−8.3%) at 1 cm, −0.26 mm (−2.5%) at 5 mm. Read with the
+/// kernel volumes alone the level rose with the column's depth in spacings, and the
+/// offsets were +0.15 mm and +0.86 mm (+8.2%): this test fails with that reading. The
+/// finer run lasts twice as long (the heave's damping is the artificial viscosity's,
+/// `ν = α h c/8`, halved with the spacing); about 2 minutes.
+#[test]
+fn light_box_converges_to_its_archimedes_draft() {
+    let offset = |spacing: f64| {
+        let slower = 0.01 / spacing;
+        let scene = light_box_scene_at(0.1, "strong", "pcisph", spacing);
+        let o = release_scene(&scene, slower * SETTLED_RUN.0, slower * SETTLED_RUN.1);
+        assert!(o.error.is_none() && !o.nan, "d = {spacing}: {:?}", o.error);
+        assert_eq!(o.capped_after_release, 0, "d = {spacing}: capped steps");
+        (o.draft_error, o.draft_error * o.loaded_draft_in_d * spacing)
+    };
+    let ((_, coarse), (relative, fine)) = (offset(0.01), offset(0.005));
+    assert!(
+        relative.abs() < 0.03,
+        "d = 5 mm: draft off by {:+.2}% of Archimedes'",
+        100.0 * relative
+    );
+    assert!(
+        fine.abs() < 0.5 * coarse.abs(),
+        "the offset does not converge: {:+.3} mm at 1 cm, {:+.3} mm at 5 mm",
+        1e3 * coarse,
+        1e3 * fine
+    );
 }
 
 /// WCSPH's twins of the light boxes. WCSPH couples explicitly (the bodies move between
@@ -182,22 +208,13 @@ fn light_boxes_rise_and_float() {
 /// short steps are a minute of the suite, so the suite runs the one ratio.
 #[test]
 fn light_boxes_rise_and_float_under_wcsph() {
-    floats(0.1, "wcsph", DraftBound::Spacings(0.2));
-}
-
-/// How close a floating box's draft must come to Archimedes'.
-#[derive(Clone, Copy, Debug)]
-enum DraftBound {
-    /// A fraction of Archimedes' draft.
-    Relative(f64),
-    /// Spacings.
-    Spacings(f64),
+    floats(0.1, "wcsph", 0.2);
 }
 
 /// A box of density `ratio ρ0` under `solver` with strong coupling rises and floats: no
 /// error, no NaN, no capped step after the rise, the draft from the filled level within
-/// `bound`.
-fn floats(ratio: f64, solver: &str, bound: DraftBound) {
+/// `bound` spacings of Archimedes'.
+fn floats(ratio: f64, solver: &str, bound: f64) {
     let o = release_scene(
         &light_box_scene(ratio, "strong", solver),
         SETTLED_RUN.0,
@@ -207,14 +224,10 @@ fn floats(ratio: f64, solver: &str, bound: DraftBound) {
     assert_eq!(o.capped_after_release, 0, "ratio {ratio}: capped steps");
     // The offset in spacings, of Archimedes' draft with the water on top.
     let off_in_d = o.draft_error * o.loaded_draft_in_d;
-    let within = match bound {
-        DraftBound::Relative(r) => o.draft_error.abs() < r,
-        DraftBound::Spacings(s) => off_in_d.abs() < s,
-    };
     assert!(
-        within,
+        off_in_d.abs() < bound,
         "{solver} ratio {ratio}: draft off by {off_in_d:+.3} d ({:+.4} of Archimedes), \
-         bound {bound:?}",
+         bound {bound} d",
         o.draft_error
     );
 }
@@ -508,7 +521,7 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
 #[test]
 fn light_boxes_rise_and_float_under_dfsph() {
     for ratio in [0.1, 0.5] {
-        floats(ratio, "dfsph", DraftBound::Spacings(0.2));
+        floats(ratio, "dfsph", 0.2);
     }
 }
 

@@ -232,10 +232,15 @@ pub struct FreeSurface {
     /// not below `ρ0`: a weakly compressible column is compressed by its own weight (by
     /// `g H/(2 c²)` on average, 0.24% in `floating_box_2d`), which lowers its surface by
     /// `g H²/(2 c²)` whatever the resolution, while a deficit at the free surface is
-    /// missing neighbours, not expansion (the pressure is clamped there too). The fluid
-    /// resting on the body ([`water_on_body`]) is left out of `V`: it loads the body, and
-    /// counted in the pool too it raised this level by its volume over `B − w` (0.15 d
-    /// with the half spacing of water a surfaced 16 d box carries in a 60 d tank).
+    /// missing neighbours, not expansion (the pressure is clamped there too). Those kernel
+    /// volumes are scaled by the bulk's packing factor, a particle's counted volume over
+    /// its kernel volume in a band below the body and the surface: the kernel sum of a
+    /// settled packing reads 0.25-0.33% below its counted number density times `m`, which
+    /// left the level 0.1 d high in a 30-spacing column and 0.2 d in a 60-spacing one (a
+    /// part of the drafts that grew with the resolution). The fluid resting on the body
+    /// ([`water_on_body`]) is left out of `V`: it loads the body, and counted in the pool
+    /// too it raised this level by its volume over `B − w` (0.15 d with the half spacing
+    /// of water a surfaced 16 d box carries in a 60 d tank).
     pub filled: f64,
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top of their
@@ -287,9 +292,14 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
             |level| base * (level - c.min[up]) - section.volume_below(level - bottom) - volume,
         )
     };
+    let kernel_volume: f64 = volumes.iter().sum();
+    // The band below both the body and the surface (which the kernel volumes place within
+    // 0.3% of the depth).
+    let band_top = bottom.min(fill(kernel_volume));
+    let packing = packing_factor(&positions, &volumes, c.min[up], band_top, base, reach, up)?;
     // The fluid resting on the body is not in the pool: the level all of it would fill
     // first, then the level the rest fills.
-    let everything = fill(volumes.iter().sum());
+    let everything = fill(packing * kernel_volume);
     let to_body = to_body_frame(&body.rotation);
     let in_pool: f64 = positions
         .chunks(dim)
@@ -297,7 +307,7 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
         .filter(|(p, _)| !section.carries(&body.position, &to_body, p, everything))
         .map(|(_, v)| v)
         .sum();
-    let filled = fill(in_pool);
+    let filled = fill(packing * in_pool);
     // Columns one spacing wide over the base, indexed row-major.
     let counts: Vec<usize> = (0..up)
         .map(|a| ((c.max[a] - c.min[a]) / d).round().max(1.0) as usize)
@@ -353,6 +363,44 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
         zero_pressure: mean(&heads),
         top: mean(&tops),
     })
+}
+
+/// The volume a fluid particle takes in the bulk of the pool over its kernel volume
+/// `m/max(ρ, ρ0)`: the band's mean kernel volume against the inverse of its number
+/// density counted. On a settled disordered packing at `h = d` the kernel sum (eq. 15)
+/// reads 0.25-0.33% below the particles' number density times `m` (2D, every solver, at
+/// d = 1 cm and 5 mm alike), so the kernel volumes alone under-fill the tank by that
+/// fraction of its depth: 0.1 d in a 30 d column, 0.2 d in a 60 d one. The band spans the
+/// tank's base, from one support above the floor (its layered rows) to one support below
+/// `band_top` (the lower of the body's bottom and the surface), with the weight
+/// `sin²(π s)` over its height fraction `s`, so that particles crossing its ends (and the
+/// floor's rows next to it) enter smoothly and one frame's count is steady. `None` if the
+/// band is thinner than a support or holds no particle.
+fn packing_factor(
+    positions: &[f64],
+    volumes: &[f64],
+    floor: f64,
+    band_top: f64,
+    base: f64,
+    reach: f64,
+    up: usize,
+) -> Option<f64> {
+    let (lo, hi) = (floor + reach, band_top - reach);
+    if hi - lo < reach {
+        return None;
+    }
+    let (mut weights, mut weighted_volume) = (0.0, 0.0);
+    for (p, v) in positions.chunks(up + 1).zip(volumes) {
+        let s = (p[up] - lo) / (hi - lo);
+        if (0.0..=1.0).contains(&s) {
+            let w = (std::f64::consts::PI * s).sin().powi(2);
+            weights += w;
+            weighted_volume += w * v;
+        }
+    }
+    // `∫ sin²(π s) ds = 1/2` over the band: `weights` particles in `base (hi − lo)/2`.
+    let counted_volume = base * 0.5 * (hi - lo) / weights;
+    (weights > 0.0).then(|| counted_volume / (weighted_volume / weights))
 }
 
 /// The level `y` where pressure samples `(y, p)` extrapolate to zero along their
@@ -627,26 +675,24 @@ mod tests {
             let scene = Scene::from_toml_str(&text, "puddle.toml").unwrap();
             let sim = SceneSimulation::new(&scene).unwrap();
             assert_eq!(sim.fluid_len(), 60 * 30 + 24, "angle {angle}");
-            // The level the pool's own particles fill (their volumes `m/max(ρ, ρ0)` over
-            // the base; the hull is clear of it), and the one all of them would fill.
-            let volume = |rho: f64| 0.1 / rho.max(1000.0);
-            let (x, rho) = (sim.field(Field::Positions), sim.field(Field::Densities));
-            let pool: f64 = x
-                .chunks(2)
-                .zip(&rho)
-                .filter(|(p, _)| p[1] < 0.3)
-                .map(|(_, r)| volume(*r))
-                .sum::<f64>()
-                / 0.6;
-            let all = rho.iter().map(|r| volume(*r)).sum::<f64>() / 0.6;
+            // The level the pool's own particles fill (the square lattice's `d²` each, over
+            // the base; the hull is clear of it), and the one all of them would fill. The
+            // kernel volumes `m/ρ` of the lattice are 8.6e-4 smaller (its kernel sum at
+            // `h = d`): read with them alone the level would be 0.026 d low.
+            let x = sim.field(Field::Positions);
+            let pool = x.chunks(2).filter(|p| p[1] < 0.3).count() as f64 * 1e-4 / 0.6;
+            let all = x.len() as f64 / 2.0 * 1e-4 / 0.6;
             assert!(
                 all - pool > 0.003,
                 "angle {angle}: the rows add {}",
                 all - pool
             );
             let surface = free_surface(&sim, &scene).unwrap();
+            // To a thousandth of a spacing: the band's weighted count of whole lattice rows
+            // gives the number density to the quadrature error of its `sin²` weight (about
+            // 1e-4 d of level here), 25 times below what the kernel volumes miss.
             assert!(
-                (surface.filled - pool).abs() < 1e-12,
+                (surface.filled - pool).abs() < 1e-5,
                 "angle {angle}: filled level {} against the pool's {pool}",
                 surface.filled
             );
