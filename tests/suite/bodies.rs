@@ -43,8 +43,8 @@ fn paper_tank_single_layer_has_fewer_pairs() {
 /// differ by up to 0.12 d (the f32 and f64 twins of the study at 24-32 across), 2.4% of
 /// this draft, and one period's window leaves up to 1.5% of the heave. The draft below the
 /// level the fluid's volume fills ([`sph_study::draft`]) is printed beside it: that level
-/// reads the fluid as filling the nominal tank and box widths, and lies 0.13-0.25 d below
-/// the zero-pressure one.
+/// reads the fluid as filling the nominal tank and box widths, and lies 0.27-0.34 d below
+/// the zero-pressure one (the box 6.0-6.7% high from it).
 #[test]
 fn floating_box_holds_its_archimedes_draft() {
     for solver in ["wcsph", "pcisph"] {

@@ -691,3 +691,91 @@ fn deep_columns_hold_under_the_head_bound() {
         );
     }
 }
+
+/// The kernel sum (eq. 15) of a settled packing against its counted number density: a pool
+/// 0.6 m wide without a body, settled for 3 s, then 2 s sampled every ten steps. The bulk's
+/// number density is the slope of the count of particles below a horizontal cut against the
+/// cut's height (cuts every 0.1 d from 6 d above the floor to 6 d below the surface), and
+/// the kernel density is the mean `ρ` of the particles in that band more than 4 d from the
+/// side walls. The level the kernel volumes `m/max(ρ, ρ0)` fill is set beside the level the
+/// counted density gives (the cuts' line extrapolated to no particle, plus the count over
+/// the counted density): the readings of a floating body's draft
+/// (`sph_study::FreeSurface::filled`) scale the kernel volumes by the bulk's packing factor
+/// for this reason. A measurement for docs/results.md, "Light bodies released under
+/// water": `cargo test --test suite hydrostatic::kernel_sum_of_a_settled_packing --
+/// --ignored --nocapture`.
+#[test]
+#[ignore = "five settled pools, about 3 minutes"]
+fn kernel_sum_of_a_settled_packing() {
+    for (d, depth, solver, extra) in [
+        (0.01, 0.3, "pcisph", ""),
+        (0.005, 0.3, "pcisph", ""),
+        (0.01, 0.6, "pcisph", "[pcisph]\nhead = 0.25\n"),
+        (0.01, 0.3, "wcsph", ""),
+        (0.01, 0.3, "dfsph", ""),
+    ] {
+        let (rho0, width, settle) = (1000.0, 0.6, 3.0);
+        let text = format!(
+            "dimension = 2\nspacing = {d}\nsound_speed = 25.0\nviscosity = 0.05\n\
+             gravity_ramp = 0.2\nsolver = \"{solver}\"\n{extra}\
+             [[container]]\nmin = [0.0, 0.0]\nmax = [{width}, {}]\n\
+             [[fluid]]\nmin = [0.0, 0.0]\nmax = [{width}, {depth}]\n",
+            1.6 * depth
+        );
+        let scene = splashdown::Scene::from_toml_str(&text, "pool").unwrap();
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        while sim.time() < settle {
+            sim.step().unwrap();
+        }
+        let m = rho0 * d * d;
+        let cuts: Vec<f64> = (0..)
+            .map(|k| 6.0 * d + 0.1 * d * k as f64)
+            .take_while(|y| *y < depth - 6.0 * d)
+            .collect();
+        let mut below = vec![0.0; cuts.len()];
+        let (mut rho_sum, mut rho_n, mut kernel_level, mut frames) = (0.0, 0.0, 0.0, 0.0);
+        let particles = sim.fluid_len() as f64;
+        while sim.time() < settle + 2.0 {
+            for _ in 0..10 {
+                sim.step().unwrap();
+            }
+            let x = sim.field(splashdown::Field::Positions);
+            let rho = sim.field(splashdown::Field::Densities);
+            let mut heights: Vec<f64> = x.chunks(2).map(|p| p[1]).collect();
+            heights.sort_by(f64::total_cmp);
+            for (n, y) in below.iter_mut().zip(&cuts) {
+                *n += heights.partition_point(|h| h < y) as f64;
+            }
+            for (p, r) in x.chunks(2).zip(&rho) {
+                let in_band = p[1] > cuts[0] && p[1] < cuts[cuts.len() - 1];
+                if in_band && p[0] > 4.0 * d && p[0] < width - 4.0 * d {
+                    rho_sum += r;
+                    rho_n += 1.0;
+                }
+            }
+            kernel_level += rho.iter().map(|r| m / r.max(rho0)).sum::<f64>() / width;
+            frames += 1.0;
+        }
+        let counts: Vec<f64> = below.iter().map(|n| n / frames).collect();
+        let k = cuts.len() as f64;
+        let (my, mn) = (cuts.iter().sum::<f64>() / k, counts.iter().sum::<f64>() / k);
+        let sxy: f64 = cuts
+            .iter()
+            .zip(&counts)
+            .map(|(y, n)| (y - my) * (n - mn))
+            .sum();
+        let sxx: f64 = cuts.iter().map(|y| (y - my).powi(2)).sum();
+        // Particles per metre of height across the width, and where the line meets zero.
+        let slope = sxy / sxx;
+        let counted_level = my - mn / slope + particles / slope;
+        let (kernel_density, counted_density) = (rho_sum / rho_n, slope / width * m);
+        println!(
+            "{solver}, d = {d} m, {depth} m deep ({:.0} d): bulk kernel density {kernel_density:.1}, \
+             counted n m {counted_density:.1} kg/m³, kernel sum short by {:.2}%, kernel-volume \
+             level {:+.3} d above the counted one",
+            depth / d,
+            100.0 * (counted_density / kernel_density - 1.0),
+            (kernel_level / frames - counted_level) / d
+        );
+    }
+}

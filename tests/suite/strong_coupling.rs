@@ -147,7 +147,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
 /// floats about 0.1 d high (−0.10 d at 0.1 and 0.5, −0.16 d at 0.05, docs/results.md;
 /// WCSPH and DFSPH alike): a discretisation error, which falls to −0.05 d and −0.006 d at
 /// d = 5 mm ([`light_box_converges_to_its_archimedes_draft`]); the bound is that offset
-/// and twice the twins' spread at ratio 0.1 (0.051 d, `light_box_twins_agree_across_solvers`),
+/// and twice the twins' spread at ratio 0.1 (0.055 d, `light_box_twins_agree_across_solvers`),
 /// the bound of WCSPH's and DFSPH's twins too. The 3% of the target is 0.037 d of the
 /// 1.24 d draft at ratio 0.1, below that spread: at this resolution it is met at ratio 0.5
 /// only, and at d = 5 mm at 0.1 too. Under weak coupling
@@ -203,8 +203,8 @@ fn light_box_converges_to_its_archimedes_draft() {
 /// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
 /// body's response lags the fluid by a twentieth of a PCISPH step. The light box (ratio
 /// 0.1, the added-mass case) with its draft within 0.2 d (about twice the twins' spread,
-/// docs/results.md): measured from the filled level +0.010 d (+0.8%); ratio 0.5, in the
-/// twins (`light_box_twins_agree_across_solvers`), −0.043 d. Seven seconds of WCSPH's
+/// docs/results.md): measured from the filled level −0.104 d (−8.9%), as PCISPH's; ratio
+/// 0.5, in the twins (`light_box_twins_agree_across_solvers`), −0.154 d. Seven seconds of WCSPH's
 /// short steps are a minute of the suite, so the suite runs the one ratio.
 #[test]
 fn light_boxes_rise_and_float_under_wcsph() {
@@ -276,8 +276,8 @@ fn light_box_draft_at_two_resolutions() {
 /// differs). Every run floats without error, NaN or capped step, and the two solvers'
 /// mean offsets from the filled level agree within the larger of their twins' spreads, so
 /// that the offset is shown to be neither solver's. Measured (docs/results.md): spreads
-/// 0.051 d (PCISPH) and 0.058 d (WCSPH) at ratio 0.1, 0.080 and 0.064 d at 0.5; mean
-/// offsets differ by 0.010 and 0.027 d. `cargo test --test suite
+/// 0.055 d (PCISPH) and 0.058 d (WCSPH) at ratio 0.1, 0.085 and 0.060 d at 0.5; mean
+/// offsets differ by 0.012 and 0.023 d. `cargo test --test suite
 /// strong_coupling::light_box_twins -- --ignored --nocapture` (about 4 minutes on 2 cores).
 #[test]
 #[ignore = "twelve releases, about 4 minutes; the suite runs the f64 ones"]
@@ -516,8 +516,8 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
 
 /// The same under DFSPH, whose bodies move inside both its solves: a light box (ratio 0.1)
 /// and a moderate one (0.5) rise and float without error, NaN or capped steps, with
-/// WCSPH's bound on the draft (0.2 d): measured −0.005 d (−0.5%) and +0.026 d (+0.6%) from
-/// the filled level at the default warm start of a quarter.
+/// WCSPH's bound on the draft (0.2 d): measured −0.126 d (−12.1%) and −0.095 d (−2.2%) from
+/// the filled level at the default warm start of a quarter, as high as PCISPH's.
 #[test]
 fn light_boxes_rise_and_float_under_dfsph() {
     for ratio in [0.1, 0.5] {
@@ -860,13 +860,13 @@ fn heavy_stack_under_the_head_bound() {
 /// PCISPH at its defaults. Radius 0.1 m = 5 d, centred on the surface of a 0.8 m x 0.8 m
 /// pool 0.3 m deep (d = 2 cm, 19,000 fluid particles, the fluid under it carved out),
 /// 3 s, averaged over the last second against the level the fluid's volume fills,
-/// `Σ m/max(ρ, ρ0)` plus the spherical cap below that level, over the base. Measured: the
-/// centre 0.017 d above it (0.3% of the radius; over 2-4 s +0.018 d). Bound: 3% of the
+/// the bulk's kernel volumes `m/max(ρ, ρ0)` scaled to its counted number density, plus the
+/// spherical cap below that level, over the base. Measured: the centre 0.107 d above it
+/// (2.1% of the radius; +0.017 d with the kernel volumes alone). Bound: 3% of the
 /// 5 d draft, 0.15 d, the floating-draft target. The other two readings of the surface
 /// (`sph_study::free_surface`, as in 2D) are reported, not asserted: the zero-pressure level
 /// puts the centre 0.098 d above it (over a mid-depth window instead, 0.28 d below: the
-/// reading moves with its window), the top particles plus d/2 0.31 d above; the filled level
-/// is the one that reads the ball right here (docs/results.md).
+/// reading moves with its window), the top particles plus d/2 0.31 d above (docs/results.md).
 #[test]
 fn half_density_ball_floats_centred_on_the_waterline_3d() {
     let (d, radius, side) = (0.02, 0.1, 0.8);

@@ -245,8 +245,8 @@ pub struct FreeSurface {
     /// Where the fluid's hydrostatic pressure extrapolates to zero: the mean of
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top of their
     /// column and farther than two supports from the walls, the floor and the body (the
-    /// continuum's `p = 0`). It lies 0.13-0.17 d above `filled` (time-averaged,
-    /// `floating_box_2d`). The reading takes the pressure's gradient as `ρ0 g`; the settled
+    /// continuum's `p = 0`). It lies 0.27-0.34 d above `filled` (time-averaged over
+    /// 0.25-1 s, `floating_box_2d`; 0.21-0.23 d over the light boxes' settled window). The reading takes the pressure's gradient as `ρ0 g`; the settled
     /// pressure is about 2% steeper at `h = d`
     /// (`hydrostatic::settled_pool_carries_gravity_with_its_discrete_gradient`), which
     /// puts this level above the `p = 0` isobar by 2% of the samples' mean depth. Fitting
@@ -257,7 +257,7 @@ pub struct FreeSurface {
     /// The undisturbed level far from the body: the top particle plus `d/2`, averaged over
     /// columns one spacing wide (square in 3D) farther than four spacings from the body. The
     /// top rows, their pressure clamped at zero with half a support empty, pack closer than
-    /// `d`: this lies 0.23-0.30 d below `filled`.
+    /// `d`: this lies 0.12-0.17 d below `filled` (`floating_box_2d`, the light boxes).
     pub top: f64,
 }
 
