@@ -271,6 +271,49 @@ fn light_box_draft_at_two_resolutions() {
     }
 }
 
+/// The light boxes of ratios 0.05 and 0.2 and the light discs of ratios 0.1 and 0.5 at half
+/// the spacing (d = 5 mm, 14 s, window 10-14 s; PCISPH with strong coupling, eq. 16): whether
+/// the offsets from the filled level that the boxes show at d = 1 cm (0.10-0.16 d high) and
+/// the discs too fall as the boxes of ratios 0.1 and 0.5 do
+/// ([`light_box_converges_to_its_archimedes_draft`]). A measurement for docs/results.md:
+/// `cargo test --test suite strong_coupling::light_bodies_at_half_the_spacing -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore = "four releases at d = 5 mm, about 9 minutes"]
+fn light_bodies_at_half_the_spacing() {
+    let spacing = 0.005;
+    let slower = 0.01 / spacing;
+    let scenes = [
+        (
+            "box",
+            0.05,
+            light_box_scene_at(0.05, "strong", "pcisph", spacing),
+        ),
+        (
+            "box",
+            0.2,
+            light_box_scene_at(0.2, "strong", "pcisph", spacing),
+        ),
+        ("disc", 0.1, light_ball_scene_at(0.1, "pcisph", spacing)),
+        ("disc", 0.5, light_ball_scene_at(0.5, "pcisph", spacing)),
+    ];
+    for (hull, ratio, scene) in scenes {
+        let o = release_scene(&scene, slower * SETTLED_RUN.0, slower * SETTLED_RUN.1);
+        assert!(o.error.is_none() && !o.nan, "{hull} {ratio}: {:?}", o.error);
+        let [filled, zero, far] = offsets(&o);
+        println!(
+            "{hull} ratio {ratio}, d = 5 mm: Archimedes' draft {:.2} d; off by {filled:+.3} d \
+             ({:+.1}%) from the filled level, {zero:+.3} d ({:+.1}%) from the zero-pressure \
+             level, {far:+.3} d from the far level; capped steps after 1 s {}, heave {:.3} d",
+            o.loaded_draft_in_d,
+            100.0 * o.draft_error,
+            100.0 * o.zero_pressure_error,
+            o.capped_after_release,
+            o.heave_in_d
+        );
+    }
+}
+
 /// The light boxes' twins: each ratio under PCISPH (strong coupling) and WCSPH, each in f64,
 /// in f32 and with the box started 0.2 d to the side (the carved lattice around it then
 /// differs). Every run floats without error, NaN or capped step, and the two solvers'
@@ -373,8 +416,13 @@ fn mean_and_spread(twins: &[[f64; 3]], k: usize) -> (f64, f64) {
 /// is deep (43 at rest here; 76 at 45 spacings, and a 65-spacing column runs into the cap
 /// of 100: docs/known-gaps.md), which bounds the disc's size.
 fn light_ball_scene(ratio: f64, solver: &str) -> splashdown::Scene {
+    light_ball_scene_at(ratio, solver, 0.01)
+}
+
+/// The same at particle spacing `spacing` (m).
+fn light_ball_scene_at(ratio: f64, solver: &str, spacing: f64) -> splashdown::Scene {
     let text = format!(
-        "dimension = 2\nspacing = 0.01\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
+        "dimension = 2\nspacing = {spacing}\nsound_speed = 25.0\nviscosity = 0.05\nsolver = \"{solver}\"\n\
          gravity_ramp = 0.2\n\
          [[container]]\nmin = [0.0, 0.0]\nmax = [0.64, 0.6]\n[[fluid]]\nmin = [0.0, 0.0]\nmax = [0.64, 0.32]\n\
          [[body]]\nname = \"ball\"\nshape = \"ball\"\nradius = 0.12\nposition = [0.32, 0.15]\n\
