@@ -145,7 +145,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
 /// ([`SETTLED_RUN`]), read from the level the fluid's volume fills, against Archimedes'
 /// draft with the water resting on the box counted, within 0.2 d. At d = 1 cm every ratio
 /// floats about 0.1 d high (−0.10 d at 0.1 and 0.5, −0.16 d at 0.05, docs/results.md;
-/// WCSPH and DFSPH alike): a discretisation error, which falls to −0.05 d and −0.006 d at
+/// WCSPH and DFSPH alike): a discretisation error, which falls to −0.05 d and −0.007 d at
 /// d = 5 mm ([`light_box_converges_to_its_archimedes_draft`]); the bound is that offset
 /// and twice the twins' spread at ratio 0.1 (0.055 d, `light_box_twins_agree_across_solvers`),
 /// the bound of WCSPH's and DFSPH's twins too. The 3% of the target is 0.037 d of the
@@ -169,7 +169,7 @@ fn light_boxes_rise_and_float() {
 /// ones) at d = 1 cm and 5 mm: at the finer spacing its draft is within 3% of Archimedes'
 /// (the target of strong coupling), and its offset in metres is less than half the coarser
 /// one's, so that the offset converges at first order in the spacing at least. Measured
-/// (docs/results.md): −1.03 mm (−8.3%) at 1 cm, −0.26 mm (−2.5%) at 5 mm. Read with the
+/// (docs/results.md): −1.04 mm (−8.4%) at 1 cm, −0.26 mm (−2.5%) at 5 mm. Read with the
 /// kernel volumes alone the level rose with the column's depth in spacings, and the
 /// offsets were +0.15 mm and +0.86 mm (+8.2%): this test fails with that reading. The
 /// finer run lasts twice as long (the heave's damping is the artificial viscosity's,
