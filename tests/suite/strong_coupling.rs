@@ -445,8 +445,8 @@ const SETTLED_RUN: (f64, f64) = (7.0, 2.0);
 /// target of strong coupling, docs/results.md) read from the zero-pressure level, within
 /// half a spacing from the filled and far levels (their reading's resolution, as for the
 /// boxes). Measured from the zero-pressure level: −1.8%, +1.6%, +0.2%, +0.1% at ratios
-/// 0.05, 0.1, 0.2, 0.5 (−0.04, +0.06, +0.01, +0.01 d); from the filled level −0.13, −0.05,
-/// −0.07, −0.10 d (−5.5%, −1.4%, −1.1%, −0.8%); from the far level −0.32 to −0.41 d
+/// 0.05, 0.1, 0.2, 0.5 (−0.04, +0.06, +0.01, +0.01 d); from the filled level −0.23, −0.16,
+/// −0.18, −0.22 d (−9.7%, −4.3%, −3.0%, −1.8%); from the far level −0.32 to −0.41 d
 /// (−17% to −2.9%). The twins' spreads (`light_ball_twins_agree_across_solvers`) are
 /// 0.03-0.09 d, 3.7% of the shallowest draft: at ratio 0.05 the 3% is not resolved.
 #[test]
