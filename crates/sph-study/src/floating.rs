@@ -246,8 +246,9 @@ pub struct FreeSurface {
     /// `y + p/(ρ0 g)` over the particles deeper than two supports below the top of their
     /// column and farther than two supports from the walls, the floor and the body (the
     /// continuum's `p = 0`). It lies 0.27-0.34 d above `filled` (time-averaged over
-    /// 0.25-1 s, `floating_box_2d`; 0.21-0.23 d over the light boxes' settled window). The reading takes the pressure's gradient as `ρ0 g`; the settled
-    /// pressure is about 2% steeper at `h = d`
+    /// 0.25-1 s, `floating_box_2d`; 0.21-0.23 d over the light boxes' settled window). The
+    /// reading takes the pressure's gradient as `ρ0 g`; the settled pressure is about 2%
+    /// steeper at `h = d`
     /// (`hydrostatic::settled_pool_carries_gravity_with_its_discrete_gradient`), which
     /// puts this level above the `p = 0` isobar by 2% of the samples' mean depth. Fitting
     /// the slope instead ([`zero_pressure_fit`]) does not pin the isobar better: the
@@ -369,13 +370,14 @@ pub fn free_surface(sim: &SceneSimulation, scene: &Scene) -> Option<FreeSurface>
 /// `m/max(ρ, ρ0)`: the band's mean kernel volume against the inverse of its number
 /// density counted. On a settled disordered packing at `h = d` the kernel sum (eq. 15)
 /// reads 0.25-0.33% below the particles' number density times `m` (2D, every solver, at
-/// d = 1 cm and 5 mm alike), so the kernel volumes alone under-fill the tank by that
-/// fraction of its depth: 0.1 d in a 30 d column, 0.2 d in a 60 d one. The band spans the
-/// tank's base, from one support above the floor (its layered rows) to one support below
-/// `band_top` (the lower of the body's bottom and the surface), with the weight
-/// `sin²(π s)` over its height fraction `s`, so that particles crossing its ends (and the
-/// floor's rows next to it) enter smoothly and one frame's count is steady. `None` if the
-/// band is thinner than a support or holds no particle.
+/// d = 1 cm and 5 mm alike; `hydrostatic::kernel_sum_of_a_settled_packing`), so the kernel
+/// volumes alone under-fill the tank by that fraction of its depth: 0.1 d in a 30 d column,
+/// 0.2 d in a 60 d one (in 3D, 0.09 d in the half-density ball's 15 d pool). The band
+/// spans the tank's base, from one support above the floor (its layered rows) to one
+/// support below `band_top` (the lower of the body's bottom and the surface), with the
+/// weight `sin²(π s)` over its height fraction `s`, so that particles crossing its ends
+/// (and the floor's rows next to it) enter smoothly and one frame's count is steady.
+/// `None` if the band is thinner than a support or holds no particle.
 fn packing_factor(
     positions: &[f64],
     volumes: &[f64],
@@ -398,9 +400,12 @@ fn packing_factor(
             weighted_volume += w * v;
         }
     }
+    if weights <= 0.0 {
+        return None;
+    }
     // `∫ sin²(π s) ds = 1/2` over the band: `weights` particles in `base (hi − lo)/2`.
     let counted_volume = base * 0.5 * (hi - lo) / weights;
-    (weights > 0.0).then(|| counted_volume / (weighted_volume / weights))
+    Some(counted_volume / (weighted_volume / weights))
 }
 
 /// The level `y` where pressure samples `(y, p)` extrapolate to zero along their
