@@ -701,7 +701,10 @@ fn deep_columns_hold_under_the_head_bound() {
 /// counted density gives (the cuts' line extrapolated to no particle, plus the count over
 /// the counted density): the readings of a floating body's draft
 /// (`sph_study::FreeSurface::filled`) scale the kernel volumes by the bulk's packing factor
-/// for this reason. A measurement for docs/results.md, "Light bodies released under
+/// for this reason. Beside it, the mean pressure of the particles within d/2 of each cut
+/// (more than 4 d from the side walls) over the weight of the fluid above the cut per unit
+/// width, `m g N_above / B`, averaged over the cuts: the pressure the particles carry
+/// against the pressure the column transmits. A measurement for docs/results.md, "Light bodies released under
 /// water": `cargo test --test suite hydrostatic::kernel_sum_of_a_settled_packing --
 /// --ignored --nocapture`.
 #[test]
@@ -733,6 +736,7 @@ fn kernel_sum_of_a_settled_packing() {
             .take_while(|y| *y < depth - 6.0 * d)
             .collect();
         let mut below = vec![0.0; cuts.len()];
+        let (mut at_cut, mut at_cut_n) = (vec![0.0; cuts.len()], vec![0.0; cuts.len()]);
         let (mut rho_sum, mut rho_n, mut kernel_level, mut frames) = (0.0, 0.0, 0.0, 0.0);
         let particles = sim.fluid_len() as f64;
         while sim.time() < settle + 2.0 {
@@ -745,6 +749,20 @@ fn kernel_sum_of_a_settled_packing() {
             heights.sort_by(f64::total_cmp);
             for (n, y) in below.iter_mut().zip(&cuts) {
                 *n += heights.partition_point(|h| h < y) as f64;
+            }
+            let pressures = sim.field(splashdown::Field::Pressures);
+            for (p, pressure) in x.chunks(2).zip(&pressures) {
+                if p[0] > 4.0 * d && p[0] < width - 4.0 * d {
+                    let k = ((p[1] - cuts[0]) / (0.1 * d)).round();
+                    // The cuts within d/2 of the particle, five either side of the nearest.
+                    for j in (k as i64 - 5).max(0)..=(k as i64 + 5) {
+                        let j = j as usize;
+                        if j < cuts.len() && (p[1] - cuts[j]).abs() < 0.5 * d {
+                            at_cut[j] += pressure;
+                            at_cut_n[j] += 1.0;
+                        }
+                    }
+                }
             }
             for (p, r) in x.chunks(2).zip(&rho) {
                 let in_band = p[1] > cuts[0] && p[1] < cuts[cuts.len() - 1];
@@ -769,10 +787,16 @@ fn kernel_sum_of_a_settled_packing() {
         let slope = sxy / sxx;
         let counted_level = my - mn / slope + particles / slope;
         let (kernel_density, counted_density) = (rho_sum / rho_n, slope / width * m);
+        // The pressure carried at each cut over the weight above it per unit width.
+        let g = 9.81;
+        let carried: f64 = (0..cuts.len())
+            .map(|j| (at_cut[j] / at_cut_n[j]) / (m * g * (particles - counts[j]) / width))
+            .sum::<f64>()
+            / k;
         println!(
             "{solver}, d = {d} m, {depth} m deep ({:.0} d): bulk kernel density {kernel_density:.1}, \
              counted n m {counted_density:.1} kg/m³, kernel sum short by {:.2}%, kernel-volume \
-             level {:+.3} d above the counted one",
+             level {:+.3} d above the counted one; pressure over the weight above {carried:.4}",
             depth / d,
             100.0 * (counted_density / kernel_density - 1.0),
             (kernel_level / frames - counted_level) / d
