@@ -203,7 +203,7 @@ fn light_box_converges_to_its_archimedes_draft() {
 /// over the first second of the ratio 0.5 release, against PCISPH's 3.2e-3 s), so the
 /// body's response lags the fluid by a twentieth of a PCISPH step. The light box (ratio
 /// 0.1, the added-mass case) with its draft within 0.2 d (about twice the twins' spread,
-/// docs/results.md): measured from the filled level −0.104 d (−8.9%), as PCISPH's; ratio
+/// docs/results.md): measured from the filled level −0.105 d (−9.0%), as PCISPH's; ratio
 /// 0.5, in the twins (`light_box_twins_agree_across_solvers`), −0.154 d. Seven seconds of WCSPH's
 /// short steps are a minute of the suite, so the suite runs the one ratio.
 #[test]
