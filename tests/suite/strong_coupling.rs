@@ -957,3 +957,78 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
         "centre {filled:+.3} d off the filled level"
     );
 }
+
+/// Where the light box's buoyancy comes from (ratio 0.5 and 0.1, d = 1 cm, PCISPH with
+/// strong coupling, the settled window of [`SETTLED_RUN`]): the box's net fluid force
+/// (upward on its bottom, less the water resting on its top), the fluid's pressure in
+/// bands one spacing thick under the box's bottom (more than 2 d inside its width) and at
+/// the same heights far from it (more than 8 d beyond it and 6 d from the walls), as heads
+/// in spacings, `p/(ρ0 g d)`, with the bottom's depth below the filled level. The upward
+/// push on the bottom is the net force plus the water on the top; a box that floats where
+/// the far fluid's pressure at its hull's depth carries that push is consistent with the
+/// fluid's pressure field, and its draft error is then where that field puts its zero
+/// against the filled level. A measurement for docs/results.md: `cargo test --test suite
+/// strong_coupling::where_the_light_box_buoyancy_comes_from -- --ignored --nocapture`.
+#[test]
+#[ignore = "two releases, about 40 s"]
+fn where_the_light_box_buoyancy_comes_from() {
+    use splashdown::Field;
+    for ratio in [0.5, 0.1] {
+        let scene = light_box_scene(ratio, "strong", "pcisph");
+        let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
+        let (d, rho0, g) = (scene.spacing, scene.rest_density, 9.81);
+        let (half_width, half_height) = (0.08, 0.04);
+        while sim.time() < SETTLED_RUN.0 - SETTLED_RUN.1 {
+            sim.step().unwrap();
+        }
+        let head = |p: f64| p / (rho0 * g * d);
+        let (mut under, mut far) = ([(0.0, 0.0); 6], [(0.0, 0.0); 6]);
+        let (mut net, mut water, mut depth, mut samples) = (0.0, 0.0, 0.0, 0.0);
+        while sim.time() < SETTLED_RUN.0 {
+            for _ in 0..10 {
+                sim.step().unwrap();
+            }
+            let body = &sim.bodies()[0];
+            let (xc, bottom) = (body.position[0], body.position[1] - half_height);
+            let surface = sph_study::free_surface(&sim, &scene).unwrap();
+            let positions = sim.field(Field::Positions);
+            for (x, p) in positions.chunks(2).zip(sim.field(Field::Pressures)) {
+                let band = (bottom - x[1]) / d;
+                if !(0.0..6.0).contains(&band) {
+                    continue;
+                }
+                let off = (x[0] - xc).abs();
+                let cell = if off < half_width - 2.0 * d {
+                    &mut under[band as usize]
+                } else if off > half_width + 8.0 * d && x[0] > 6.0 * d && x[0] < 0.6 - 6.0 * d {
+                    &mut far[band as usize]
+                } else {
+                    continue;
+                };
+                cell.0 += head(p);
+                cell.1 += 1.0;
+            }
+            let width = 2.0 * half_width;
+            net += body.force[1] / (rho0 * g * width * d);
+            water += sph_study::water_on_body(&sim, &scene, &surface) * g / (rho0 * g * width * d);
+            depth += (surface.filled - bottom) / d;
+            samples += 1.0;
+        }
+        let (net, water, depth) = (net / samples, water / samples, depth / samples);
+        println!(
+            "ratio {ratio}: bottom {depth:.3} d below the filled level; net fluid force {net:.3} d \
+             of head, the water on the top {water:.3} d, so the push on the bottom {:.3} d",
+            net + water
+        );
+        for k in 0..6 {
+            println!(
+                "  {k}-{} d below the bottom ({:.2} d below the level): pressure head under the \
+                 box {:.3} d, far from it {:.3} d",
+                k + 1,
+                depth + k as f64 + 0.5,
+                under[k].0 / under[k].1,
+                far[k].0 / far[k].1
+            );
+        }
+    }
+}
