@@ -958,8 +958,8 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
     );
 }
 
-/// Where the light box's buoyancy comes from (ratio 0.5 and 0.1, d = 1 cm, PCISPH with
-/// strong coupling, the settled window of [`SETTLED_RUN`]): the box's net fluid force
+/// Where the light box's buoyancy comes from (ratio 0.5 and 0.1, d = 1 cm and 5 mm, PCISPH
+/// with strong coupling, the settled window of [`SETTLED_RUN`], twice as long at 5 mm): the box's net fluid force
 /// (upward on its bottom, less the water resting on its top), the fluid's pressure in
 /// bands one spacing thick under the box's bottom (more than 2 d inside its width) and at
 /// the same heights far from it (more than 8 d beyond it and 6 d from the walls), as heads
@@ -970,21 +970,22 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
 /// against the filled level. A measurement for docs/results.md: `cargo test --test suite
 /// strong_coupling::where_the_light_box_buoyancy_comes_from -- --ignored --nocapture`.
 #[test]
-#[ignore = "two releases, about 40 s"]
+#[ignore = "four releases, about 5 minutes"]
 fn where_the_light_box_buoyancy_comes_from() {
     use splashdown::Field;
-    for ratio in [0.5, 0.1] {
-        let scene = light_box_scene(ratio, "strong", "pcisph");
+    for (ratio, spacing) in [(0.5, 0.01), (0.1, 0.01), (0.5, 0.005), (0.1, 0.005)] {
+        let slower = 0.01 / spacing;
+        let scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
         let mut sim = splashdown::SceneSimulation::new(&scene).unwrap();
         let (d, rho0, g) = (scene.spacing, scene.rest_density, 9.81);
         let (half_width, half_height) = (0.08, 0.04);
-        while sim.time() < SETTLED_RUN.0 - SETTLED_RUN.1 {
+        while sim.time() < slower * (SETTLED_RUN.0 - SETTLED_RUN.1) {
             sim.step().unwrap();
         }
         let head = |p: f64| p / (rho0 * g * d);
         let (mut under, mut far) = ([(0.0, 0.0); 6], [(0.0, 0.0); 6]);
         let (mut net, mut water, mut depth, mut samples) = (0.0, 0.0, 0.0, 0.0);
-        while sim.time() < SETTLED_RUN.0 {
+        while sim.time() < slower * SETTLED_RUN.0 {
             for _ in 0..10 {
                 sim.step().unwrap();
             }
@@ -1016,7 +1017,7 @@ fn where_the_light_box_buoyancy_comes_from() {
         }
         let (net, water, depth) = (net / samples, water / samples, depth / samples);
         println!(
-            "ratio {ratio}: bottom {depth:.3} d below the filled level; net fluid force {net:.3} d \
+            "ratio {ratio}, d = {spacing} m: bottom {depth:.3} d below the filled level; net fluid force {net:.3} d \
              of head, the water on the top {water:.3} d, so the push on the bottom {:.3} d",
             net + water
         );
