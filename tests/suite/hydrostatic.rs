@@ -708,7 +708,7 @@ fn deep_columns_hold_under_the_head_bound() {
 /// water": `cargo test --test suite hydrostatic::kernel_sum_of_a_settled_packing --
 /// --ignored --nocapture`.
 #[test]
-#[ignore = "five settled pools, about 3 minutes"]
+#[ignore = "five settled pools, about a minute"]
 fn kernel_sum_of_a_settled_packing() {
     for (d, depth, solver, extra) in [
         (0.01, 0.3, "pcisph", ""),
