@@ -963,7 +963,8 @@ fn half_density_ball_floats_centred_on_the_waterline_3d() {
 /// (upward on its bottom, less the water resting on its top), the fluid's pressure in
 /// bands one spacing thick under the box's bottom (more than 2 d inside its width) and at
 /// the same heights far from it (more than 8 d beyond it and 6 d from the walls), as heads
-/// in spacings, `p/(ρ0 g d)`, with the bottom's depth below the filled level. The upward
+/// in spacings, `p/(ρ0 g d)`, with the bottom's depth below the filled level, and lines
+/// through the far bands (the six next to the bottom, and the whole column). The upward
 /// push on the bottom is the net force plus the water on the top; a box that floats where
 /// the far fluid's pressure at its hull's depth carries that push is consistent with the
 /// fluid's pressure field, and its draft error is then where that field puts its zero
@@ -983,7 +984,8 @@ fn where_the_light_box_buoyancy_comes_from() {
             sim.step().unwrap();
         }
         let head = |p: f64| p / (rho0 * g * d);
-        let (mut under, mut far) = ([(0.0, 0.0); 6], [(0.0, 0.0); 6]);
+        // Bands one spacing thick from the bottom down to two spacings over the floor.
+        let (mut under, mut far) = ([(0.0, 0.0); 6], vec![(0.0, 0.0); 80]);
         let (mut net, mut water, mut depth, mut samples) = (0.0, 0.0, 0.0, 0.0);
         while sim.time() < slower * SETTLED_RUN.0 {
             for _ in 0..10 {
@@ -995,11 +997,11 @@ fn where_the_light_box_buoyancy_comes_from() {
             let positions = sim.field(Field::Positions);
             for (x, p) in positions.chunks(2).zip(sim.field(Field::Pressures)) {
                 let band = (bottom - x[1]) / d;
-                if !(0.0..6.0).contains(&band) {
+                if band < 0.0 || band >= far.len() as f64 || x[1] < 2.0 * d {
                     continue;
                 }
                 let off = (x[0] - xc).abs();
-                let cell = if off < half_width - 2.0 * d {
+                let cell = if off < half_width - 2.0 * d && band < 6.0 {
                     &mut under[band as usize]
                 } else if off > half_width + 8.0 * d && x[0] > 6.0 * d && x[0] < 0.6 - 6.0 * d {
                     &mut far[band as usize]
@@ -1029,6 +1031,31 @@ fn where_the_light_box_buoyancy_comes_from() {
                 depth + k as f64 + 0.5,
                 under[k].0 / under[k].1,
                 far[k].0 / far[k].1
+            );
+        }
+        // Least-squares lines through the far bands' heads against their depths below the
+        // filled level: the first six, and every band down to the floor's rows.
+        let bands: Vec<(f64, f64)> = far
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.1 > 0.0)
+            .map(|(k, c)| (depth + k as f64 + 0.5, c.0 / c.1))
+            .collect();
+        for (name, points) in [("six bands", &bands[..6]), ("every band", &bands[..])] {
+            let n = points.len() as f64;
+            let (mz, mh) = points
+                .iter()
+                .fold((0.0, 0.0), |(a, b), (z, h)| (a + z / n, b + h / n));
+            let (szh, szz) = points.iter().fold((0.0, 0.0), |(a, b), (z, h)| {
+                (a + (z - mz) * (h - mh), b + (z - mz) * (z - mz))
+            });
+            let rise = szh / szz;
+            println!(
+                "  far line over {name} ({} of them): rises {rise:.4} d of head per spacing, \
+                 meets zero {:+.3} d below the filled level, reads {:.3} d at the hull",
+                points.len(),
+                mz - mh / rise,
+                mh + rise * (depth - mz)
             );
         }
     }
