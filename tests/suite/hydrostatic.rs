@@ -776,16 +776,12 @@ fn kernel_sum_of_a_settled_packing() {
         }
         let counts: Vec<f64> = below.iter().map(|n| n / frames).collect();
         let k = cuts.len() as f64;
-        let (my, mn) = (cuts.iter().sum::<f64>() / k, counts.iter().sum::<f64>() / k);
-        let sxy: f64 = cuts
-            .iter()
-            .zip(&counts)
-            .map(|(y, n)| (y - my) * (n - mn))
-            .sum();
-        let sxx: f64 = cuts.iter().map(|y| (y - my).powi(2)).sum();
-        // Particles per metre of height across the width, and where the line meets zero.
-        let slope = sxy / sxx;
-        let counted_level = my - mn / slope + particles / slope;
+        // Where the count's line meets zero, and its particles per metre of height across
+        // the width (the line fitted as a falling one, through the negated counts).
+        let (floor, slope) =
+            sph_study::zero_pressure_fit(cuts.iter().zip(&counts).map(|(y, n)| (*y, -n)), 1.0)
+                .expect("the count grows with the cut's height");
+        let counted_level = floor + particles / slope;
         let (kernel_density, counted_density) = (rho_sum / rho_n, slope / width * m);
         // The pressure carried at each cut over the weight above it per unit width.
         let g = 9.81;

@@ -1042,20 +1042,16 @@ fn where_the_light_box_buoyancy_comes_from() {
             .map(|(k, c)| (depth + k as f64 + 0.5, c.0 / c.1))
             .collect();
         for (name, points) in [("six bands", &bands[..6]), ("every band", &bands[..])] {
-            let n = points.len() as f64;
-            let (mz, mh) = points
-                .iter()
-                .fold((0.0, 0.0), |(a, b), (z, h)| (a + z / n, b + h / n));
-            let (szh, szz) = points.iter().fold((0.0, 0.0), |(a, b), (z, h)| {
-                (a + (z - mz) * (h - mh), b + (z - mz) * (z - mz))
-            });
-            let rise = szh / szz;
+            // Heads against heights (minus the depths): the line falls upwards.
+            let (height, rise) =
+                sph_study::zero_pressure_fit(points.iter().map(|(z, h)| (-z, *h)), 1.0)
+                    .expect("the head grows with depth");
             println!(
                 "  far line over {name} ({} of them): rises {rise:.4} d of head per spacing, \
                  meets zero {:+.3} d below the filled level, reads {:.3} d at the hull",
                 points.len(),
-                mz - mh / rise,
-                mh + rise * (depth - mz)
+                -height,
+                rise * (depth + height)
             );
         }
     }

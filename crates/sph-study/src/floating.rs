@@ -391,21 +391,16 @@ fn packing_factor(
     if hi - lo < reach {
         return None;
     }
-    let (mut weights, mut weighted_volume) = (0.0, 0.0);
-    for (p, v) in positions.chunks(up + 1).zip(volumes) {
-        let s = (p[up] - lo) / (hi - lo);
-        if (0.0..=1.0).contains(&s) {
-            let w = (std::f64::consts::PI * s).sin().powi(2);
-            weights += w;
-            weighted_volume += w * v;
-        }
-    }
-    if weights <= 0.0 {
-        return None;
-    }
-    // `∫ sin²(π s) ds = 1/2` over the band: `weights` particles in `base (hi − lo)/2`.
-    let counted_volume = base * 0.5 * (hi - lo) / weights;
-    Some(counted_volume / (weighted_volume / weights))
+    // The weighted kernel volumes against the weighted space, `∫ sin²(π s) ds = 1/2` of
+    // the band's `base (hi − lo)`: the counted volume per particle over the mean kernel one.
+    let weighted_volume: f64 = positions
+        .chunks(up + 1)
+        .map(|p| (p[up] - lo) / (hi - lo))
+        .zip(volumes)
+        .filter(|(s, _)| (0.0..=1.0).contains(s))
+        .map(|(s, v)| (std::f64::consts::PI * s).sin().powi(2) * v)
+        .sum();
+    (weighted_volume > 0.0).then(|| 0.5 * base * (hi - lo) / weighted_volume)
 }
 
 /// The level `y` where pressure samples `(y, p)` extrapolate to zero along their
