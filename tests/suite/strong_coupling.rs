@@ -38,6 +38,9 @@ struct Outcome {
     /// The standard deviation of the draft over the window, from the filled level, in
     /// spacings: the heave left in it.
     heave_in_d: f64,
+    /// Where the fluid rests against a rectangle, mean over the window, in spacings
+    /// ([`Gaps`]); NaN for a disc.
+    gaps: Gaps,
     capped_after_release: u64,
     nan: bool,
 }
@@ -73,6 +76,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
     let body_mass = scene.rest_density * ratio * section.volume();
     let (mut sums, mut samples, mut capped) = ([0.0; 3], 0.0f64, 0);
     let (mut loaded_sum, mut filled_sum, mut filled_sq) = (0.0, 0.0, 0.0);
+    let mut gaps = GapSums::default();
     let solver = solver.as_str();
     let cap = iteration_cap(&scene);
     let mut error = None;
@@ -98,6 +102,16 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
                 )
             });
             let loaded = section.draft_holding((body_mass + water) / scene.rest_density);
+            if let (
+                sph_study::Section::Rectangle {
+                    half_width,
+                    half_height,
+                },
+                Some(s),
+            ) = (section, surface)
+            {
+                gaps.add(&sim, &scene, [half_width, half_height], s.filled);
+            }
             for (sum, draft) in sums.iter_mut().zip(&drafts) {
                 *sum += draft / loaded;
             }
@@ -117,6 +131,7 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         heave_in_d: (filled_sq / samples - (filled_sum / samples).powi(2))
             .max(0.0)
             .sqrt(),
+        gaps: gaps.means(),
         capped_after_release: capped,
         nan,
     };
@@ -126,7 +141,8 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
          (the body's own {own_draft:.2} d, the water on it {:.2} d); draft off by {} from the \
          filled level, {} from the zero-pressure level, {} from the far level; capped steps \
-         after 1 s {}, heave {:.3} d",
+         after 1 s {}, heave {:.3} d; the first fluid row {:.3} d off the particles under \
+         the bottom, {:.3} d beside the sides, {:.3} d off the floor's",
         sim.time(),
         out.error,
         out.loaded_draft_in_d,
@@ -135,9 +151,97 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         off(out.zero_pressure_error),
         off(out.top_error),
         out.capped_after_release,
-        out.heave_in_d
+        out.heave_in_d,
+        out.gaps.under,
+        out.gaps.beside,
+        out.gaps.floor
     );
     out
+}
+
+/// Where the fluid rests against the walls of a floating rectangle and of the tank: the
+/// distance from the boundary particles to the first fluid row (those within 1.6 d of
+/// them), in spacings. The particles sit `sph_coupling::SURFACE_INSET` = d/2 inside the
+/// body's surface, so a first row 1.0 d off them ends its volume at the surface (the
+/// hull the body's geometry gives); at `g` d the body displaces as if `g − 1` d larger on
+/// that face. The tank's layer sits 0.61 d behind its faces (the rest gap, 1.11 d, less
+/// d/2), where an unloaded first row rests.
+#[derive(Clone, Copy, Debug)]
+struct Gaps {
+    /// Under the bottom, more than 2 d in from its corners.
+    under: f64,
+    /// Beside the sides, from the bottom to 1 d below the filled level.
+    beside: f64,
+    /// Above the floor, more than 4 d from the body and from the side walls.
+    floor: f64,
+}
+
+#[derive(Default)]
+struct GapSums([(f64, f64); 3]);
+
+impl GapSums {
+    /// Adds one frame of a 2D scene whose first body is a rectangle of `half` extents,
+    /// the tank's filled level at `filled`.
+    fn add(
+        &mut self,
+        sim: &splashdown::SceneSimulation,
+        scene: &splashdown::Scene,
+        half: [f64; 2],
+        filled: f64,
+    ) {
+        let d = scene.spacing;
+        let (Some(body), Some(tank)) = (sim.bodies().into_iter().next(), scene.container.first())
+        else {
+            return;
+        };
+        let (cx, cy, angle) = (body.position[0], body.position[1], body.rotation[0]);
+        let (c, s) = (angle.cos(), angle.sin());
+        let local = |x: &[f64]| {
+            let (dx, dy) = (x[0] - cx, x[1] - cy);
+            (c * dx + s * dy, c * dy - s * dx)
+        };
+        let (walls, _) = sim.boundary_loads();
+        let hull: Vec<(f64, f64)> = walls
+            .chunks(2)
+            .map(local)
+            .filter(|(u, v)| u.abs() < half[0] && v.abs() < half[1])
+            .collect();
+        let bottom = hull.iter().map(|q| q.1).fold(f64::MAX, f64::min);
+        let side = hull.iter().map(|q| q.0.abs()).fold(0.0, f64::max);
+        let (left, right) = (tank.min[0] + 4.0 * d, tank.max[0] - 4.0 * d);
+        let floor = walls
+            .chunks(2)
+            .filter(|q| q[1] < tank.min[1] && q[0] > left && q[0] < right)
+            .map(|q| q[1])
+            .fold(f64::MIN, f64::max);
+        let mut add = |k: usize, gap: f64| {
+            if gap < 1.6 * d {
+                self.0[k].0 += gap / d;
+                self.0[k].1 += 1.0;
+            }
+        };
+        for x in sim.field(splashdown::Field::Positions).chunks(2) {
+            let (u, v) = local(x);
+            if u.abs() < half[0] - 2.0 * d && v < bottom {
+                add(0, bottom - v);
+            }
+            if u.abs() > side && v > -half[1] && x[1] < filled - d {
+                add(1, u.abs() - side);
+            }
+            if (x[0] - cx).abs() > half[0] + 4.0 * d && x[0] > left && x[0] < right {
+                add(2, x[1] - floor);
+            }
+        }
+    }
+
+    fn means(&self) -> Gaps {
+        let m = |(sum, n): (f64, f64)| if n > 0.0 { sum / n } else { f64::NAN };
+        Gaps {
+            under: m(self.0[0]),
+            beside: m(self.0[1]),
+            floor: m(self.0[2]),
+        }
+    }
 }
 
 /// Density ratios 0.05-0.5 under PCISPH with strong coupling: no error, no NaN, no step at
@@ -1054,5 +1158,35 @@ fn where_the_light_box_buoyancy_comes_from() {
                 rise * (depth + height)
             );
         }
+    }
+}
+
+/// The light boxes of ratios 0.05 and 0.1 at a quarter of the spacing (d = 2.5 mm, a 240 x
+/// 120 fluid block, 14 s, window 10-14 s as at d = 5 mm; PCISPH with strong coupling,
+/// eq. 16): whether the offset from the filled level keeps falling in metres, and whether
+/// the shallowest draft (ratio 0.05, 0.75 d at 1 cm) comes within 3% once it spans a few
+/// spacings. A measurement for docs/results.md: `cargo test --test suite
+/// strong_coupling::light_boxes_at_a_quarter_of_the_spacing -- --ignored --nocapture`.
+#[test]
+#[ignore = "two releases at d = 2.5 mm, about 45 minutes"]
+fn light_boxes_at_a_quarter_of_the_spacing() {
+    let spacing = 0.0025;
+    for ratio in [0.05, 0.1] {
+        let scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
+        let o = release_scene(&scene, 14.0, 4.0);
+        assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
+        let [filled, zero, far] = offsets(&o);
+        println!(
+            "box ratio {ratio}, d = 2.5 mm: Archimedes' draft {:.2} d; off by {filled:+.3} d \
+             ({:+.1}%, {:+.3} mm) from the filled level, {zero:+.3} d ({:+.1}%) from the \
+             zero-pressure level, {far:+.3} d from the far level; capped steps after 1 s {}, \
+             heave {:.3} d",
+            o.loaded_draft_in_d,
+            100.0 * o.draft_error,
+            1e3 * filled * spacing,
+            100.0 * o.zero_pressure_error,
+            o.capped_after_release,
+            o.heave_in_d
+        );
     }
 }
