@@ -256,7 +256,9 @@ impl GapSums {
 /// 1.24 d draft at ratio 0.1, below that spread: at this resolution it is met at ratio 0.5
 /// only, and at d = 5 mm at 0.1 too. Under weak coupling
 /// the ratio 0.1 box blows up within 40 steps (the added-mass instability): asserted, so
-/// that this test shows what the strong coupling changes.
+/// that this test shows what the strong coupling changes. The drafts rise with the boxes'
+/// weight as Archimedes says to 1% ([`rises_as_archimedes_says`]), a reading free of the
+/// level's offset.
 #[test]
 fn light_boxes_rise_and_float() {
     let weak = release(0.1, "weak", "pcisph", 0.5);
@@ -264,9 +266,38 @@ fn light_boxes_rise_and_float() {
         weak.error.is_some(),
         "the weak coupling no longer fails at ratio 0.1"
     );
-    for ratio in [0.05, 0.1, 0.2, 0.5] {
-        floats(ratio, "pcisph", 0.2);
-    }
+    let drafts: Vec<(f64, f64)> = [0.05, 0.1, 0.2, 0.5]
+        .iter()
+        .map(|&ratio| floats(ratio, "pcisph", 0.2))
+        .collect();
+    // Measured 1.010 with a common offset of −0.139 d (docs/results.md).
+    rises_as_archimedes_says(&drafts);
+}
+
+/// Archimedes without a level: the rise of the draft with the body's weight, from
+/// `drafts` (Archimedes' draft with the water on top, the measured draft; in spacings) of
+/// boxes of several densities in the same tank. The level the drafts are read from is
+/// common to the runs, so the least-squares slope of the drafts against Archimedes' is free
+/// of its offset; a buoyancy too strong or too weak by a fraction tilts it by that fraction.
+/// Bound: the target's 3%, about the twins' spread (0.055-0.085 d,
+/// `light_box_twins_agree_across_solvers`) over the 3.3-3.7 d the drafts span.
+fn rises_as_archimedes_says(drafts: &[(f64, f64)]) {
+    let n = drafts.len() as f64;
+    let (mx, my) = drafts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let (sxy, sxx) = drafts.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
+        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
+    });
+    let slope = sxy / sxx;
+    println!(
+        "drafts against Archimedes': slope {slope:.4}, common offset {:+.3} d",
+        my - slope * mx
+    );
+    assert!(
+        (slope - 1.0).abs() < 0.03,
+        "the drafts rise {slope:.4} times as fast as Archimedes' with the body's weight"
+    );
 }
 
 /// The light box of ratio 0.1 (its 1.2 d draft at d = 1 cm the shallowest of the asserted
@@ -317,8 +348,9 @@ fn light_boxes_rise_and_float_under_wcsph() {
 
 /// A box of density `ratio ρ0` under `solver` with strong coupling rises and floats: no
 /// error, no NaN, no capped step after the rise, the draft from the filled level within
-/// `bound` spacings of Archimedes'.
-fn floats(ratio: f64, solver: &str, bound: f64) {
+/// `bound` spacings of Archimedes'. Returns Archimedes' draft (with the water on top) and
+/// the draft, in spacings.
+fn floats(ratio: f64, solver: &str, bound: f64) -> (f64, f64) {
     let o = release_scene(
         &light_box_scene(ratio, "strong", solver),
         SETTLED_RUN.0,
@@ -334,6 +366,7 @@ fn floats(ratio: f64, solver: &str, bound: f64) {
          bound {bound} d",
         o.draft_error
     );
+    (o.loaded_draft_in_d, o.loaded_draft_in_d + off_in_d)
 }
 
 /// The light boxes' draft offset at two resolutions (the same box at 16 x 8 and 32 x 16
@@ -672,9 +705,12 @@ fn tall_light_boxes_float_at_a_resolved_draft() {
 /// the filled level at the default warm start of a quarter, as high as PCISPH's.
 #[test]
 fn light_boxes_rise_and_float_under_dfsph() {
-    for ratio in [0.1, 0.5] {
-        floats(ratio, "dfsph", 0.2);
-    }
+    let drafts: Vec<(f64, f64)> = [0.1, 0.5]
+        .iter()
+        .map(|&ratio| floats(ratio, "dfsph", 0.2))
+        .collect();
+    // Measured 1.009 (docs/results.md).
+    rises_as_archimedes_says(&drafts);
 }
 
 /// Heavy boxes (`ratios` of the water's density, one per entry, stacked from the bottom up
