@@ -1201,10 +1201,10 @@ fn where_the_light_box_buoyancy_comes_from() {
 /// 120 fluid block, 14 s, window 10-14 s as at d = 5 mm; PCISPH with strong coupling,
 /// eq. 16): whether the offset from the filled level keeps falling in metres, and whether
 /// the shallowest draft (ratio 0.05, 0.75 d at 1 cm) comes within 3% once it spans a few
-/// spacings. A measurement for docs/results.md: `cargo test --test suite
+/// spacings. Measured (docs/results.md): −2.7% and +1.0% (−0.155 and +0.10 mm). A measurement for docs/results.md: `cargo test --test suite
 /// strong_coupling::light_boxes_at_a_quarter_of_the_spacing -- --ignored --nocapture`.
 #[test]
-#[ignore = "two releases at d = 2.5 mm, about 45 minutes"]
+#[ignore = "two releases at d = 2.5 mm, about 35 minutes"]
 fn light_boxes_at_a_quarter_of_the_spacing() {
     let spacing = 0.0025;
     for ratio in [0.05, 0.1] {
