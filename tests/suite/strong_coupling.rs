@@ -137,12 +137,21 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
     };
     let own_draft = section.draft_holding(ratio * section.volume()) / scene.spacing;
     let off = |e: f64| format!("{:+.3} d ({:+.2}%)", e * out.loaded_draft_in_d, 100.0 * e);
+    let g = out.gaps;
+    let gaps = if g.floor.is_nan() {
+        String::new()
+    } else {
+        format!(
+            "; the first fluid row {:.3} d off the particles under the bottom, {:.3} d beside \
+             the sides, {:.3} d off the floor's",
+            g.under, g.beside, g.floor
+        )
+    };
     println!(
         "{solver} ratio {ratio} {mode}: t = {:.3}, error {:?}, Archimedes' draft {:.2} d \
          (the body's own {own_draft:.2} d, the water on it {:.2} d); draft off by {} from the \
          filled level, {} from the zero-pressure level, {} from the far level; capped steps \
-         after 1 s {}, heave {:.3} d; the first fluid row {:.3} d off the particles under \
-         the bottom, {:.3} d beside the sides, {:.3} d off the floor's",
+         after 1 s {}, heave {:.3} d{gaps}",
         sim.time(),
         out.error,
         out.loaded_draft_in_d,
@@ -152,9 +161,6 @@ fn release_scene(scene: &splashdown::Scene, end: f64, window: f64) -> Outcome {
         off(out.top_error),
         out.capped_after_release,
         out.heave_in_d,
-        out.gaps.under,
-        out.gaps.beside,
-        out.gaps.floor
     );
     out
 }
@@ -585,9 +591,12 @@ const SETTLED_RUN: (f64, f64) = (7.0, 2.0);
 /// 0.05, 0.1, 0.2, 0.5 (−0.04, +0.06, +0.01, +0.01 d); from the filled level −0.23, −0.16,
 /// −0.18, −0.22 d (−9.7%, −4.3%, −3.0%, −1.8%); from the far level −0.32 to −0.41 d
 /// (−17% to −2.9%). The twins' spreads (`light_ball_twins_agree_across_solvers`) are
-/// 0.03-0.09 d, 3.7% of the shallowest draft: at ratio 0.05 the 3% is not resolved.
+/// 0.03-0.09 d, 3.7% of the shallowest draft: at ratio 0.05 the 3% is not resolved. Read
+/// without a level, the drafts rise with the discs' weight at 0.998 times Archimedes' rate
+/// (common offset −0.185 d; [`rises_as_archimedes_says`]).
 #[test]
 fn light_balls_rise_and_float() {
+    let mut drafts = Vec::new();
     for ratio in [0.05, 0.1, 0.2, 0.5] {
         let o = release_scene(
             &light_ball_scene(ratio, "pcisph"),
@@ -608,7 +617,10 @@ fn light_balls_rise_and_float() {
                 "ratio {ratio}: draft off by {off_in_d:+.3} d from the {reading} level"
             );
         }
+        let archimedes = o.loaded_draft_in_d;
+        drafts.push((archimedes, archimedes * (1.0 + o.draft_error)));
     }
+    rises_as_archimedes_says(&drafts);
 }
 
 /// The balls' twins (f64, f32, shifted 0.2 d) under PCISPH with strong coupling and under
