@@ -310,7 +310,9 @@ fn rises_as_archimedes_says(drafts: &[(f64, f64)]) {
 /// ones) at d = 1 cm and 5 mm: at the finer spacing its draft is within 3% of Archimedes'
 /// (the target of strong coupling), and its offset in metres is less than half the coarser
 /// one's, so that the offset converges at first order in the spacing at least. Measured
-/// (docs/results.md): −1.04 mm (−8.4%) at 1 cm, −0.26 mm (−2.5%) at 5 mm. Read with the
+/// (docs/results.md): −1.04 mm (−8.4%) at 1 cm, −0.26 mm (−2.5%) at 5 mm; the 5 mm run's
+/// f32 and shifted twins read −3.7% and −4.0% (`light_box_twins_at_half_the_spacing`), so
+/// the 3% holds for this run, not beyond the twins' spread. Read with the
 /// kernel volumes alone the level rose with the column's depth in spacings, and the
 /// offsets were +0.15 mm and +0.86 mm (+8.2%): this test fails with that reading. The
 /// finer run lasts twice as long (the heave's damping is the artificial viscosity's,
@@ -479,6 +481,43 @@ fn light_box_twins_agree_across_solvers() {
             w.0,
             p.1.max(w.1)
         );
+    }
+}
+
+/// The light boxes' PCISPH twins at d = 5 mm (ratios 0.1 and 0.5; 14 s, window 10-14 s):
+/// whether the 3% they meet there in single runs (`light_box_converges_to_its_archimedes_draft`)
+/// holds beyond the twins' spread. Measured (docs/results.md): ratio 0.1 mean −3.35%,
+/// spread 1.46% (not met); ratio 0.5 mean −0.60%, spread 0.88% (met). A measurement for docs/results.md: `cargo test --test
+/// suite strong_coupling::light_box_twins_at_half_the_spacing -- --ignored --nocapture`.
+#[test]
+#[ignore = "six releases at d = 5 mm, about 10 minutes"]
+fn light_box_twins_at_half_the_spacing() {
+    let spacing = 0.005;
+    let slower = 0.01 / spacing;
+    for ratio in [0.1, 0.5] {
+        let make = |solver: &str| light_box_scene_at(ratio, "strong", solver, spacing);
+        let outcomes = twin_outcomes(
+            &make,
+            "pcisph",
+            slower * SETTLED_RUN.0,
+            slower * SETTLED_RUN.1,
+        );
+        let offsets: Vec<[f64; 3]> = outcomes.iter().map(offsets).collect();
+        println!(
+            "ratio {ratio}, d = 5 mm, PCISPH twins (Archimedes' drafts {:.2?} d):",
+            outcomes
+                .iter()
+                .map(|o| o.loaded_draft_in_d)
+                .collect::<Vec<_>>()
+        );
+        let (mean, spread) = mean_and_spread(&offsets, 0);
+        let draft = outcomes[0].loaded_draft_in_d;
+        println!(
+            "  filled level: mean {:+.2}% of the draft, spread {:.2}%",
+            100.0 * mean / draft,
+            100.0 * spread / draft
+        );
+        mean_and_spread(&offsets, 1);
     }
 }
 
