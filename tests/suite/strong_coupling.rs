@@ -260,7 +260,7 @@ impl GapSums {
 /// and twice the twins' spread at ratio 0.1 (0.055 d, `light_box_twins_agree_across_solvers`),
 /// the bound of WCSPH's and DFSPH's twins too. The 3% of the target is 0.037 d of the
 /// 1.24 d draft at ratio 0.1, below that spread: at this resolution it is met at ratio 0.5
-/// only, and at d = 5 mm at 0.1 too. Under weak coupling
+/// only, and at d = 5 mm at 0.1 in one run (its twins' mean −3.35%). Under weak coupling
 /// the ratio 0.1 box blows up within 40 steps (the added-mass instability): asserted, so
 /// that this test shows what the strong coupling changes. The drafts rise with the boxes'
 /// weight as Archimedes says to 1% ([`rises_as_archimedes_says`]), a reading free of the
