@@ -288,17 +288,13 @@ fn light_boxes_rise_and_float() {
 /// Bound: the target's 3%, about the twins' spread (0.055-0.085 d,
 /// `light_box_twins_agree_across_solvers`) over the 3.3-3.7 d the drafts span.
 fn rises_as_archimedes_says(drafts: &[(f64, f64)]) {
-    let n = drafts.len() as f64;
-    let (mx, my) = drafts
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
-    let (sxy, sxx) = drafts.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
-        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
-    });
-    let slope = sxy / sxx;
+    // The least-squares line `y = slope (x − x0)`, fitted as a falling one through the
+    // negated drafts.
+    let (x0, slope) = sph_study::zero_pressure_fit(drafts.iter().map(|(x, y)| (*x, -y)), 1.0)
+        .expect("the drafts grow with the body's weight");
     println!(
         "drafts against Archimedes': slope {slope:.4}, common offset {:+.3} d",
-        my - slope * mx
+        -slope * x0
     );
     assert!(
         (slope - 1.0).abs() < 0.03,
@@ -445,18 +441,27 @@ fn light_bodies_at_half_the_spacing() {
     for (hull, ratio, scene) in scenes {
         let o = release_scene(&scene, slower * SETTLED_RUN.0, slower * SETTLED_RUN.1);
         assert!(o.error.is_none() && !o.nan, "{hull} {ratio}: {:?}", o.error);
-        let [filled, zero, far] = offsets(&o);
-        println!(
-            "{hull} ratio {ratio}, d = 5 mm: Archimedes' draft {:.2} d; off by {filled:+.3} d \
-             ({:+.1}%) from the filled level, {zero:+.3} d ({:+.1}%) from the zero-pressure \
-             level, {far:+.3} d from the far level; capped steps after 1 s {}, heave {:.3} d",
-            o.loaded_draft_in_d,
-            100.0 * o.draft_error,
-            100.0 * o.zero_pressure_error,
-            o.capped_after_release,
-            o.heave_in_d
-        );
+        summarise(hull, ratio, &o, scene.spacing);
     }
+}
+
+/// Prints a finer-spacing release's offsets from Archimedes' draft, in spacings, per cent
+/// and millimetres, from the filled, zero-pressure and far levels.
+fn summarise(hull: &str, ratio: f64, o: &Outcome, spacing: f64) {
+    let [filled, zero, far] = offsets(o);
+    println!(
+        "{hull} ratio {ratio}, d = {} mm: Archimedes' draft {:.2} d; off by {filled:+.3} d \
+         ({:+.1}%, {:+.3} mm) from the filled level, {zero:+.3} d ({:+.1}%) from the \
+         zero-pressure level, {far:+.3} d from the far level; capped steps after 1 s {}, \
+         heave {:.3} d",
+        1e3 * spacing,
+        o.loaded_draft_in_d,
+        100.0 * o.draft_error,
+        1e3 * filled * spacing,
+        100.0 * o.zero_pressure_error,
+        o.capped_after_release,
+        o.heave_in_d
+    );
 }
 
 /// The light boxes' twins: each ratio under PCISPH (strong coupling) and WCSPH, each in f64,
@@ -1262,18 +1267,6 @@ fn light_boxes_at_a_quarter_of_the_spacing() {
         let scene = light_box_scene_at(ratio, "strong", "pcisph", spacing);
         let o = release_scene(&scene, 14.0, 4.0);
         assert!(o.error.is_none() && !o.nan, "ratio {ratio}: {:?}", o.error);
-        let [filled, zero, far] = offsets(&o);
-        println!(
-            "box ratio {ratio}, d = 2.5 mm: Archimedes' draft {:.2} d; off by {filled:+.3} d \
-             ({:+.1}%, {:+.3} mm) from the filled level, {zero:+.3} d ({:+.1}%) from the \
-             zero-pressure level, {far:+.3} d from the far level; capped steps after 1 s {}, \
-             heave {:.3} d",
-            o.loaded_draft_in_d,
-            100.0 * o.draft_error,
-            1e3 * filled * spacing,
-            100.0 * o.zero_pressure_error,
-            o.capped_after_release,
-            o.heave_in_d
-        );
+        summarise("box", ratio, &o, spacing);
     }
 }
